@@ -1,0 +1,56 @@
+//! Command-line front end: argument parsing, exit codes, output routing.
+//!
+//! Exit codes: 0 success, 1 "not stable" / "no plan", 2 error (one line on stderr, never a
+//! backtrace). JSON goes to stdout; progress and diagnostics to stderr.
+
+mod modes;
+mod table;
+
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+/// Finger control modes and plans for graspless manipulation.
+#[derive(Debug, Parser)]
+#[command(name = "graspless", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Determine finger control modes for contact scenes (TOML or JSON, DESIGN section 4).
+    Modes(modes::ModesArgs),
+}
+
+/// What a command reports besides errors.
+pub(crate) enum Outcome {
+    /// Everything asked for holds (exit 0).
+    Success,
+    /// The answer is "not stable" / "no plan" (exit 1).
+    Negative,
+}
+
+/// Parse the command line, run, and map the outcome to an exit code.
+pub fn run() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => {
+            let code = if e.use_stderr() { 2 } else { 0 };
+            let _ = e.print();
+            return ExitCode::from(code);
+        }
+    };
+    let result = match cli.command {
+        Command::Modes(args) => modes::run(&args),
+    };
+    match result {
+        Ok(Outcome::Success) => ExitCode::SUCCESS,
+        Ok(Outcome::Negative) => ExitCode::from(1),
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            ExitCode::from(2)
+        }
+    }
+}

@@ -1,0 +1,93 @@
+//! `graspless modes`: determine control modes for scene files.
+
+use std::io::Write;
+use std::path::PathBuf;
+
+use anyhow::{Context, Result};
+use clap::{Args, ValueEnum};
+
+use super::Outcome;
+use graspless::io::{ModesReport, load_scene};
+use graspless::modes::{Analyzer, Criterion, DetermineOptions, Strategy};
+
+#[derive(Debug, Args)]
+pub(crate) struct ModesArgs {
+    /// Scene files (.toml or .json).
+    #[arg(required = true, value_name = "SCENE")]
+    scenes: Vec<PathBuf>,
+    /// Print one JSON object per scene on its own line (DESIGN section 4) instead of tables.
+    #[arg(long)]
+    json: bool,
+    /// Evaluate every mode vector (no pruning).
+    #[arg(long)]
+    all: bool,
+    /// Paper's variant: minimise the sum of commanded forces subject to stability >= Z.
+    #[arg(long, value_name = "Z")]
+    min_stability: Option<f64>,
+    /// How the stability LP is posed (same answer; `full` is the paper's LP as written).
+    #[arg(long, value_enum, default_value_t = StrategyArg::Lazy)]
+    strategy: StrategyArg,
+}
+
+#[derive(Debug, Clone, Copy, ValueEnum)]
+enum StrategyArg {
+    Lazy,
+    Full,
+}
+
+pub(crate) fn run(args: &ModesArgs) -> Result<Outcome> {
+    let criterion = match args.min_stability {
+        None => Criterion::MaxStability,
+        Some(z) if z.is_finite() && z >= 0.0 => Criterion::MinForce { z_min: z },
+        Some(z) => anyhow::bail!("--min-stability: must be a finite number >= 0 (got {z})"),
+    };
+    let options = DetermineOptions {
+        criterion,
+        exhaustive: args.all,
+    };
+    let strategy = match args.strategy {
+        StrategyArg::Lazy => Strategy::Lazy,
+        StrategyArg::Full => Strategy::Full,
+    };
+    let stdout = std::io::stdout();
+    let mut out = std::io::BufWriter::new(stdout.lock());
+    let mut all_stable = true;
+    let mut first_error: Option<anyhow::Error> = None;
+    for path in &args.scenes {
+        let name = path.display().to_string();
+        let result = load_scene(path)
+            .map_err(anyhow::Error::from)
+            .and_then(|scene| {
+                Analyzer::new(scene)
+                    .with_strategy(strategy)
+                    .determine(&options)
+                    .with_context(|| name.clone())
+            });
+        let determination = match result {
+            Ok(d) => d,
+            Err(e) => {
+                // Report every bad scene, keep going, exit 2 at the end.
+                if first_error.is_some() {
+                    eprintln!("error: {e:#}");
+                } else {
+                    first_error = Some(e);
+                }
+                continue;
+            }
+        };
+        all_stable &= determination.stable();
+        let report = ModesReport::new(&name, &determination);
+        if args.json {
+            serde_json::to_writer(&mut out, &report)?;
+            writeln!(out)?;
+        } else {
+            super::table::write_report(&mut out, &report)?;
+        }
+    }
+    out.flush()?;
+    match first_error {
+        Some(e) => Err(e),
+        None if all_stable => Ok(Outcome::Success),
+        None => Ok(Outcome::Negative),
+    }
+}

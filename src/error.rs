@@ -1,0 +1,78 @@
+//! The library's one error type.
+//!
+//! Every variant carries enough context for a one-line message: which file, which field (as a path into
+//! the scene schema, e.g. `fingers[1].normal`), which contact. "Not stable" and "no equilibrium" are
+//! *outcomes* of the analysis, never errors.
+
+use std::path::PathBuf;
+
+/// Result alias used throughout the crate.
+pub type Result<T> = std::result::Result<T, Error>;
+
+/// Everything that can go wrong in `graspless`.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum Error {
+    /// A file could not be read or written.
+    #[error("{}: {source}", path.display())]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// The operating-system error.
+        source: std::io::Error,
+    },
+    /// A file is not valid TOML/JSON, or does not match the schema (missing or unknown field, wrong type).
+    #[error("{}: {message}", path.display())]
+    Syntax {
+        /// The file.
+        path: PathBuf,
+        /// One-line description, with line and column where known.
+        message: String,
+    },
+    /// A value is present but not acceptable (NaN, zero-length normal, negative friction, ...).
+    #[error("{field}: {message}")]
+    Invalid {
+        /// Path of the field in the input schema, e.g. `environment[2].velocity`.
+        field: String,
+        /// What is wrong with it.
+        message: String,
+    },
+    /// An error inside a file (wraps [`Error::Invalid`] with the file name).
+    #[error("{}: {source}", path.display())]
+    InFile {
+        /// The file.
+        path: PathBuf,
+        /// The error found in it.
+        source: Box<Error>,
+    },
+    /// The LP solver did not reach a verdict (iteration limit, numerical trouble). The numbers of such a
+    /// problem are never reported.
+    #[error("LP solver failed while {task}: {status}")]
+    Solver {
+        /// What the LP was for, e.g. `stability LP for modes P F`.
+        task: String,
+        /// The solver's status.
+        status: String,
+    },
+}
+
+impl Error {
+    /// Shorthand for [`Error::Invalid`].
+    pub fn invalid(field: impl Into<String>, message: impl Into<String>) -> Self {
+        Error::Invalid {
+            field: field.into(),
+            message: message.into(),
+        }
+    }
+
+    /// Attach a file name to an error that does not already name one.
+    pub fn in_file(self, path: impl Into<PathBuf>) -> Self {
+        match self {
+            e @ (Error::Io { .. } | Error::Syntax { .. } | Error::InFile { .. }) => e,
+            e => Error::InFile {
+                path: path.into(),
+                source: Box::new(e),
+            },
+        }
+    }
+}

@@ -1,0 +1,77 @@
+//! The scene turned into the matrices of the paper's LPs, computed once per scene.
+
+use nalgebra::{Matrix6, Vector6};
+
+use super::cone::{cone_edges, sliding_edge};
+use super::scene::Scene;
+use super::wrench::{scaling, wrench};
+
+/// The scaled wrench columns of one finger's friction cone.
+#[derive(Debug, Clone)]
+pub struct FingerColumns {
+    /// `U [c_i; p x c_i]` for each cone edge `c_i` (unit edge vectors).
+    pub columns: Vec<Vector6<f64>>,
+    /// `n . c_i`, the normal force carried by a unit coefficient on each edge (N per unit).
+    pub normal_components: Vec<f64>,
+    /// The finger's normal-force limit (N).
+    pub max_normal_force: f64,
+}
+
+/// Everything the stability LP (eq. 5) and the internal-force LP (eq. 8) need, in scaled wrench space
+/// (`w -> U w`, so that the Euclidean norm is the paper's R-norm).
+#[derive(Debug, Clone)]
+pub struct Statics {
+    /// `U`, with `R = U^T U`.
+    pub scaling: Matrix6<f64>,
+    /// `U Q_known`.
+    pub known: Vector6<f64>,
+    /// `U [c; p x c]` for every environment cone edge (a sliding contact has one, a sticking one `s`).
+    pub environment_columns: Vec<Vector6<f64>>,
+    /// For each environment column, the index of its contact.
+    pub environment_contact: Vec<usize>,
+    /// Per finger, in scene order.
+    pub fingers: Vec<FingerColumns>,
+}
+
+impl Statics {
+    /// Build the matrices of a validated scene.
+    pub fn new(scene: &Scene) -> Statics {
+        // The scene's inertia was checked positive definite on construction.
+        let u = scaling(scene.mass, &scene.inertia).unwrap_or_else(Matrix6::identity);
+        let s = scene.cone_edges;
+        let mut environment_columns = Vec::new();
+        let mut environment_contact = Vec::new();
+        for (i, e) in scene.environment.iter().enumerate() {
+            let c = &e.contact;
+            let edges = if e.is_sliding() {
+                vec![sliding_edge(&c.normal, c.friction, &e.tangential_velocity)]
+            } else {
+                cone_edges(&c.normal, c.friction, s)
+            };
+            for edge in edges {
+                environment_columns.push(u * wrench(&c.point, &edge));
+                environment_contact.push(i);
+            }
+        }
+        let fingers = scene
+            .fingers
+            .iter()
+            .map(|f| {
+                let c = &f.contact;
+                let edges = cone_edges(&c.normal, c.friction, s);
+                FingerColumns {
+                    columns: edges.iter().map(|e| u * wrench(&c.point, e)).collect(),
+                    normal_components: edges.iter().map(|e| e.dot(&c.normal)).collect(),
+                    max_normal_force: f.max_normal_force,
+                }
+            })
+            .collect();
+        Statics {
+            scaling: u,
+            known: u * scene.known_wrench(),
+            environment_columns,
+            environment_contact,
+            fingers,
+        }
+    }
+}

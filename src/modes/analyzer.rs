@@ -1,0 +1,373 @@
+//! Mode determination (paper section III-D): the public entry point of the mode engine.
+
+use nalgebra::Vector6;
+use serde::Serialize;
+
+use super::internal_force::excessive_internal_force;
+use super::mode::{Mode, enumerate_mode_vectors, mode_string};
+use super::stability::{Objective, StabilityOutcome, StabilityPoint, solve_stability};
+use crate::error::{Error, Result};
+use crate::mechanics::{Scene, Statics, directions};
+
+/// Relative tolerance within which two stability values (or force sums) count as tied.
+pub const TIE_TOLERANCE: f64 = 1e-6;
+
+/// What happened to one mode vector during determination.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Status {
+    /// The stability LP was solved.
+    Evaluated,
+    /// Skipped: a vector with a subset of its force fingers is free of excessive internal force, so by
+    /// monotonicity this one cannot do better.
+    Pruned,
+    /// The position fingers and the environment allow unbounded internal force (eq. 8).
+    ExcessiveInternalForce,
+    /// No equilibrium exists with these modes (or, for the minimum-force variant, the required
+    /// stability cannot be reached).
+    Infeasible,
+}
+
+/// The result for one mode vector.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Combination {
+    /// One mode per finger, in scene order.
+    pub modes: Vec<Mode>,
+    /// What was done with it.
+    pub status: Status,
+    /// Stability value `z` (radius of the disturbance ball resisted, R-norm: N, with moments scaled by
+    /// `sqrt(M J^-1)`), present when `status` is `Evaluated`.
+    pub stability: Option<f64>,
+    /// Commanded normal force per finger (N; `None` for position fingers), when `Evaluated`.
+    pub forces: Option<Vec<Option<f64>>>,
+}
+
+/// What to determine.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub enum Criterion {
+    /// The paper's rule: the largest stability without excessive internal force.
+    #[default]
+    MaxStability,
+    /// The paper's variant: the smallest sum of commanded forces with stability `>= z_min`.
+    MinForce {
+        /// Required stability value.
+        z_min: f64,
+    },
+}
+
+/// Options of [`Analyzer::determine`].
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct DetermineOptions {
+    /// Selection rule.
+    pub criterion: Criterion,
+    /// Evaluate every mode vector (no pruning).
+    pub exhaustive: bool,
+}
+
+/// The outcome of mode determination for one scene.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Determination {
+    /// Every mode vector in enumeration order (see [`enumerate_mode_vectors`]).
+    pub combinations: Vec<Combination>,
+    /// Index into `combinations` of the chosen vector, if any vector is admissible.
+    pub best: Option<usize>,
+    /// Number of LPs solved.
+    pub lp_solves: usize,
+}
+
+impl Determination {
+    /// The chosen combination.
+    pub fn best(&self) -> Option<&Combination> {
+        self.best.map(|i| &self.combinations[i])
+    }
+
+    /// `true` when a vector was chosen and its stability is positive.
+    pub fn stable(&self) -> bool {
+        self.best()
+            .and_then(|c| c.stability)
+            .is_some_and(|z| z > 0.0)
+    }
+}
+
+/// The outcome of evaluating one mode vector.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Evaluation {
+    /// Excessive internal force is possible.
+    ExcessiveInternalForce,
+    /// No equilibrium (or the required stability is unreachable).
+    Infeasible,
+    /// Stability value and commanded forces.
+    Stable {
+        /// Stability value `z`.
+        stability: f64,
+        /// Commanded normal force per finger (N); `None` for position fingers.
+        forces: Vec<Option<f64>>,
+    },
+}
+
+/// How the stability LP is posed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Strategy {
+    /// All 76 directions in one LP (the paper's eq. 5 as written).
+    Full,
+    /// Directions generated lazily; the answer is verified against all 76 (see `lazy` module docs).
+    #[default]
+    Lazy,
+}
+
+/// The mode engine for one scene: build once, then evaluate mode vectors or determine the best.
+#[derive(Debug, Clone)]
+pub struct Analyzer {
+    scene: Scene,
+    statics: Statics,
+    directions: Vec<Vector6<f64>>,
+    strategy: Strategy,
+}
+
+impl Analyzer {
+    /// Prepare the LP data of a validated scene (cone edges, scaled wrenches, directions).
+    pub fn new(scene: Scene) -> Analyzer {
+        let statics = Statics::new(&scene);
+        Analyzer {
+            scene,
+            statics,
+            directions: directions(),
+            strategy: Strategy::default(),
+        }
+    }
+
+    /// Choose how the stability LP is posed (the answer is the same; only speed differs).
+    pub fn with_strategy(mut self, strategy: Strategy) -> Analyzer {
+        self.strategy = strategy;
+        self
+    }
+
+    /// The scene.
+    pub fn scene(&self) -> &Scene {
+        &self.scene
+    }
+
+    /// The LP data.
+    pub fn statics(&self) -> &Statics {
+        &self.statics
+    }
+
+    /// Number of fingers.
+    pub fn finger_count(&self) -> usize {
+        self.scene.fingers.len()
+    }
+
+    fn stability_lp(
+        &self,
+        modes: &[Mode],
+        objective: Objective,
+        fixed: &[Option<f64>],
+        solves: &mut usize,
+    ) -> Result<StabilityOutcome> {
+        let outcome = match self.strategy {
+            Strategy::Full => {
+                *solves += 1;
+                solve_stability(&self.statics, modes, &self.directions, objective, fixed)?
+            }
+            Strategy::Lazy => super::lazy::solve_lazy(
+                &self.statics,
+                modes,
+                &self.directions,
+                objective,
+                fixed,
+                solves,
+            )?,
+        };
+        if outcome == StabilityOutcome::Unbounded {
+            return Err(Error::Solver {
+                task: format!("stability LP for modes {}", mode_string(modes)),
+                status: "unbounded stability: the environment alone immobilises the object".into(),
+            });
+        }
+        Ok(outcome)
+    }
+
+    /// Does this mode vector allow excessive internal force (eq. 8)?
+    pub fn excessive_internal_force(&self, modes: &[Mode]) -> Result<bool> {
+        excessive_internal_force(&self.statics, modes)
+    }
+
+    /// Stability LP (eq. 5) only, ignoring internal force: the largest `z` and, among the optimal
+    /// commands, the smallest force sum. `None` when there is no equilibrium.
+    pub fn stability(&self, modes: &[Mode]) -> Result<Option<(f64, Vec<Option<f64>>)>> {
+        let mut n = 0;
+        Ok(
+            match self.stability_lp(modes, Objective::MaxStability, &[], &mut n)? {
+                StabilityOutcome::Optimal(p) => Some(tidy(p)),
+                _ => None,
+            },
+        )
+    }
+
+    /// The certified stability of given commanded forces (`forces[i]` for each force finger, N).
+    pub fn stability_with_forces(
+        &self,
+        modes: &[Mode],
+        forces: &[Option<f64>],
+    ) -> Result<Option<f64>> {
+        let mut n = 0;
+        Ok(
+            match self.stability_lp(modes, Objective::FixedForces, forces, &mut n)? {
+                StabilityOutcome::Optimal(p) => Some(tidy(p).0),
+                _ => None,
+            },
+        )
+    }
+
+    /// Evaluate one mode vector: internal-force test, then the stability LP of the criterion.
+    pub fn evaluate(&self, modes: &[Mode], criterion: Criterion) -> Result<Evaluation> {
+        let mut n = 0;
+        self.evaluate_counted(modes, criterion, &mut n)
+    }
+
+    fn evaluate_counted(
+        &self,
+        modes: &[Mode],
+        criterion: Criterion,
+        solves: &mut usize,
+    ) -> Result<Evaluation> {
+        *solves += 1;
+        if excessive_internal_force(&self.statics, modes)? {
+            return Ok(Evaluation::ExcessiveInternalForce);
+        }
+        self.solve_criterion(modes, criterion, solves)
+    }
+
+    fn solve_criterion(
+        &self,
+        modes: &[Mode],
+        criterion: Criterion,
+        solves: &mut usize,
+    ) -> Result<Evaluation> {
+        let (objective, fixed_after) = match criterion {
+            Criterion::MaxStability => (Objective::MaxStability, false),
+            Criterion::MinForce { z_min } => (Objective::MinForce { z_min }, true),
+        };
+        let point = match self.stability_lp(modes, objective, &[], solves)? {
+            StabilityOutcome::Optimal(p) => p,
+            _ => return Ok(Evaluation::Infeasible),
+        };
+        let (mut stability, forces) = tidy(point);
+        if fixed_after {
+            // Report the stability these commands actually certify, not just the bound z_min.
+            match self.stability_lp(modes, Objective::FixedForces, &forces, solves)? {
+                StabilityOutcome::Optimal(p) => stability = tidy(p).0,
+                _ => return Ok(Evaluation::Infeasible),
+            }
+        }
+        Ok(Evaluation::Stable { stability, forces })
+    }
+
+    /// Determine the control modes: enumerate mode vectors by increasing number of force fingers,
+    /// prune with the paper's two monotonicity facts (unless `exhaustive`), and choose by the
+    /// criterion. Ties (relative [`TIE_TOLERANCE`]) go to fewer force fingers, then to the earlier
+    /// vector in enumeration order.
+    pub fn determine(&self, options: &DetermineOptions) -> Result<Determination> {
+        let vectors = enumerate_mode_vectors(self.finger_count());
+        let mut combinations: Vec<Combination> = Vec::with_capacity(vectors.len());
+        let mut solves = 0;
+        // Force-finger sets (bit masks) of vectors known to be free of excessive internal force.
+        let mut bounded_sets: Vec<u32> = Vec::new();
+        for modes in vectors {
+            let mask = force_mask(&modes);
+            let dominated = bounded_sets.iter().any(|&u| u & mask == u && u != mask);
+            if dominated && !options.exhaustive {
+                combinations.push(Combination {
+                    modes,
+                    status: Status::Pruned,
+                    stability: None,
+                    forces: None,
+                });
+                continue;
+            }
+            // More force fingers than a bounded vector: bounded too (paper fact 2), no LP needed.
+            let evaluation = if dominated {
+                self.solve_criterion(&modes, options.criterion, &mut solves)?
+            } else {
+                self.evaluate_counted(&modes, options.criterion, &mut solves)?
+            };
+            let (status, stability, forces) = match evaluation {
+                Evaluation::ExcessiveInternalForce => (Status::ExcessiveInternalForce, None, None),
+                Evaluation::Infeasible => (Status::Infeasible, None, None),
+                Evaluation::Stable { stability, forces } => {
+                    (Status::Evaluated, Some(stability), Some(forces))
+                }
+            };
+            if status != Status::ExcessiveInternalForce {
+                bounded_sets.push(mask);
+            }
+            combinations.push(Combination {
+                modes,
+                status,
+                stability,
+                forces,
+            });
+        }
+        let best = choose(&combinations, options.criterion);
+        Ok(Determination {
+            combinations,
+            best,
+            lp_solves: solves,
+        })
+    }
+}
+
+fn force_mask(modes: &[Mode]) -> u32 {
+    modes
+        .iter()
+        .enumerate()
+        .filter(|(_, m)| **m == Mode::Force)
+        .fold(0, |acc, (i, _)| acc | (1 << i))
+}
+
+fn force_sum(c: &Combination) -> f64 {
+    c.forces.iter().flatten().flatten().sum()
+}
+
+/// Pick the best evaluated combination; `combinations` is in enumeration order, so the first within
+/// the tie tolerance of the optimum is the tie winner.
+fn choose(combinations: &[Combination], criterion: Criterion) -> Option<usize> {
+    let evaluated = || {
+        combinations
+            .iter()
+            .enumerate()
+            .filter(|(_, c)| c.status == Status::Evaluated)
+    };
+    match criterion {
+        Criterion::MaxStability => {
+            let zmax = evaluated()
+                .filter_map(|(_, c)| c.stability)
+                .fold(f64::NEG_INFINITY, f64::max);
+            let tol = TIE_TOLERANCE * zmax.abs().max(1e-9);
+            evaluated()
+                .find(|(_, c)| c.stability.is_some_and(|z| z >= zmax - tol))
+                .map(|(i, _)| i)
+        }
+        Criterion::MinForce { .. } => {
+            let fmin = evaluated().map(|(_, c)| force_sum(c)).fold(f64::INFINITY, f64::min);
+            let tol = TIE_TOLERANCE * fmin.abs().max(1e-9);
+            evaluated()
+                .find(|(_, c)| force_sum(c) <= fmin + tol)
+                .map(|(i, _)| i)
+        }
+    }
+}
+
+/// Round solver noise: values to 1e-9, tiny negatives to zero.
+fn tidy(p: StabilityPoint) -> (f64, Vec<Option<f64>>) {
+    (
+        round(p.z),
+        p.forces.into_iter().map(|f| f.map(round)).collect(),
+    )
+}
+
+/// Round to 9 decimals (well below the solver tolerance's effect on the answer) and turn `-0` into `0`.
+pub(crate) fn round(v: f64) -> f64 {
+    let r = (v * 1e9).round() / 1e9;
+    if r == 0.0 { 0.0 } else { r }
+}

@@ -1,0 +1,17 @@
+//! Finger control-mode determination (paper section III): the stability LP (eq. 5), the
+//! internal-force test (eq. 8) and the enumeration with pruning.
+
+mod analyzer;
+mod internal_force;
+mod lazy;
+mod mode;
+mod stability;
+
+pub use analyzer::{
+    Analyzer, Combination, Criterion, DetermineOptions, Determination, Evaluation, Status, Strategy,
+    TIE_TOLERANCE,
+};
+pub use internal_force::EXCESS_THRESHOLD;
+pub use lazy::VERIFY_SLACK;
+pub use mode::{Mode, enumerate_mode_vectors, mode_string};
+pub use stability::TIE_WEIGHT;
