@@ -1,0 +1,79 @@
+//! Shared test helpers: the paper's reference values and a random scene generator.
+#![allow(dead_code)]
+
+use graspless::mechanics::{ContactInput, Scene};
+
+/// Deterministic xorshift generator, so that scene batches are reproducible without extra crates.
+pub struct Rng(pub u64);
+
+impl Rng {
+    pub fn next_u64(&mut self) -> u64 {
+        self.0 ^= self.0 << 13;
+        self.0 ^= self.0 >> 7;
+        self.0 ^= self.0 << 17;
+        self.0
+    }
+    /// Uniform in [lo, hi).
+    pub fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
+        lo + (hi - lo) * ((self.next_u64() >> 11) as f64 / (1u64 << 53) as f64)
+    }
+    pub fn below(&mut self, n: usize) -> usize {
+        (self.next_u64() % n as u64) as usize
+    }
+}
+
+/// A random box on a table with `fingers` fingers on its side and top faces: half sizes 0.3-1.2 m,
+/// mass 0.5-2 kg, table friction 0.1-0.6 at the four bottom corners (sliding in a random horizontal
+/// direction or sticking), finger friction 0.2-0.9, force limit 3-20 N.
+pub fn random_box_scene(rng: &mut Rng, fingers: usize) -> Scene {
+    let (a, b, c) = (
+        rng.uniform(0.3, 1.2),
+        rng.uniform(0.3, 1.2),
+        rng.uniform(0.3, 1.2),
+    );
+    let mass = rng.uniform(0.5, 2.0);
+    let inertia = [
+        [mass / 3.0 * (b * b + c * c), 0.0, 0.0],
+        [0.0, mass / 3.0 * (a * a + c * c), 0.0],
+        [0.0, 0.0, mass / 3.0 * (a * a + b * b)],
+    ];
+    let mu_env = rng.uniform(0.1, 0.6);
+    let velocity = if rng.below(3) == 0 {
+        None
+    } else {
+        let th = rng.uniform(0.0, std::f64::consts::TAU);
+        Some([th.cos(), th.sin(), 0.0])
+    };
+    let env: Vec<ContactInput> = [(1.0, 1.0), (1.0, -1.0), (-1.0, 1.0), (-1.0, -1.0)]
+        .iter()
+        .map(|(sx, sy)| ContactInput {
+            point: [sx * a, sy * b, -c],
+            normal: [0.0, 0.0, 1.0],
+            friction: mu_env,
+            velocity,
+            max_normal_force: None,
+        })
+        .collect();
+    let fingers: Vec<ContactInput> = (0..fingers)
+        .map(|_| {
+            // faces: +x, -x, +y, -y, +z (never the bottom face, which touches the table)
+            let face = rng.below(5);
+            let (u, v) = (rng.uniform(-0.9, 0.9), rng.uniform(-0.9, 0.9));
+            let (point, normal) = match face {
+                0 => ([a, u * b, v * c], [-1.0, 0.0, 0.0]),
+                1 => ([-a, u * b, v * c], [1.0, 0.0, 0.0]),
+                2 => ([u * a, b, v * c], [0.0, -1.0, 0.0]),
+                3 => ([u * a, -b, v * c], [0.0, 1.0, 0.0]),
+                _ => ([u * a, v * b, c], [0.0, 0.0, -1.0]),
+            };
+            ContactInput {
+                point,
+                normal,
+                friction: rng.uniform(0.2, 0.9),
+                velocity: None,
+                max_normal_force: Some(rng.uniform(3.0, 20.0)),
+            }
+        })
+        .collect();
+    Scene::new(mass, inertia, [0.0, 0.0, -9.8], None, 6, &env, &fingers).expect("valid scene")
+}
