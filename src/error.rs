@@ -14,12 +14,12 @@ pub type Result<T> = std::result::Result<T, Error>;
 #[non_exhaustive]
 pub enum Error {
     /// A file could not be read or written.
-    #[error("{}: {source}", path.display())]
+    #[error("{}: {error}", path.display())]
     Io {
         /// The file.
         path: PathBuf,
         /// The operating-system error.
-        source: std::io::Error,
+        error: std::io::Error,
     },
     /// A file is not valid TOML/JSON, or does not match the schema (missing or unknown field, wrong type).
     #[error("{}: {message}", path.display())]
@@ -38,12 +38,12 @@ pub enum Error {
         message: String,
     },
     /// An error inside a file (wraps [`Error::Invalid`] with the file name).
-    #[error("{}: {source}", path.display())]
+    #[error("{}: {error}", path.display())]
     InFile {
         /// The file.
         path: PathBuf,
         /// The error found in it.
-        source: Box<Error>,
+        error: Box<Error>,
     },
     /// The LP solver did not reach a verdict (iteration limit, numerical trouble). The numbers of such a
     /// problem are never reported.
@@ -71,7 +71,7 @@ impl Error {
             e @ (Error::Io { .. } | Error::Syntax { .. } | Error::InFile { .. }) => e,
             e => Error::InFile {
                 path: path.into(),
-                source: Box::new(e),
+                error: Box::new(e),
             },
         }
     }

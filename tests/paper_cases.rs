@@ -18,13 +18,55 @@ type Case = (
 );
 
 const CASES: &[Case] = &[
-    ("case1_push", [P, P], 0.635, [None, None], [Some(0.635), Some(0.055), Some(0.055), Some(0.055)]),
-    ("case1_pinch", [P, F], 2.372, [None, Some(6.48)], [None, Some(2.372), Some(2.372), Some(0.0)]),
-    ("case1_drag", [F, F], 1.667, [Some(10.0), Some(10.0)], [None, None, None, Some(1.667)]),
-    ("case2_pinch", [P, F], 2.550, [None, Some(8.83)], [None, Some(2.550), Some(2.550), Some(1.764)]),
-    ("case2_top_side", [P, P], 1.184, [None, None], [Some(1.184), Some(1.184), Some(1.168), Some(1.161)]),
-    ("case3_pinch_x", [P, F], 3.963, [None, Some(10.0)], [None, Some(3.963), Some(2.773), Some(2.669)]),
-    ("case3_pinch_y", [P, F], 2.857, [None, Some(8.92)], [None, Some(2.857), Some(2.857), Some(2.408)]),
+    (
+        "case1_push",
+        [P, P],
+        0.635,
+        [None, None],
+        [Some(0.635), Some(0.055), Some(0.055), Some(0.055)],
+    ),
+    (
+        "case1_pinch",
+        [P, F],
+        2.372,
+        [None, Some(6.48)],
+        [None, Some(2.372), Some(2.372), Some(0.0)],
+    ),
+    (
+        "case1_drag",
+        [F, F],
+        1.667,
+        [Some(10.0), Some(10.0)],
+        [None, None, None, Some(1.667)],
+    ),
+    (
+        "case2_pinch",
+        [P, F],
+        2.550,
+        [None, Some(8.83)],
+        [None, Some(2.550), Some(2.550), Some(1.764)],
+    ),
+    (
+        "case2_top_side",
+        [P, P],
+        1.184,
+        [None, None],
+        [Some(1.184), Some(1.184), Some(1.168), Some(1.161)],
+    ),
+    (
+        "case3_pinch_x",
+        [P, F],
+        3.963,
+        [None, Some(10.0)],
+        [None, Some(3.963), Some(2.773), Some(2.669)],
+    ),
+    (
+        "case3_pinch_y",
+        [P, F],
+        2.857,
+        [None, Some(8.92)],
+        [None, Some(2.857), Some(2.857), Some(2.408)],
+    ),
 ];
 
 fn analyzer(name: &str, strategy: Strategy) -> Analyzer {
@@ -63,11 +105,20 @@ fn check_all_vectors(strategy: Strategy) {
             .unwrap();
         for (c, want) in d.combinations.iter().zip(per_vector) {
             match want {
-                None => assert_eq!(c.status, Status::ExcessiveInternalForce, "{name} {:?}", c.modes),
+                None => assert_eq!(
+                    c.status,
+                    Status::ExcessiveInternalForce,
+                    "{name} {:?}",
+                    c.modes
+                ),
                 Some(z) => {
                     assert_eq!(c.status, Status::Evaluated, "{name} {:?}", c.modes);
                     let got = c.stability.unwrap();
-                    assert!((got - z).abs() <= 0.005, "{name} {:?}: {got} vs {z}", c.modes);
+                    assert!(
+                        (got - z).abs() <= 0.005,
+                        "{name} {:?}: {got} vs {z}",
+                        c.modes
+                    );
                 }
             }
         }
@@ -99,7 +150,10 @@ fn every_vector_full() {
 #[test]
 fn case3_pinch_y_printed_force_is_not_optimal() {
     let a = analyzer("case3_pinch_y", Strategy::Lazy);
-    let z10 = a.stability_with_forces(&[P, F], &[None, Some(10.0)]).unwrap().unwrap();
+    let z10 = a
+        .stability_with_forces(&[P, F], &[None, Some(10.0)])
+        .unwrap()
+        .unwrap();
     assert!((z10 - 2.408).abs() < 0.005, "z(10) = {z10}");
 }
 

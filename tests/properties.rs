@@ -6,7 +6,7 @@ use common::{Rng, random_box_scene};
 use graspless::lp::{self, LinearProgram, LpOutcome};
 use graspless::mechanics::{Scene, cone_edges, scaling, sliding_edge, wrench};
 use graspless::modes::{
-    Analyzer, Combination, Criterion, DetermineOptions, Determination, Mode, Status, Strategy,
+    Analyzer, Combination, Criterion, Determination, DetermineOptions, Mode, Status, Strategy,
 };
 use nalgebra::{Matrix3, Vector3, Vector6};
 use proptest::prelude::*;
@@ -179,7 +179,10 @@ proptest! {
 fn resisted(scene: &Scene, modes: &[Mode], forces: &[Option<f64>], d: &Vector6<f64>) -> bool {
     let mut lp = LinearProgram::default();
     let mut rows: [Vec<(usize, f64)>; 6] = Default::default();
-    let add = |lp: &mut LinearProgram, rows: &mut [Vec<(usize, f64)>; 6], p: &Vector3<f64>, c: &Vector3<f64>| {
+    let add = |lp: &mut LinearProgram,
+               rows: &mut [Vec<(usize, f64)>; 6],
+               p: &Vector3<f64>,
+               c: &Vector3<f64>| {
         let k = lp.add_nonnegative(1);
         let w = wrench(p, c);
         for r in 0..6 {
@@ -189,7 +192,11 @@ fn resisted(scene: &Scene, modes: &[Mode], forces: &[Option<f64>], d: &Vector6<f
     };
     for e in &scene.environment {
         let edges = if e.is_sliding() {
-            vec![sliding_edge(&e.contact.normal, e.contact.friction, &e.tangential_velocity)]
+            vec![sliding_edge(
+                &e.contact.normal,
+                e.contact.friction,
+                &e.tangential_velocity,
+            )]
         } else {
             cone_edges(&e.contact.normal, e.contact.friction, scene.cone_edges)
         };
@@ -212,5 +219,8 @@ fn resisted(scene: &Scene, modes: &[Mode], forces: &[Option<f64>], d: &Vector6<f
     for (r, row) in rows.into_iter().enumerate() {
         lp.add_eq(row, rhs[r]);
     }
-    matches!(lp::solve(&lp, "disturbance check"), Ok(LpOutcome::Optimal { .. }))
+    matches!(
+        lp::solve(&lp, "disturbance check"),
+        Ok(LpOutcome::Optimal { .. })
+    )
 }

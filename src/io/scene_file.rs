@@ -206,7 +206,11 @@ pub fn parse<T: serde::de::DeserializeOwned>(path: &Path, text: &str) -> Result<
             let msg = e.to_string();
             // serde_json appends " at line L column C"; put the position first like TOML errors.
             match msg.rfind(" at line ") {
-                Some(i) => syntax(format!("{}: {}", msg[i + 4..].replacen(" column", ", column", 1), &msg[..i])),
+                Some(i) => syntax(format!(
+                    "{}: {}",
+                    msg[i + 4..].replacen(" column", ", column", 1),
+                    &msg[..i]
+                )),
                 None => syntax(msg),
             }
         }),
@@ -215,9 +219,9 @@ pub fn parse<T: serde::de::DeserializeOwned>(path: &Path, text: &str) -> Result<
 
 /// Read a file into a string.
 pub fn read_text(path: &Path) -> Result<String> {
-    std::fs::read_to_string(path).map_err(|source| Error::Io {
+    std::fs::read_to_string(path).map_err(|error| Error::Io {
         path: path.to_path_buf(),
-        source,
+        error,
     })
 }
 

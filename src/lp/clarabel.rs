@@ -14,10 +14,13 @@ use clarabel::solver::{
 use super::problem::{LinearProgram, LpOutcome};
 use crate::error::{Error, Result};
 
-fn settings() -> DefaultSettings<f64> {
+/// Iteration limit of one solve (Clarabel's default; our LPs take 6-15 iterations).
+const MAX_ITERATIONS: u32 = 200;
+
+fn settings(max_iter: u32) -> DefaultSettings<f64> {
     DefaultSettingsBuilder::default()
         .verbose(false)
-        .max_iter(200)
+        .max_iter(max_iter)
         .max_threads(1)
         .tol_gap_abs(1e-9)
         .tol_gap_rel(1e-9)
@@ -28,6 +31,10 @@ fn settings() -> DefaultSettings<f64> {
 
 /// Solve `lp`. `task` names the problem in error messages (e.g. "stability LP for P F").
 pub fn solve(lp: &LinearProgram, task: &str) -> Result<LpOutcome> {
+    solve_with_limit(lp, task, MAX_ITERATIONS)
+}
+
+fn solve_with_limit(lp: &LinearProgram, task: &str, max_iter: u32) -> Result<LpOutcome> {
     let n = lp.variables();
     let (mut ri, mut ci, mut vi) = (Vec::new(), Vec::new(), Vec::new());
     let mut b = Vec::with_capacity(lp.eq_rows.len() + lp.le_rows.len() + n);
@@ -53,18 +60,27 @@ pub fn solve(lp: &LinearProgram, task: &str) -> Result<LpOutcome> {
         ZeroConeT(lp.eq_rows.len()),
         NonnegativeConeT(r - lp.eq_rows.len()),
     ];
-    let mut solver = DefaultSolver::new(&p, &lp.objective, &a, &b, &cones, settings()).map_err(|e| {
-        Error::Solver {
+    let mut solver = DefaultSolver::new(&p, &lp.objective, &a, &b, &cones, settings(max_iter))
+        .map_err(|e| Error::Solver {
             task: task.to_string(),
             status: format!("bad problem data: {e}"),
-        }
-    })?;
+        })?;
     solver.solve();
     let sol = &solver.solution;
-    match sol.status {
+    verdict(sol.status, sol.iterations, &sol.x, lp, task)
+}
+
+/// Map every solver status to an outcome or an error.
+fn verdict(
+    status: SolverStatus,
+    iterations: u32,
+    x: &[f64],
+    lp: &LinearProgram,
+    task: &str,
+) -> Result<LpOutcome> {
+    match status {
         SolverStatus::Solved | SolverStatus::AlmostSolved => {
-            let x: Vec<f64> = sol
-                .x
+            let x: Vec<f64> = x
                 .iter()
                 .zip(&lp.nonnegative)
                 .map(|(&v, &nn)| if nn { v.max(0.0) } else { v })
@@ -85,7 +101,65 @@ pub fn solve(lp: &LinearProgram, task: &str) -> Result<LpOutcome> {
         | SolverStatus::InsufficientProgress
         | SolverStatus::CallbackTerminated) => Err(Error::Solver {
             task: task.to_string(),
-            status: format!("{status:?} after {} iterations", sol.iterations),
+            status: format!("{status:?} after {iterations} iterations"),
         }),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// max x0 + x1 s.t. x0 + 2 x1 <= 4, 3 x0 + x1 <= 6, x >= 0  ->  (1.6, 1.2), 2.8
+    fn small_lp() -> LinearProgram {
+        let mut lp = LinearProgram::default();
+        let a = lp.add_variable(-1.0, true);
+        let b = lp.add_variable(-1.0, true);
+        lp.add_le(vec![(a, 1.0), (b, 2.0)], 4.0);
+        lp.add_le(vec![(a, 3.0), (b, 1.0)], 6.0);
+        lp
+    }
+
+    #[test]
+    fn optimal_infeasible_unbounded() {
+        match solve(&small_lp(), "t").unwrap() {
+            LpOutcome::Optimal { x, objective } => {
+                assert!((x[0] - 1.6).abs() < 1e-7 && (x[1] - 1.2).abs() < 1e-7);
+                assert!((objective + 2.8).abs() < 1e-7);
+            }
+            other => panic!("{other:?}"),
+        }
+        let mut infeasible = small_lp();
+        infeasible.add_eq(vec![(0, 1.0), (1, 1.0)], -1.0);
+        assert_eq!(solve(&infeasible, "t").unwrap(), LpOutcome::Infeasible);
+        let mut unbounded = LinearProgram::default();
+        unbounded.add_variable(-1.0, true);
+        assert_eq!(solve(&unbounded, "t").unwrap(), LpOutcome::Unbounded);
+    }
+
+    #[test]
+    fn iteration_limit_is_an_error_not_a_number() {
+        let e = solve_with_limit(&small_lp(), "tiny LP", 1).unwrap_err();
+        let msg = e.to_string();
+        assert!(
+            msg.contains("tiny LP") && msg.contains("MaxIterations"),
+            "{msg}"
+        );
+    }
+
+    #[test]
+    fn every_failure_status_is_an_error() {
+        let lp = small_lp();
+        for status in [
+            SolverStatus::Unsolved,
+            SolverStatus::MaxIterations,
+            SolverStatus::MaxTime,
+            SolverStatus::NumericalError,
+            SolverStatus::InsufficientProgress,
+            SolverStatus::CallbackTerminated,
+        ] {
+            let e = verdict(status, 7, &[0.0, 0.0], &lp, "t").unwrap_err();
+            assert!(e.to_string().contains(&format!("{status:?}")));
+        }
     }
 }

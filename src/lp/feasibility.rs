@@ -6,7 +6,6 @@
 //! only to *find* a point; callers check the point against the original data and treat a failure to
 //! find one as "unknown", handing the question to the LP solver. So it never decides an answer alone.
 
-
 const PIVOT_EPS: f64 = 1e-11;
 const MAX_PIVOTS: usize = 1000;
 
@@ -165,7 +164,11 @@ fn run(
             // A basic artificial (phase 2) sits at zero and must stay there: it blocks any move.
             let blocked = basis[i] >= enter_limit && t[i][enter].abs() > PIVOT_EPS;
             if t[i][enter] > PIVOT_EPS || blocked {
-                let ratio = if blocked { 0.0 } else { t[i][rhs] / t[i][enter] };
+                let ratio = if blocked {
+                    0.0
+                } else {
+                    t[i][rhs] / t[i][enter]
+                };
                 let better = ratio < best - 1e-14
                     || (ratio <= best + 1e-14 && leave.is_some_and(|l| basis[i] < basis[l]));
                 if leave.is_none() || better {
@@ -206,9 +209,13 @@ mod tests {
     #[test]
     fn finds_a_point_and_rejects_an_empty_set() {
         // x0 + x1 = 1, x0 - x1 = 0.5, x0 <= 2
-        let x = find_feasible_point(2, &[vec![1.0, 1.0], vec![1.0, -1.0]], &[1.0, 0.5], &[vec![
-            1.0, 0.0,
-        ]], &[2.0])
+        let x = find_feasible_point(
+            2,
+            &[vec![1.0, 1.0], vec![1.0, -1.0]],
+            &[1.0, 0.5],
+            &[vec![1.0, 0.0]],
+            &[2.0],
+        )
         .expect("feasible");
         assert!((x[0] - 0.75).abs() < 1e-12 && (x[1] - 0.25).abs() < 1e-12);
         // x0 + x1 = -1 has no non-negative solution
@@ -220,7 +227,14 @@ mod tests {
     #[test]
     fn maximises_and_detects_unbounded() {
         // max x0 s.t. x0 + x1 <= 4, x0 - x1 = 1  -> x0 = 2.5
-        let r = maximise(2, &[1.0, 0.0], &[vec![1.0, -1.0]], &[1.0], &[vec![1.0, 1.0]], &[4.0]);
+        let r = maximise(
+            2,
+            &[1.0, 0.0],
+            &[vec![1.0, -1.0]],
+            &[1.0],
+            &[vec![1.0, 1.0]],
+            &[4.0],
+        );
         match r {
             SmallLpResult::Point(x) => assert!((x[0] - 2.5).abs() < 1e-12),
             other => panic!("{other:?}"),

@@ -21,9 +21,11 @@ pub fn directions() -> Vec<Vector6<f64>> {
     }
     let d = k / 6f64.sqrt();
     for bits in 0..64u32 {
-        out.push(Vector6::from_fn(|i, _| {
-            if bits & (1 << i) != 0 { -d } else { d }
-        }));
+        out.push(Vector6::from_fn(
+            |i, _| {
+                if bits & (1 << i) != 0 { -d } else { d }
+            },
+        ));
     }
     out
 }
@@ -40,7 +42,9 @@ mod tests {
         assert_eq!(ds.len(), DIRECTION_COUNT);
         let mut seed = 12345u64;
         let mut rnd = || {
-            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
             ((seed >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
         };
         for _ in 0..2000 {

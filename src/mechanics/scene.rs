@@ -58,7 +58,10 @@ fn scalar(field: &str, v: f64, nonneg: bool) -> Result<f64> {
         return Err(Error::invalid(field, "must be finite (no NaN or infinity)"));
     }
     if nonneg && v < 0.0 {
-        return Err(Error::invalid(field, format!("must not be negative (got {v})")));
+        return Err(Error::invalid(
+            field,
+            format!("must not be negative (got {v})"),
+        ));
     }
     Ok(v)
 }
@@ -69,7 +72,10 @@ fn contact(prefix: &str, c: &ContactInput) -> Result<Contact> {
     let n = Vector3::from(c.normal);
     let len = n.norm();
     if len < 1e-12 {
-        return Err(Error::invalid(format!("{prefix}.normal"), "zero-length normal"));
+        return Err(Error::invalid(
+            format!("{prefix}.normal"),
+            "zero-length normal",
+        ));
     }
     Ok(Contact {
         point: Vector3::from(c.point),
@@ -94,7 +100,10 @@ impl Scene {
     ) -> Result<Scene> {
         let mass = scalar("object.mass", mass, false)?;
         if mass <= 0.0 {
-            return Err(Error::invalid("object.mass", format!("must be positive (got {mass})")));
+            return Err(Error::invalid(
+                "object.mass",
+                format!("must be positive (got {mass})"),
+            ));
         }
         for row in &inertia {
             finite("object.inertia", row)?;
@@ -104,8 +113,12 @@ impl Scene {
         if (j - j.transpose()).abs().max() > 1e-9 * scale {
             return Err(Error::invalid("object.inertia", "must be symmetric"));
         }
-        if nalgebra::Cholesky::new(j).is_none() || j.symmetric_eigenvalues().min() <= 1e-12 * scale {
-            return Err(Error::invalid("object.inertia", "must be positive definite"));
+        if nalgebra::Cholesky::new(j).is_none() || j.symmetric_eigenvalues().min() <= 1e-12 * scale
+        {
+            return Err(Error::invalid(
+                "object.inertia",
+                "must be positive definite",
+            ));
         }
         finite("gravity", &gravity)?;
         let external = match external_wrench {

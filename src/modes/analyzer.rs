@@ -349,7 +349,9 @@ fn choose(combinations: &[Combination], criterion: Criterion) -> Option<usize> {
                 .map(|(i, _)| i)
         }
         Criterion::MinForce { .. } => {
-            let fmin = evaluated().map(|(_, c)| force_sum(c)).fold(f64::INFINITY, f64::min);
+            let fmin = evaluated()
+                .map(|(_, c)| force_sum(c))
+                .fold(f64::INFINITY, f64::min);
             let tol = TIE_TOLERANCE * fmin.abs().max(1e-9);
             evaluated()
                 .find(|(_, c)| force_sum(c) <= fmin + tol)

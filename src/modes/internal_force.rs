@@ -43,7 +43,10 @@ pub(crate) fn excessive_internal_force(statics: &Statics, modes: &[Mode]) -> Res
         lp.add_eq(row, 0.0);
     }
     lp.add_le(sum, 1.0);
-    let task = format!("internal-force LP for modes {}", super::mode::mode_string(modes));
+    let task = format!(
+        "internal-force LP for modes {}",
+        super::mode::mode_string(modes)
+    );
     match lp::solve(&lp, &task)? {
         LpOutcome::Optimal { objective, .. } => Ok(-objective > EXCESS_THRESHOLD),
         status => Err(Error::Solver {

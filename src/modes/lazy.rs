@@ -109,12 +109,25 @@ impl<'a> Checker<'a> {
             return false;
         };
         // Confirm from the data, independently of the simplex's bookkeeping.
-        let scale = 1.0 + sys.b_eq.iter().chain(&sys.b_le).fold(0.0f64, |a, b| a.max(b.abs()));
+        let scale = 1.0
+            + sys
+                .b_eq
+                .iter()
+                .chain(&sys.b_le)
+                .fold(0.0f64, |a, b| a.max(b.abs()));
         let tol = 1e-9 * scale;
         let dot = |row: &[f64]| row.iter().zip(&k).map(|(a, b)| a * b).sum::<f64>();
         k.iter().all(|v| *v >= 0.0)
-            && sys.a_eq.iter().zip(&sys.b_eq).all(|(r, b)| (dot(r) - b).abs() <= tol)
-            && sys.a_le.iter().zip(&sys.b_le).all(|(r, b)| dot(r) <= b + tol)
+            && sys
+                .a_eq
+                .iter()
+                .zip(&sys.b_eq)
+                .all(|(r, b)| (dot(r) - b).abs() <= tol)
+            && sys
+                .a_le
+                .iter()
+                .zip(&sys.b_le)
+                .all(|(r, b)| dot(r) <= b + tol)
     }
 
     /// Estimate of how far the ray along `l` reaches into the resisted set (`t` with `t l`
@@ -123,7 +136,9 @@ impl<'a> Checker<'a> {
         let sys = self.system(&-self.statics.known, Some(l), forces);
         let mut objective = vec![0.0; sys.n];
         objective[0] = 1.0;
-        match maximise(sys.n, &objective, &sys.a_eq, &sys.b_eq, &sys.a_le, &sys.b_le) {
+        match maximise(
+            sys.n, &objective, &sys.a_eq, &sys.b_eq, &sys.a_le, &sys.b_le,
+        ) {
             SmallLpResult::Point(x) => x[0],
             SmallLpResult::Unbounded => f64::INFINITY,
             SmallLpResult::NotFound => f64::NEG_INFINITY,
@@ -140,14 +155,18 @@ struct System {
 }
 
 /// Directions whose estimated reach is within this factor of the smallest start the relaxed LP.
-const SEED_RATIO: f64 = 1.3;
+const SEED_RATIO: f64 = 1.05;
 /// At most this many seed directions.
 const SEED_MAX: usize = 16;
 /// At most this many violated directions are added per round.
 const ADD_MAX: usize = 4;
 
 /// The directions likely to bind at the commanded forces `forces`, most binding first.
-fn seed_directions(checker: &Checker<'_>, dirs: &[Vector6<f64>], forces: &[Option<f64>]) -> Vec<usize> {
+fn seed_directions(
+    checker: &Checker<'_>,
+    dirs: &[Vector6<f64>],
+    forces: &[Option<f64>],
+) -> Vec<usize> {
     let mut reach: Vec<(f64, usize)> = dirs
         .iter()
         .enumerate()

@@ -8,8 +8,8 @@ mod mode;
 mod stability;
 
 pub use analyzer::{
-    Analyzer, Combination, Criterion, DetermineOptions, Determination, Evaluation, Status, Strategy,
-    TIE_TOLERANCE,
+    Analyzer, Combination, Criterion, Determination, DetermineOptions, Evaluation, Status,
+    Strategy, TIE_TOLERANCE,
 };
 pub use internal_force::EXCESS_THRESHOLD;
 pub use lazy::VERIFY_SLACK;

@@ -58,12 +58,20 @@ mod tests {
 
     #[test]
     fn order_of_two_and_three_fingers() {
-        let two: Vec<String> = enumerate_mode_vectors(2).iter().map(|v| mode_string(v)).collect();
+        let two: Vec<String> = enumerate_mode_vectors(2)
+            .iter()
+            .map(|v| mode_string(v))
+            .collect();
         assert_eq!(two, ["P P", "P F", "F P", "F F"]);
-        let three: Vec<String> = enumerate_mode_vectors(3).iter().map(|v| mode_string(v)).collect();
+        let three: Vec<String> = enumerate_mode_vectors(3)
+            .iter()
+            .map(|v| mode_string(v))
+            .collect();
         assert_eq!(
             three,
-            ["P P P", "P P F", "P F P", "F P P", "P F F", "F P F", "F F P", "F F F"]
+            [
+                "P P P", "P P F", "P F P", "F P P", "P F F", "F P F", "F F P", "F F F"
+            ]
         );
     }
 }
