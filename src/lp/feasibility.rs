@@ -1,27 +1,43 @@
-//! Feasibility certificates for tiny dense systems: find `x >= 0` with `A_eq x = b_eq`,
-//! `A_le x <= b_le`, optionally maximising one linear objective over them.
+//! Certificates for tiny dense systems: find `x >= 0` with `A_eq x = b_eq`, `A_le x <= b_le`,
+//! optionally maximising one linear objective over them.
 //!
-//! This is a phase-1 simplex (Bland's rule, dense tableau) for systems of a handful of rows, where an
-//! interior-point solve costs ~80 us of fixed overhead and the simplex a few microseconds. It is used
-//! only to *find* a point; callers check the point against the original data and treat a failure to
-//! find one as "unknown", handing the question to the LP solver. So it never decides an answer alone.
+//! A two-phase dense simplex (Bland's rule) for systems of a handful of rows, where an interior-point
+//! solve costs ~80 us of fixed overhead and this a few microseconds, plus re-use of bases: a basis
+//! found for one right-hand side is tried first on the next ones (`x_B = B^-1 b >= 0` is a feasible
+//! point at the cost of one small matrix-vector product). It is used only to *find* points; callers
+//! check them against the original data and treat "not found" as "unknown", handing the question to
+//! the LP solver. So it never decides an answer alone.
+
+use nalgebra::{DMatrix, DVector};
+
+use super::problem::{LinearProgram, Row};
 
 const PIVOT_EPS: f64 = 1e-11;
 const MAX_PIVOTS: usize = 1000;
+/// Pivots chosen by Dantzig's rule before switching to Bland's.
+const DANTZIG_PIVOTS: usize = 100;
 
-/// Try to find `x >= 0` with `a_eq x = b_eq` and `a_le x <= b_le`; `None` when the simplex ends
-/// with a positive infeasibility (or hits its pivot limit). `n` is the number of variables.
-pub fn find_feasible_point(
-    n: usize,
-    a_eq: &[Vec<f64>],
-    b_eq: &[f64],
-    a_le: &[Vec<f64>],
-    b_le: &[f64],
-) -> Option<Vec<f64>> {
-    simplex(n, a_eq, b_eq, a_le, b_le, None).map(|(x, _)| x)
+/// The constraint matrix of `A_eq x = b_eq, A_le x <= b_le, x >= 0` (right-hand sides are given per
+/// call, so one system serves many of them).
+#[derive(Debug, Clone)]
+pub struct DenseSystem {
+    /// Number of variables.
+    pub n: usize,
+    /// Equality rows (each of length `n`).
+    pub a_eq: Vec<Vec<f64>>,
+    /// Inequality rows (`<=`, each of length `n`).
+    pub a_le: Vec<Vec<f64>>,
 }
 
-/// Result of [`maximise`].
+/// A basis of [`DenseSystem`] in standard form (variables, then one slack per `<=` row), with its
+/// inverse: `x_B = B^-1 [b_eq; b_le]`.
+#[derive(Debug, Clone)]
+pub struct Basis {
+    columns: Vec<usize>,
+    inverse: DMatrix<f64>,
+}
+
+/// Result of [`DenseSystem::maximise`].
 #[derive(Debug, Clone, PartialEq)]
 pub enum SmallLpResult {
     /// A point found by the simplex (not certified optimal; check it if it matters).
@@ -32,117 +48,251 @@ pub enum SmallLpResult {
     NotFound,
 }
 
-/// Maximise `objective . x` over the same system as [`find_feasible_point`]. Meant for heuristics
-/// (which directions are likely to bind); the answer is not certified.
-pub fn maximise(
-    n: usize,
-    objective: &[f64],
-    a_eq: &[Vec<f64>],
-    b_eq: &[f64],
-    a_le: &[Vec<f64>],
-    b_le: &[f64],
-) -> SmallLpResult {
-    match simplex(n, a_eq, b_eq, a_le, b_le, Some(objective)) {
-        Some((x, false)) => SmallLpResult::Point(x),
-        Some((_, true)) => SmallLpResult::Unbounded,
-        None => SmallLpResult::NotFound,
-    }
-}
-
-/// Two-phase dense simplex. Returns the point and whether phase 2 found the objective unbounded.
-fn simplex(
-    n: usize,
-    a_eq: &[Vec<f64>],
-    b_eq: &[f64],
-    a_le: &[Vec<f64>],
-    b_le: &[f64],
-    objective: Option<&[f64]>,
-) -> Option<(Vec<f64>, bool)> {
-    let me = a_eq.len();
-    let ml = a_le.len();
-    let m = me + ml;
-    // Columns: x (n), slacks (ml), artificials (one per row that needs one), rhs.
-    let needs_art: Vec<bool> = (0..m).map(|i| i < me || b_le[i - me] < 0.0).collect();
-    let n_art = needs_art.iter().filter(|b| **b).count();
-    let width = n + ml + n_art + 1;
-    let rhs = width - 1;
-    let mut t = vec![vec![0.0; width]; m];
-    let mut basis = vec![0usize; m];
-    let mut art = n + ml;
-    for i in 0..m {
-        let (row, b) = if i < me {
-            (&a_eq[i], b_eq[i])
-        } else {
-            (&a_le[i - me], b_le[i - me])
-        };
-        let sign = if b < 0.0 { -1.0 } else { 1.0 };
-        for j in 0..n {
-            t[i][j] = sign * row[j];
-        }
-        if i >= me {
-            t[i][n + i - me] = sign;
-        }
-        t[i][rhs] = sign * b;
-        if needs_art[i] {
-            t[i][art] = 1.0;
-            basis[i] = art;
-            art += 1;
-        } else {
-            basis[i] = n + i - me;
-        }
-    }
-    // Reduced costs of "minimise the sum of artificials".
-    let mut cost = vec![0.0; width];
-    for i in 0..m {
-        if needs_art[i] {
-            for j in 0..width {
-                if j < n + ml || j == rhs {
-                    cost[j] -= t[i][j];
-                }
-            }
-        }
-    }
-    if run(&mut t, &mut cost, &mut basis, n + ml + n_art).is_err() {
-        return None;
-    }
-    let infeasibility = -cost[rhs];
-    let scale = 1.0 + b_eq.iter().chain(b_le).fold(0.0f64, |a, b| a.max(b.abs()));
-    if infeasibility > 1e-9 * scale {
-        return None;
-    }
-    let mut unbounded = false;
-    if let Some(c) = objective {
-        // Phase 2: artificials may not re-enter; reduced costs of "minimise -c.x".
-        let mut cost2 = vec![0.0; width];
-        for j in 0..n {
-            cost2[j] = -c[j];
-        }
-        for (i, &b) in basis.iter().enumerate() {
-            if b < n && cost2[b] != 0.0 {
-                let f = cost2[b];
-                for (v, tv) in cost2.iter_mut().zip(&t[i]) {
-                    *v -= f * tv;
-                }
-            }
-        }
-        match run(&mut t, &mut cost2, &mut basis, n + ml) {
-            Ok(()) => {}
-            Err(Stop::Unbounded) => unbounded = true,
-            Err(Stop::Limit) => return None,
-        }
-    }
-    let mut x = vec![0.0; n];
-    for (i, &b) in basis.iter().enumerate() {
-        if b < n {
-            x[b] = t[i][rhs].max(0.0);
-        }
-    }
-    Some((x, unbounded))
+/// Why [`DenseSystem::find_point`] found no point.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Failure {
+    /// The simplex ended with this positive infeasibility (sum of artificials, relative to the
+    /// largest right-hand side): a measure of how far the system is from being satisfiable.
+    Infeasible(f64),
+    /// The pivot limit was reached.
+    PivotLimit,
 }
 
 enum Stop {
     Unbounded,
     Limit,
+}
+
+/// A [`LinearProgram`] in the dense form of [`DenseSystem`]: free variables are split into two
+/// non-negative columns (`x = x+ - x-`).
+#[derive(Debug, Clone)]
+pub struct DenseProgram {
+    /// The constraint matrix.
+    pub system: DenseSystem,
+    /// Right-hand sides of the equality rows.
+    pub b_eq: Vec<f64>,
+    /// Right-hand sides of the `<=` rows.
+    pub b_le: Vec<f64>,
+    /// For each original variable, its column and (for free variables) the column of its negative
+    /// part.
+    columns: Vec<(usize, Option<usize>)>,
+    objective: Vec<f64>,
+}
+
+impl DenseProgram {
+    /// Convert `lp` (only sensible for small LPs: the matrix is stored dense).
+    pub fn new(lp: &LinearProgram) -> DenseProgram {
+        let mut columns = Vec::with_capacity(lp.variables());
+        let mut n = 0;
+        for &nn in &lp.nonnegative {
+            let neg = (!nn).then_some(n + 1);
+            columns.push((n, neg));
+            n += if nn { 1 } else { 2 };
+        }
+        let dense = |rows: &[(Row, f64)]| -> (Vec<Vec<f64>>, Vec<f64>) {
+            rows.iter()
+                .map(|(row, rhs)| {
+                    let mut d = vec![0.0; n];
+                    for &(c, v) in row {
+                        let (pos, neg) = columns[c];
+                        d[pos] += v;
+                        if let Some(neg) = neg {
+                            d[neg] -= v;
+                        }
+                    }
+                    (d, *rhs)
+                })
+                .unzip()
+        };
+        let (a_eq, b_eq) = dense(&lp.eq_rows);
+        let (a_le, b_le) = dense(&lp.le_rows);
+        let mut objective = vec![0.0; n];
+        for (c, &v) in lp.objective.iter().enumerate() {
+            let (pos, neg) = columns[c];
+            objective[pos] += v;
+            if let Some(neg) = neg {
+                objective[neg] -= v;
+            }
+        }
+        DenseProgram {
+            system: DenseSystem { n, a_eq, a_le },
+            b_eq,
+            b_le,
+            columns,
+            objective,
+        }
+    }
+
+    /// Minimise the LP's objective with the dense simplex (heuristic: not certified); the point is in
+    /// the original variables.
+    pub fn minimise(&self) -> SmallLpResult {
+        let negated: Vec<f64> = self.objective.iter().map(|c| -c).collect();
+        match self.system.maximise(&negated, &self.b_eq, &self.b_le) {
+            SmallLpResult::Point(x) => SmallLpResult::Point(
+                self.columns
+                    .iter()
+                    .map(|&(pos, neg)| x[pos] - neg.map_or(0.0, |n| x[n]))
+                    .collect(),
+            ),
+            other => other,
+        }
+    }
+}
+
+impl DenseSystem {
+    fn rows(&self) -> usize {
+        self.a_eq.len() + self.a_le.len()
+    }
+
+    /// Entry `(row, column)` of the standard-form matrix `[A_eq 0; A_le I]`.
+    fn standard(&self, row: usize, col: usize) -> f64 {
+        let me = self.a_eq.len();
+        match (row < me, col < self.n) {
+            (true, true) => self.a_eq[row][col],
+            (true, false) => 0.0,
+            (false, true) => self.a_le[row - me][col],
+            (false, false) => f64::from(u8::from(col - self.n == row - me)),
+        }
+    }
+
+    /// Try to find `x >= 0` for the right-hand sides. Also returns the final basis when it holds no
+    /// artificial variable.
+    pub fn find_point(
+        &self,
+        b_eq: &[f64],
+        b_le: &[f64],
+    ) -> Result<(Vec<f64>, Option<Basis>), Failure> {
+        self.simplex(b_eq, b_le, None)
+            .map(|(x, _, basis)| (x, basis))
+    }
+
+    /// Maximise `objective . x` over the system (heuristic: the optimum is not certified).
+    pub fn maximise(&self, objective: &[f64], b_eq: &[f64], b_le: &[f64]) -> SmallLpResult {
+        match self.simplex(b_eq, b_le, Some(objective)) {
+            Ok((x, false, _)) => SmallLpResult::Point(x),
+            Ok((_, true, _)) => SmallLpResult::Unbounded,
+            Err(_) => SmallLpResult::NotFound,
+        }
+    }
+
+    /// The basic solution of `basis` for these right-hand sides, if it is non-negative.
+    pub fn point_from_basis(&self, basis: &Basis, b_eq: &[f64], b_le: &[f64]) -> Option<Vec<f64>> {
+        let b = DVector::from_iterator(self.rows(), b_eq.iter().chain(b_le).copied());
+        let xb = &basis.inverse * b;
+        let scale = 1.0 + xb.amax();
+        if xb.iter().any(|v| *v < -1e-12 * scale) {
+            return None;
+        }
+        let mut x = vec![0.0; self.n];
+        for (&c, v) in basis.columns.iter().zip(xb.iter()) {
+            if c < self.n {
+                x[c] = v.max(0.0);
+            }
+        }
+        Some(x)
+    }
+
+    fn make_basis(&self, columns: Vec<usize>) -> Option<Basis> {
+        let m = self.rows();
+        let b = DMatrix::from_fn(m, m, |r, k| self.standard(r, columns[k]));
+        b.try_inverse().map(|inverse| Basis { columns, inverse })
+    }
+
+    /// Two-phase dense simplex. Returns the point, whether phase 2 found the objective unbounded,
+    /// and the final basis if it is free of artificials.
+    fn simplex(
+        &self,
+        b_eq: &[f64],
+        b_le: &[f64],
+        objective: Option<&[f64]>,
+    ) -> Result<(Vec<f64>, bool, Option<Basis>), Failure> {
+        let n = self.n;
+        let me = self.a_eq.len();
+        let ml = self.a_le.len();
+        let m = me + ml;
+        // Columns: x (n), slacks (ml), artificials (one per row that needs one), rhs.
+        let needs_art: Vec<bool> = (0..m).map(|i| i < me || b_le[i - me] < 0.0).collect();
+        let n_art = needs_art.iter().filter(|b| **b).count();
+        let width = n + ml + n_art + 1;
+        let rhs = width - 1;
+        let mut t = vec![vec![0.0; width]; m];
+        let mut basis = vec![0usize; m];
+        let mut art = n + ml;
+        for i in 0..m {
+            let (row, b) = if i < me {
+                (&self.a_eq[i], b_eq[i])
+            } else {
+                (&self.a_le[i - me], b_le[i - me])
+            };
+            let sign = if b < 0.0 { -1.0 } else { 1.0 };
+            for j in 0..n {
+                t[i][j] = sign * row[j];
+            }
+            if i >= me {
+                t[i][n + i - me] = sign;
+            }
+            t[i][rhs] = sign * b;
+            if needs_art[i] {
+                t[i][art] = 1.0;
+                basis[i] = art;
+                art += 1;
+            } else {
+                basis[i] = n + i - me;
+            }
+        }
+        // Reduced costs of "minimise the sum of artificials".
+        let mut cost = vec![0.0; width];
+        for i in 0..m {
+            if needs_art[i] {
+                for j in 0..width {
+                    if j < n + ml || j == rhs {
+                        cost[j] -= t[i][j];
+                    }
+                }
+            }
+        }
+        if run(&mut t, &mut cost, &mut basis, n + ml + n_art).is_err() {
+            return Err(Failure::PivotLimit);
+        }
+        let infeasibility = -cost[rhs];
+        let scale = 1.0 + b_eq.iter().chain(b_le).fold(0.0f64, |a, b| a.max(b.abs()));
+        if infeasibility > 1e-9 * scale {
+            return Err(Failure::Infeasible(infeasibility / scale));
+        }
+        let mut unbounded = false;
+        if let Some(c) = objective {
+            // Phase 2: artificials may not re-enter; reduced costs of "minimise -c.x".
+            let mut cost2 = vec![0.0; width];
+            for j in 0..n {
+                cost2[j] = -c[j];
+            }
+            for (i, &b) in basis.iter().enumerate() {
+                if b < n && cost2[b] != 0.0 {
+                    let f = cost2[b];
+                    for (v, tv) in cost2.iter_mut().zip(&t[i]) {
+                        *v -= f * tv;
+                    }
+                }
+            }
+            match run(&mut t, &mut cost2, &mut basis, n + ml) {
+                Ok(()) => {}
+                Err(Stop::Unbounded) => unbounded = true,
+                Err(Stop::Limit) => return Err(Failure::PivotLimit),
+            }
+        }
+        let mut x = vec![0.0; n];
+        for (i, &b) in basis.iter().enumerate() {
+            if b < n {
+                x[b] = t[i][rhs].max(0.0);
+            }
+        }
+        let reusable = basis
+            .iter()
+            .all(|&b| b < n + ml)
+            .then(|| self.make_basis(basis))
+            .flatten();
+        Ok((x, unbounded, reusable))
+    }
 }
 
 /// Pivot with Bland's rule until no column `< enter_limit` has a negative reduced cost.
@@ -154,8 +304,18 @@ fn run(
 ) -> Result<(), Stop> {
     let m = t.len();
     let rhs = cost.len() - 1;
-    for _ in 0..MAX_PIVOTS {
-        let Some(enter) = (0..enter_limit).find(|&j| cost[j] < -PIVOT_EPS) else {
+    let mut pivot_row = vec![0.0; cost.len()];
+    for pivot in 0..MAX_PIVOTS {
+        // Dantzig's rule (most negative reduced cost) for speed, then Bland's rule (first negative),
+        // which cannot cycle.
+        let enter = if pivot < DANTZIG_PIVOTS {
+            (0..enter_limit)
+                .filter(|&j| cost[j] < -PIVOT_EPS)
+                .min_by(|&a, &b| cost[a].total_cmp(&cost[b]).then(a.cmp(&b)))
+        } else {
+            (0..enter_limit).find(|&j| cost[j] < -PIVOT_EPS)
+        };
+        let Some(enter) = enter else {
             return Ok(());
         };
         let mut leave: Option<usize> = None;
@@ -184,7 +344,7 @@ fn run(
         for v in t[r].iter_mut() {
             *v /= p;
         }
-        let pivot_row = t[r].clone();
+        pivot_row.copy_from_slice(&t[r]);
         for (i, row) in t.iter_mut().enumerate() {
             if i != r && row[enter] != 0.0 {
                 let f = row[enter];
@@ -206,40 +366,51 @@ fn run(
 mod tests {
     use super::*;
 
+    fn sys(n: usize, a_eq: Vec<Vec<f64>>, a_le: Vec<Vec<f64>>) -> DenseSystem {
+        DenseSystem { n, a_eq, a_le }
+    }
+
     #[test]
     fn finds_a_point_and_rejects_an_empty_set() {
         // x0 + x1 = 1, x0 - x1 = 0.5, x0 <= 2
-        let x = find_feasible_point(
+        let s = sys(
             2,
-            &[vec![1.0, 1.0], vec![1.0, -1.0]],
-            &[1.0, 0.5],
-            &[vec![1.0, 0.0]],
-            &[2.0],
-        )
-        .expect("feasible");
+            vec![vec![1.0, 1.0], vec![1.0, -1.0]],
+            vec![vec![1.0, 0.0]],
+        );
+        let (x, basis) = s.find_point(&[1.0, 0.5], &[2.0]).expect("feasible");
         assert!((x[0] - 0.75).abs() < 1e-12 && (x[1] - 0.25).abs() < 1e-12);
+        // The basis serves another right-hand side, and refuses one whose basic solution is negative.
+        let basis = basis.expect("no artificial left");
+        let y = s.point_from_basis(&basis, &[2.0, 1.0], &[2.0]).unwrap();
+        assert!((y[0] - 1.5).abs() < 1e-12 && (y[1] - 0.5).abs() < 1e-12);
+        assert!(s.point_from_basis(&basis, &[1.0, 3.0], &[2.0]).is_none());
         // x0 + x1 = -1 has no non-negative solution
-        assert!(find_feasible_point(2, &[vec![1.0, 1.0]], &[-1.0], &[], &[]).is_none());
+        assert!(
+            sys(2, vec![vec![1.0, 1.0]], vec![])
+                .find_point(&[-1.0], &[])
+                .is_err()
+        );
         // x0 = 3 but x0 <= 2
-        assert!(find_feasible_point(1, &[vec![1.0]], &[3.0], &[vec![1.0]], &[2.0]).is_none());
+        assert!(
+            sys(1, vec![vec![1.0]], vec![vec![1.0]])
+                .find_point(&[3.0], &[2.0])
+                .is_err()
+        );
     }
 
     #[test]
     fn maximises_and_detects_unbounded() {
         // max x0 s.t. x0 + x1 <= 4, x0 - x1 = 1  -> x0 = 2.5
-        let r = maximise(
-            2,
-            &[1.0, 0.0],
-            &[vec![1.0, -1.0]],
-            &[1.0],
-            &[vec![1.0, 1.0]],
-            &[4.0],
-        );
-        match r {
+        let s = sys(2, vec![vec![1.0, -1.0]], vec![vec![1.0, 1.0]]);
+        match s.maximise(&[1.0, 0.0], &[1.0], &[4.0]) {
             SmallLpResult::Point(x) => assert!((x[0] - 2.5).abs() < 1e-12),
             other => panic!("{other:?}"),
         }
-        let r = maximise(2, &[1.0, 0.0], &[vec![1.0, -1.0]], &[1.0], &[], &[]);
-        assert_eq!(r, SmallLpResult::Unbounded);
+        let s = sys(2, vec![vec![1.0, -1.0]], vec![]);
+        assert_eq!(
+            s.maximise(&[1.0, 0.0], &[1.0], &[]),
+            SmallLpResult::Unbounded
+        );
     }
 }

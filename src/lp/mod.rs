@@ -6,5 +6,5 @@ mod feasibility;
 mod problem;
 
 pub use clarabel::solve;
-pub use feasibility::{SmallLpResult, find_feasible_point, maximise};
+pub use feasibility::{Basis, DenseProgram, DenseSystem, Failure, SmallLpResult};
 pub use problem::{LinearProgram, LpOutcome, Row};

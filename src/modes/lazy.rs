@@ -7,17 +7,21 @@
 //! commanded forces `f_D`, the point is feasible for the full LP and therefore optimal for it.
 //!
 //! That check is a tiny feasibility problem per direction (6 wrench rows plus one row per finger),
-//! answered by [`crate::lp::find_feasible_point`] and confirmed by recomputing the residuals from
-//! the scene data here. Directions that fail are added to `D` and the relaxed LP is solved again.
-//! The check is made at `z_D (1 - VERIFY_SLACK)`, so the returned stability is within
-//! `VERIFY_SLACK` (relative) of the full LP's optimum; the tests compare both strategies.
+//! answered by [`crate::lp::DenseSystem`] (re-using bases across directions) and confirmed by
+//! recomputing the residuals from the scene data here. Directions that fail are added to `D` and
+//! the relaxed LP is solved again by Clarabel. `D` starts from the directions that bind at a first
+//! guess of the commands (the fixed ones, else half the limits). The check is made at
+//! `z_D (1 - VERIFY_SLACK)`, so the returned stability is within `VERIFY_SLACK` (relative) of the
+//! full LP's optimum; the property tests compare both strategies.
+
+use std::cell::RefCell;
 
 use nalgebra::Vector6;
 
 use super::mode::Mode;
-use super::stability::{Objective, StabilityOutcome, StabilityPoint, solve_stability};
+use super::stability::{Objective, StabilityOutcome, StabilityPoint, build, solve_stability};
 use crate::error::Result;
-use crate::lp::{SmallLpResult, find_feasible_point, maximise};
+use crate::lp::{Basis, DenseProgram, DenseSystem, Failure, SmallLpResult};
 use crate::mechanics::Statics;
 
 /// Relative slack of the verification: the lazy optimum is within this fraction of the full one.
@@ -25,19 +29,36 @@ pub const VERIFY_SLACK: f64 = 1e-7;
 
 /// Rounds of direction generation before falling back to the full LP.
 const MAX_ROUNDS: usize = 12;
+/// Directions whose estimated reach is within this factor of the smallest start the relaxed LP.
+const SEED_RATIO: f64 = 1.05;
+/// At most this many seed directions.
+const SEED_MAX: usize = 2;
+/// At most this many violated directions are added per round.
+const ADD_MAX: usize = 4;
+/// Rounds of the heuristic (dense simplex) phase.
+const SMALL_ROUNDS: usize = 12;
+/// Directions added per heuristic round.
+const SMALL_ADD: usize = 1;
+/// Slack of the heuristic phase's check (looser than the final one: it only picks directions).
+const SMALL_SLACK: f64 = 1e-6;
+/// Bases kept for re-use by the feasibility check.
+const POOL_SIZE: usize = 8;
 
-/// The dense data of the per-direction feasibility check for one mode vector.
+/// The per-direction checks of one mode vector: "is the wrench `t` resisted at these commands?"
 struct Checker<'a> {
     statics: &'a Statics,
-    modes: &'a [Mode],
-    /// Column-major wrench columns (environment first, then each finger's edges).
-    columns: Vec<Vector6<f64>>,
-    /// For each finger: the range of its columns.
-    finger_ranges: Vec<std::ops::Range<usize>>,
+    /// Rows: 6 wrench rows `G k = target`, then one row per force finger (`n . k = f`); `<=` rows:
+    /// one per position finger (`n . k <= f_max`).
+    system: DenseSystem,
+    /// The same with a leading variable `t` and wrench rows `G k - t l = -q` (column filled per call).
+    ray_system: DenseSystem,
+    force_fingers: Vec<usize>,
+    position_limits: Vec<f64>,
+    pool: RefCell<Vec<Basis>>,
 }
 
 impl<'a> Checker<'a> {
-    fn new(statics: &'a Statics, modes: &'a [Mode]) -> Self {
+    fn new(statics: &'a Statics, modes: &[Mode]) -> Self {
         let mut columns = statics.environment_columns.clone();
         let mut finger_ranges = Vec::new();
         for f in &statics.fingers {
@@ -45,134 +66,172 @@ impl<'a> Checker<'a> {
             columns.extend(f.columns.iter().copied());
             finger_ranges.push(start..columns.len());
         }
+        let n = columns.len();
+        let mut a_eq: Vec<Vec<f64>> = (0..6)
+            .map(|r| columns.iter().map(|c| c[r]).collect())
+            .collect();
+        let mut a_le = Vec::new();
+        let mut force_fingers = Vec::new();
+        let mut position_limits = Vec::new();
+        for (i, finger) in statics.fingers.iter().enumerate() {
+            let mut row = vec![0.0; n];
+            for (c, nc) in finger_ranges[i].clone().zip(&finger.normal_components) {
+                row[c] = *nc;
+            }
+            if modes[i] == Mode::Force {
+                a_eq.push(row);
+                force_fingers.push(i);
+            } else {
+                a_le.push(row);
+                position_limits.push(finger.max_normal_force);
+            }
+        }
+        let system = DenseSystem { n, a_eq, a_le };
+        let with_t = |rows: &[Vec<f64>]| -> Vec<Vec<f64>> {
+            rows.iter()
+                .map(|r| std::iter::once(0.0).chain(r.iter().copied()).collect())
+                .collect()
+        };
+        let ray_system = DenseSystem {
+            n: n + 1,
+            a_eq: with_t(&system.a_eq),
+            a_le: with_t(&system.a_le),
+        };
         Checker {
             statics,
-            modes,
-            columns,
-            finger_ranges,
+            system,
+            ray_system,
+            force_fingers,
+            position_limits,
+            pool: RefCell::new(Vec::new()),
         }
     }
 
-    /// The system "contact forces balance `target` with the fingers' limits / commands", as dense
-    /// rows over the columns, plus optionally a leading free-standing variable `t` whose column is
-    /// `ray` (so the wrench rows read `G k - t ray = -target`).
-    fn system(
-        &self,
-        target: &Vector6<f64>,
-        ray: Option<&Vector6<f64>>,
-        forces: &[Option<f64>],
-    ) -> System {
-        let off = usize::from(ray.is_some());
-        let n = self.columns.len() + off;
-        let mut a_eq: Vec<Vec<f64>> = (0..6)
-            .map(|r| {
-                let mut row = Vec::with_capacity(n);
-                if let Some(l) = ray {
-                    row.push(-l[r]);
-                }
-                row.extend(self.columns.iter().map(|c| c[r]));
-                row
-            })
-            .collect();
-        let mut b_eq: Vec<f64> = target.iter().copied().collect();
-        let mut a_le = Vec::new();
-        let mut b_le = Vec::new();
-        for (i, finger) in self.statics.fingers.iter().enumerate() {
-            let mut row = vec![0.0; n];
-            for (c, nc) in self.finger_ranges[i].clone().zip(&finger.normal_components) {
-                row[c + off] = *nc;
-            }
-            match (self.modes[i], forces.get(i).copied().flatten()) {
-                (Mode::Force, Some(f)) => {
-                    a_eq.push(row);
-                    b_eq.push(f);
-                }
-                _ => {
-                    a_le.push(row);
-                    b_le.push(finger.max_normal_force);
-                }
-            }
-        }
-        System {
-            n,
-            a_eq,
-            b_eq,
-            a_le,
-            b_le,
-        }
-    }
-
-    /// Is `z l` resisted with commanded forces `forces`? `true` only with a verified point.
-    fn resists(&self, z: f64, l: &Vector6<f64>, forces: &[Option<f64>]) -> bool {
-        let sys = self.system(&(l * z - self.statics.known), None, forces);
-        let Some(k) = find_feasible_point(sys.n, &sys.a_eq, &sys.b_eq, &sys.a_le, &sys.b_le) else {
-            return false;
-        };
-        // Confirm from the data, independently of the simplex's bookkeeping.
-        let scale = 1.0
-            + sys
-                .b_eq
+    fn rhs(&self, target: &Vector6<f64>, forces: &[Option<f64>]) -> Vec<f64> {
+        let mut b: Vec<f64> = target.iter().copied().collect();
+        b.extend(
+            self.force_fingers
                 .iter()
-                .chain(&sys.b_le)
+                .map(|&i| forces.get(i).copied().flatten().unwrap_or(0.0)),
+        );
+        b
+    }
+
+    /// Does `k` satisfy the system (checked from the data, independently of how it was found)?
+    fn satisfies(&self, k: &[f64], b_eq: &[f64]) -> bool {
+        let scale = 1.0
+            + b_eq
+                .iter()
+                .chain(&self.position_limits)
                 .fold(0.0f64, |a, b| a.max(b.abs()));
         let tol = 1e-9 * scale;
-        let dot = |row: &[f64]| row.iter().zip(&k).map(|(a, b)| a * b).sum::<f64>();
+        let dot = |row: &[f64]| row.iter().zip(k).map(|(a, b)| a * b).sum::<f64>();
         k.iter().all(|v| *v >= 0.0)
-            && sys
+            && self
+                .system
                 .a_eq
                 .iter()
-                .zip(&sys.b_eq)
+                .zip(b_eq)
                 .all(|(r, b)| (dot(r) - b).abs() <= tol)
-            && sys
+            && self
+                .system
                 .a_le
                 .iter()
-                .zip(&sys.b_le)
+                .zip(&self.position_limits)
                 .all(|(r, b)| dot(r) <= b + tol)
+    }
+
+    /// Is `z l` resisted with commanded forces `forces`? `Ok` only with a verified point; otherwise
+    /// the simplex's infeasibility measure (larger = more violated; infinite when unknown).
+    fn resists(
+        &self,
+        z: f64,
+        l: &Vector6<f64>,
+        forces: &[Option<f64>],
+    ) -> std::result::Result<(), f64> {
+        let b_eq = self.rhs(&(l * z - self.statics.known), forces);
+        let b_le = &self.position_limits;
+        let mut pool = self.pool.borrow_mut();
+        for i in 0..pool.len() {
+            if let Some(k) = self.system.point_from_basis(&pool[i], &b_eq, b_le)
+                && self.satisfies(&k, &b_eq)
+            {
+                // Most recently useful first.
+                let hit = pool.remove(i);
+                pool.insert(0, hit);
+                return Ok(());
+            }
+        }
+        let (k, basis) = match self.system.find_point(&b_eq, b_le) {
+            Ok(found) => found,
+            Err(Failure::Infeasible(v)) => return Err(v),
+            Err(Failure::PivotLimit) => return Err(f64::INFINITY),
+        };
+        if !self.satisfies(&k, &b_eq) {
+            return Err(f64::INFINITY);
+        }
+        if let Some(b) = basis {
+            pool.insert(0, b);
+            pool.truncate(POOL_SIZE);
+        }
+        Ok(())
+    }
+
+    /// The directions (outside `active`) not resisted at `z` and `forces`, most violated first.
+    fn violated(
+        &self,
+        dirs: &[Vector6<f64>],
+        active: &[usize],
+        z: f64,
+        forces: &[Option<f64>],
+    ) -> Vec<usize> {
+        let mut v: Vec<(f64, usize)> = (0..dirs.len())
+            .filter(|j| !active.contains(j))
+            .filter_map(|j| self.resists(z, &dirs[j], forces).err().map(|e| (e, j)))
+            .collect();
+        v.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
+        v.into_iter().map(|(_, j)| j).collect()
     }
 
     /// Estimate of how far the ray along `l` reaches into the resisted set (`t` with `t l`
     /// resisted), used only to pick the directions that are likely to bind.
     fn reach(&self, l: &Vector6<f64>, forces: &[Option<f64>]) -> f64 {
-        let sys = self.system(&-self.statics.known, Some(l), forces);
+        let mut sys = self.ray_system.clone();
+        for r in 0..6 {
+            sys.a_eq[r][0] = -l[r];
+        }
+        let b_eq = self.rhs(&-self.statics.known, forces);
         let mut objective = vec![0.0; sys.n];
         objective[0] = 1.0;
-        match maximise(
-            sys.n, &objective, &sys.a_eq, &sys.b_eq, &sys.a_le, &sys.b_le,
-        ) {
+        match sys.maximise(&objective, &b_eq, &self.position_limits) {
             SmallLpResult::Point(x) => x[0],
             SmallLpResult::Unbounded => f64::INFINITY,
             SmallLpResult::NotFound => f64::NEG_INFINITY,
         }
     }
+
+    /// Directions of `candidates` ranked by reach at `forces`, smallest (most binding) first.
+    fn ranked(
+        &self,
+        dirs: &[Vector6<f64>],
+        candidates: impl Iterator<Item = usize>,
+        forces: &[Option<f64>],
+    ) -> Vec<(f64, usize)> {
+        let mut reach: Vec<(f64, usize)> = candidates
+            .map(|j| (self.reach(&dirs[j], forces), j))
+            .collect();
+        reach.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        reach
+    }
 }
 
-struct System {
-    n: usize,
-    a_eq: Vec<Vec<f64>>,
-    b_eq: Vec<f64>,
-    a_le: Vec<Vec<f64>>,
-    b_le: Vec<f64>,
-}
-
-/// Directions whose estimated reach is within this factor of the smallest start the relaxed LP.
-const SEED_RATIO: f64 = 1.05;
-/// At most this many seed directions.
-const SEED_MAX: usize = 16;
-/// At most this many violated directions are added per round.
-const ADD_MAX: usize = 4;
-
-/// The directions likely to bind at the commanded forces `forces`, most binding first.
+/// The directions likely to bind at the commands `forces`, most binding first.
 fn seed_directions(
     checker: &Checker<'_>,
     dirs: &[Vector6<f64>],
     forces: &[Option<f64>],
 ) -> Vec<usize> {
-    let mut reach: Vec<(f64, usize)> = dirs
-        .iter()
-        .enumerate()
-        .map(|(j, l)| (checker.reach(l, forces), j))
-        .collect();
-    reach.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+    let reach = checker.ranked(dirs, 0..dirs.len(), forces);
     let min = reach[0].0;
     let limit = if min > 0.0 { min * SEED_RATIO } else { min };
     let mut seeds: Vec<usize> = reach
@@ -197,8 +256,6 @@ pub(crate) fn solve_lazy(
     solves: &mut usize,
 ) -> Result<StabilityOutcome> {
     let checker = Checker::new(statics, modes);
-    // Seed with the directions that bind at a first guess of the commands (the fixed ones, else
-    // half the limits); the relaxed LP then moves the commands and the check adds what it misses.
     let guess: Vec<Option<f64>> = match objective {
         Objective::FixedForces => fixed.to_vec(),
         _ => modes
@@ -208,6 +265,15 @@ pub(crate) fn solve_lazy(
             .collect(),
     };
     let mut active = seed_directions(&checker, dirs, &guess);
+    grow_with_small_master(
+        &checker,
+        statics,
+        modes,
+        dirs,
+        objective,
+        fixed,
+        &mut active,
+    );
     for _ in 0..MAX_ROUNDS {
         let subset: Vec<Vector6<f64>> = active.iter().map(|&j| dirs[j]).collect();
         *solves += 1;
@@ -231,23 +297,50 @@ pub(crate) fn solve_lazy(
         };
         let z_check = z_needed - VERIFY_SLACK * z_needed.abs();
         let forces = forces_for_check(&point, objective, fixed);
-        let violated: Vec<usize> = (0..dirs.len())
-            .filter(|j| !active.contains(j))
-            .filter(|&j| !checker.resists(z_check, &dirs[j], &forces))
-            .collect();
+        let violated = checker.violated(dirs, &active, z_check, &forces);
         if violated.is_empty() {
             return Ok(StabilityOutcome::Optimal(point));
         }
-        // Add the most violated directions first (smallest reach at the new commands).
-        let mut ranked: Vec<(f64, usize)> = violated
-            .into_iter()
-            .map(|j| (checker.reach(&dirs[j], &forces), j))
-            .collect();
-        ranked.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
-        active.extend(ranked.iter().take(ADD_MAX).map(|(_, j)| *j));
+        active.extend(violated.into_iter().take(ADD_MAX));
     }
     *solves += 1;
     solve_stability(statics, modes, dirs, objective, fixed)
+}
+
+/// Heuristic phase: solve the relaxed LP with the dense simplex (cheap while `active` is small) and
+/// add the most violated direction until its point passes the check. This only chooses `active`;
+/// the answer still comes from Clarabel and the verification in [`solve_lazy`].
+fn grow_with_small_master(
+    checker: &Checker<'_>,
+    statics: &Statics,
+    modes: &[Mode],
+    dirs: &[Vector6<f64>],
+    objective: Objective,
+    fixed: &[Option<f64>],
+    active: &mut Vec<usize>,
+) {
+    for _ in 0..SMALL_ROUNDS {
+        let subset: Vec<Vector6<f64>> = active.iter().map(|&j| dirs[j]).collect();
+        let (lp, layout) = build(statics, modes, &subset, objective, fixed);
+        let SmallLpResult::Point(x) = DenseProgram::new(&lp).minimise() else {
+            return;
+        };
+        let point = StabilityPoint {
+            z: x[layout.z],
+            forces: layout.force.iter().map(|f| f.map(|v| x[v])).collect(),
+        };
+        let z_needed = match objective {
+            Objective::MinForce { z_min } => z_min,
+            _ => point.z,
+        };
+        let z_check = z_needed - SMALL_SLACK * z_needed.abs();
+        let forces = forces_for_check(&point, objective, fixed);
+        let violated = checker.violated(dirs, active, z_check, &forces);
+        if violated.is_empty() {
+            return;
+        }
+        active.extend(violated.into_iter().take(SMALL_ADD));
+    }
 }
 
 fn forces_for_check(

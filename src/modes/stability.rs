@@ -46,14 +46,14 @@ pub(crate) enum StabilityOutcome {
 }
 
 /// Layout of the variables of one stability LP.
-struct Layout {
-    z: usize,
-    force: Vec<Option<usize>>,
+pub(crate) struct Layout {
+    pub(crate) z: usize,
+    pub(crate) force: Vec<Option<usize>>,
 }
 
 /// Build eq. 5 over the directions `dirs`. With [`Objective::FixedForces`], `fixed` gives the commanded
 /// forces (indexed by finger).
-fn build(
+pub(crate) fn build(
     statics: &Statics,
     modes: &[Mode],
     dirs: &[Vector6<f64>],
