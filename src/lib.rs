@@ -25,9 +25,13 @@
 #![warn(missing_docs)]
 
 pub mod error;
+pub mod geometry;
 pub mod io;
 pub mod lp;
 pub mod mechanics;
 pub mod modes;
+pub mod numeric;
+pub mod plan;
+pub mod states;
 
 pub use error::{Error, Result};

@@ -3,7 +3,10 @@
 //! Exit codes: 0 success, 1 "not stable" / "no plan", 2 error (one line on stderr, never a
 //! backtrace). JSON goes to stdout; progress and diagnostics to stderr.
 
+mod chart;
+mod inspect;
 mod modes;
+mod run;
 mod table;
 
 use std::process::ExitCode;
@@ -22,6 +25,12 @@ struct Cli {
 enum Command {
     /// Determine finger control modes for contact scenes (TOML or JSON, DESIGN section 4).
     Modes(modes::ModesArgs),
+    /// Show a model's mass properties, hull faces (with rest stability), edges and vertices.
+    Inspect(inspect::InspectArgs),
+    /// Analyse a scripted motion (TOML) step by step and write the plan.
+    Run(run::RunArgs),
+    /// Modes along one tumble or pivot tilt at fine angular steps (table, CSV, SVG chart).
+    Sweep(run::SweepArgs),
 }
 
 /// What a command reports besides errors.
@@ -44,6 +53,9 @@ pub fn run() -> ExitCode {
     };
     let result = match cli.command {
         Command::Modes(args) => modes::run(&args),
+        Command::Inspect(args) => inspect::run(&args),
+        Command::Run(args) => run::run(&args),
+        Command::Sweep(args) => run::sweep(&args),
     };
     match result {
         Ok(Outcome::Success) => ExitCode::SUCCESS,

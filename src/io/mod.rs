@@ -1,9 +1,16 @@
-//! File formats: scene files (TOML/JSON) and the machine-readable reports.
+//! File formats: scene files (TOML/JSON), model files (OBJ, STL, URDF), scripts, plans and reports.
 
+mod model_file;
 mod report;
 mod scene_file;
+mod script_file;
 
+pub use model_file::{CYLINDER_SIDES, LoadedModel, load_model, load_object};
 pub use report::{CombinationReport, ModesReport, SolutionReport};
 pub use scene_file::{
     EnvironmentSpec, FingerSpec, Format, ObjectSpec, SceneSpec, load_scene, parse, read_text,
+};
+pub use script_file::{
+    AnalysisSection, EnvironmentSection, FingersSection, MotionSpec, ObjectSection, ScriptSpec,
+    StartSection, VertexRef,
 };

@@ -8,6 +8,7 @@ use super::mode::{Mode, enumerate_mode_vectors, mode_string};
 use super::stability::{Objective, StabilityOutcome, StabilityPoint, solve_stability};
 use crate::error::{Error, Result};
 use crate::mechanics::{Scene, Statics, directions};
+use crate::numeric::tidy as round;
 
 /// Relative tolerance within which two stability values (or force sums) count as tied.
 pub const TIE_TOLERANCE: f64 = 1e-6;
@@ -366,10 +367,4 @@ fn tidy(p: StabilityPoint) -> (f64, Vec<Option<f64>>) {
         round(p.z),
         p.forces.into_iter().map(|f| f.map(round)).collect(),
     )
-}
-
-/// Round to 9 decimals (well below the solver tolerance's effect on the answer) and turn `-0` into `0`.
-pub(crate) fn round(v: f64) -> f64 {
-    let r = (v * 1e9).round() / 1e9;
-    if r == 0.0 { 0.0 } else { r }
 }

@@ -1,0 +1,94 @@
+//! SVG chart of a sweep: stability against angle, the chosen mode vector as coloured bands.
+
+use std::path::Path;
+
+use anyhow::Result;
+use plotters::prelude::*;
+
+use graspless::modes::mode_string;
+use graspless::plan::SweepRow;
+
+const PALETTE: [RGBColor; 8] = [
+    RGBColor(166, 206, 227),
+    RGBColor(178, 223, 138),
+    RGBColor(251, 154, 153),
+    RGBColor(253, 191, 111),
+    RGBColor(202, 178, 214),
+    RGBColor(255, 255, 153),
+    RGBColor(177, 89, 40),
+    RGBColor(31, 120, 180),
+];
+
+pub(crate) fn write_sweep_svg(path: &Path, title: &str, rows: &[SweepRow]) -> Result<()> {
+    let label = |r: &SweepRow| r.modes.as_deref().map_or("none".to_string(), mode_string);
+    // Distinct mode vectors in order of first appearance, each with a colour.
+    let mut kinds: Vec<String> = Vec::new();
+    for r in rows {
+        let l = label(r);
+        if !kinds.contains(&l) {
+            kinds.push(l);
+        }
+    }
+    let x0 = rows.first().map_or(0.0, |r| r.angle_deg);
+    let x1 = rows.last().map_or(1.0, |r| r.angle_deg).max(x0 + 1e-9);
+    let zmax = rows
+        .iter()
+        .filter_map(|r| r.stability)
+        .fold(0.0f64, f64::max)
+        .max(1e-6)
+        * 1.15;
+    let root = SVGBackend::new(path, (800, 450)).into_drawing_area();
+    root.fill(&WHITE)?;
+    let mut chart = ChartBuilder::on(&root)
+        .caption(title, ("sans-serif", 18))
+        .margin(12)
+        .x_label_area_size(36)
+        .y_label_area_size(52)
+        .build_cartesian_2d(x0..x1, 0.0..zmax)?;
+    chart
+        .configure_mesh()
+        .x_desc("angle (deg)")
+        .y_desc("stability")
+        .draw()?;
+    // Bands: each row's mode vector over half a step either side.
+    for (i, r) in rows.iter().enumerate() {
+        let lo = if i == 0 {
+            x0
+        } else {
+            0.5 * (rows[i - 1].angle_deg + r.angle_deg)
+        };
+        let hi = if i + 1 == rows.len() {
+            x1
+        } else {
+            0.5 * (r.angle_deg + rows[i + 1].angle_deg)
+        };
+        let k = kinds.iter().position(|l| *l == label(r)).unwrap_or(0);
+        let colour = PALETTE[k % PALETTE.len()].mix(0.45);
+        chart.draw_series(std::iter::once(Rectangle::new(
+            [(lo, 0.0), (hi, zmax)],
+            colour.filled(),
+        )))?;
+    }
+    for (k, l) in kinds.iter().enumerate() {
+        let c = PALETTE[k % PALETTE.len()];
+        chart
+            .draw_series(std::iter::once(Rectangle::new(
+                [(x0, 0.0), (x0, 0.0)],
+                c.filled(),
+            )))?
+            .label(l.clone())
+            .legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 14, y + 5)], c.filled()));
+    }
+    chart.draw_series(LineSeries::new(
+        rows.iter()
+            .map(|r| (r.angle_deg, r.stability.unwrap_or(0.0))),
+        BLACK.stroke_width(2),
+    ))?;
+    chart
+        .configure_series_labels()
+        .border_style(BLACK)
+        .background_style(WHITE.mix(0.9))
+        .draw()?;
+    root.present()?;
+    Ok(())
+}

@@ -1,0 +1,177 @@
+//! `graspless inspect`: mass properties, faces, edges and vertices of a model.
+
+use std::io::Write;
+use std::path::PathBuf;
+
+use anyhow::Result;
+use clap::Args;
+use serde::Serialize;
+
+use super::Outcome;
+use graspless::geometry::MassSpec;
+use graspless::io::load_object;
+use graspless::numeric::{clean, clean3};
+
+#[derive(Debug, Args)]
+pub(crate) struct InspectArgs {
+    /// Model file (.obj, .stl, .urdf).
+    model: PathBuf,
+    /// Mass (kg) for uniform density (default: the URDF inertial, else 1 kg).
+    #[arg(long, conflicts_with = "density")]
+    mass: Option<f64>,
+    /// Density (kg/m^3) instead of a mass.
+    #[arg(long)]
+    density: Option<f64>,
+    /// Print JSON instead of tables.
+    #[arg(long)]
+    json: bool,
+}
+
+#[derive(Serialize)]
+struct FaceJson {
+    index: usize,
+    normal: [f64; 3],
+    area: f64,
+    vertices: Vec<usize>,
+    stable: bool,
+    margin: f64,
+}
+
+#[derive(Serialize)]
+struct EdgeJson {
+    vertices: [usize; 2],
+    faces: [usize; 2],
+    rolling_angle_deg: f64,
+}
+
+#[derive(Serialize)]
+struct InspectJson {
+    model: String,
+    mass: f64,
+    center_of_mass: [f64; 3],
+    inertia: [[f64; 3]; 3],
+    hulled: bool,
+    vertices: Vec<[f64; 3]>,
+    faces: Vec<FaceJson>,
+    edges: Vec<EdgeJson>,
+}
+
+pub(crate) fn run(args: &InspectArgs) -> Result<Outcome> {
+    let spec = match (args.mass, args.density) {
+        (Some(m), _) => Some(MassSpec::Mass(m)),
+        (None, Some(d)) => Some(MassSpec::Density(d)),
+        (None, None) => None,
+    };
+    if let Some(MassSpec::Mass(v) | MassSpec::Density(v)) = spec
+        && !(v.is_finite() && v > 0.0)
+    {
+        anyhow::bail!("--mass/--density: must be a positive number (got {v})");
+    }
+    let is_urdf = args
+        .model
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("urdf"));
+    let result = load_object(&args.model, spec);
+    let (object, warnings) = match result {
+        Err(graspless::Error::Syntax { message, .. })
+            if !is_urdf && spec.is_none() && message.starts_with("no mass") =>
+        {
+            load_object(&args.model, Some(MassSpec::Mass(1.0)))?
+        }
+        other => other?,
+    };
+    for w in &warnings {
+        eprintln!("warning: {w}");
+    }
+    let h = &object.hull;
+    let report = InspectJson {
+        model: args.model.display().to_string(),
+        mass: clean(object.mass.mass),
+        center_of_mass: clean3(&object.mass.center_of_mass),
+        inertia: [0, 1, 2].map(|r| [0, 1, 2].map(|c| clean(object.mass.inertia[(r, c)]))),
+        hulled: object.hulled,
+        vertices: h.vertices.iter().map(clean3).collect(),
+        faces: h
+            .faces
+            .iter()
+            .enumerate()
+            .map(|(i, f)| FaceJson {
+                index: i,
+                normal: clean3(&f.normal),
+                area: clean(f.area),
+                vertices: f.vertices.clone(),
+                stable: f.is_stable(),
+                margin: clean(f.margin),
+            })
+            .collect(),
+        edges: h
+            .edges
+            .iter()
+            .map(|e| EdgeJson {
+                vertices: e.vertices,
+                faces: e.faces,
+                rolling_angle_deg: clean(e.rolling_angle.to_degrees()),
+            })
+            .collect(),
+    };
+    let mut out = std::io::BufWriter::new(std::io::stdout().lock());
+    if args.json {
+        serde_json::to_writer(&mut out, &report)?;
+        writeln!(out)?;
+    } else {
+        let m = &report;
+        writeln!(out, "{}", m.model)?;
+        writeln!(
+            out,
+            "  mass {:.6} kg, centre of mass (model frame) {:?} m",
+            m.mass, m.center_of_mass
+        )?;
+        writeln!(out, "  inertia about the centre of mass (kg m^2):")?;
+        for r in &m.inertia {
+            writeln!(out, "    [{:>12.6} {:>12.6} {:>12.6}]", r[0], r[1], r[2])?;
+        }
+        if m.hulled {
+            writeln!(
+                out,
+                "  (non-convex input: its convex hull is used for contacts)"
+            )?;
+        }
+        writeln!(out, "  vertices (object frame, m):")?;
+        for (i, v) in m.vertices.iter().enumerate() {
+            writeln!(
+                out,
+                "    {i:>3}  [{:>9.4} {:>9.4} {:>9.4}]",
+                v[0], v[1], v[2]
+            )?;
+        }
+        writeln!(out, "  faces:")?;
+        writeln!(
+            out,
+            "    {:>3}  {:<27} {:>9}  {:<7} {:>9}  vertices",
+            "#", "outward normal", "area m^2", "stable", "margin m"
+        )?;
+        for f in &m.faces {
+            let n = format!("[{:.4} {:.4} {:.4}]", f.normal[0], f.normal[1], f.normal[2]);
+            writeln!(
+                out,
+                "    {:>3}  {:<27} {:>9.4}  {:<7} {:>9.4}  {:?}",
+                f.index,
+                n,
+                f.area,
+                if f.stable { "yes" } else { "no" },
+                f.margin,
+                f.vertices
+            )?;
+        }
+        writeln!(out, "  edges:")?;
+        for e in &m.edges {
+            writeln!(
+                out,
+                "    vertices {:>3}-{:<3}  faces {:>3}/{:<3}  rolling angle {:>8.3} deg",
+                e.vertices[0], e.vertices[1], e.faces[0], e.faces[1], e.rolling_angle_deg
+            )?;
+        }
+    }
+    out.flush()?;
+    Ok(Outcome::Success)
+}

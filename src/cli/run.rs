@@ -1,0 +1,212 @@
+//! `graspless run` and `graspless sweep`: scripted motions.
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result};
+use clap::Args;
+
+use super::Outcome;
+use graspless::modes::mode_string;
+use graspless::plan::{Plan, PlanStatus, Script, SweepRow, analyse, sweep as sweep_script};
+
+#[derive(Debug, Args)]
+pub(crate) struct RunArgs {
+    /// Script file (TOML).
+    script: PathBuf,
+    /// Write the plan (JSON) here; the step table then goes to stdout. Without it the plan goes to
+    /// stdout and the table to stderr.
+    #[arg(short, long, value_name = "PLAN")]
+    output: Option<PathBuf>,
+}
+
+#[derive(Debug, Args)]
+pub(crate) struct SweepArgs {
+    /// Script file (TOML); the first tumble or pivot is swept unless --motion says otherwise.
+    script: PathBuf,
+    /// Index of the motion to sweep (from 0).
+    #[arg(long)]
+    motion: Option<usize>,
+    /// Number of equal angular steps (the sweep has steps + 1 rows).
+    #[arg(long, default_value_t = 90)]
+    steps: usize,
+    /// Write the rows as CSV here.
+    #[arg(long, value_name = "FILE")]
+    csv: Option<PathBuf>,
+    /// Write an SVG chart of stability against angle, with the mode vectors as coloured bands.
+    #[arg(long, value_name = "FILE")]
+    svg: Option<PathBuf>,
+    /// Print JSON lines instead of the table.
+    #[arg(long)]
+    json: bool,
+}
+
+fn load(path: &Path) -> Result<Script> {
+    let (script, warnings) = Script::load(path)?;
+    for w in warnings {
+        eprintln!("warning: {w}");
+    }
+    Ok(script)
+}
+
+fn forces_text(f: &Option<Vec<Option<f64>>>) -> String {
+    f.as_ref().map_or("-".into(), |v| {
+        v.iter()
+            .map(|x| x.map_or("-".to_string(), |x| format!("{x:.3}")))
+            .collect::<Vec<_>>()
+            .join(" ")
+    })
+}
+
+/// One line per step: primitive, modes, forces, stability.
+pub(crate) fn write_steps(out: &mut dyn Write, plan: &Plan) -> std::io::Result<()> {
+    writeln!(out, "{}: {} steps", plan.task, plan.steps.len())?;
+    writeln!(
+        out,
+        "  {:>4}  {:<9} {:<8} {:<11} {:>9}  {:>8}  forces (N)",
+        "step", "primitive", "support", "modes", "stability", "switches"
+    )?;
+    for s in &plan.steps {
+        let modes = s.modes.as_deref().map_or("none".to_string(), mode_string);
+        let z = s.stability.map_or("-".to_string(), |z| format!("{z:.3}"));
+        let kind = format!("{:?}", s.support.kind).to_lowercase();
+        let prim = format!("{:?}", s.primitive).to_lowercase();
+        writeln!(
+            out,
+            "  {:>4}  {:<9} {:<8} {:<11} {:>9}  {:>8}  {}",
+            s.index,
+            prim,
+            kind,
+            modes,
+            z,
+            s.mode_switches,
+            forces_text(&s.commanded_normal_forces)
+        )?;
+    }
+    let m = &plan.summary;
+    writeln!(
+        out,
+        "  cost {:.3}, mode switches {}, relocations {}, min stability {}, LP solves {}: {}",
+        m.cost,
+        m.mode_switches,
+        m.relocations,
+        m.min_stability
+            .map_or("none".to_string(), |z| format!("{z:.3}")),
+        m.lp_solves,
+        if plan.status == PlanStatus::Found {
+            "every step stable"
+        } else {
+            "NOT every step reaches the required stability"
+        }
+    )
+}
+
+pub(crate) fn run(args: &RunArgs) -> Result<Outcome> {
+    let script = load(&args.script)?;
+    let expansion = script
+        .expand(None)
+        .with_context(|| args.script.display().to_string())?;
+    let plan = analyse(&script, &expansion)?;
+    let json = serde_json::to_string_pretty(&plan)?;
+    match &args.output {
+        Some(path) => {
+            std::fs::write(path, json + "\n")
+                .with_context(|| format!("{}: cannot write", path.display()))?;
+            write_steps(&mut std::io::stdout().lock(), &plan)?;
+        }
+        None => {
+            let mut out = std::io::stdout().lock();
+            writeln!(out, "{json}")?;
+            write_steps(&mut std::io::stderr().lock(), &plan)?;
+        }
+    }
+    Ok(if plan.status == PlanStatus::Found {
+        Outcome::Success
+    } else {
+        Outcome::Negative
+    })
+}
+
+fn csv_text(rows: &[SweepRow]) -> String {
+    let fingers = rows
+        .iter()
+        .find_map(|r| r.modes.as_ref().map(Vec::len))
+        .unwrap_or(0);
+    let mut s = String::from("angle_deg,modes,stability");
+    for i in 0..fingers {
+        s.push_str(&format!(",force_{i}"));
+    }
+    s.push('\n');
+    for r in rows {
+        let modes = r
+            .modes
+            .as_deref()
+            .map_or("none".to_string(), |m| mode_string(m).replace(' ', ""));
+        let z = r.stability.map_or(String::new(), |z| z.to_string());
+        s.push_str(&format!("{},{modes},{z}", r.angle_deg));
+        for i in 0..fingers {
+            let f = r
+                .commanded_normal_forces
+                .as_ref()
+                .and_then(|f| f.get(i).copied().flatten());
+            s.push_str(&format!(",{}", f.map_or(String::new(), |f| f.to_string())));
+        }
+        s.push('\n');
+    }
+    s
+}
+
+pub(crate) fn sweep(args: &SweepArgs) -> Result<Outcome> {
+    let script = load(&args.script)?;
+    let (index, rows) = sweep_script(&script, args.motion, args.steps)
+        .with_context(|| args.script.display().to_string())?;
+    let mut out = std::io::BufWriter::new(std::io::stdout().lock());
+    if args.json {
+        for r in &rows {
+            serde_json::to_writer(&mut out, r)?;
+            writeln!(out)?;
+        }
+    } else {
+        writeln!(
+            out,
+            "{}: motion {index}, {} angles",
+            args.script.display(),
+            rows.len()
+        )?;
+        writeln!(
+            out,
+            "  {:>9}  {:<11} {:>9}  forces (N)",
+            "angle deg", "modes", "stability"
+        )?;
+        for r in &rows {
+            let modes = r.modes.as_deref().map_or("none".to_string(), mode_string);
+            let z = r.stability.map_or("-".to_string(), |z| format!("{z:.3}"));
+            writeln!(
+                out,
+                "  {:>9.3}  {:<11} {:>9}  {}",
+                r.angle_deg,
+                modes,
+                z,
+                forces_text(&r.commanded_normal_forces)
+            )?;
+        }
+    }
+    out.flush()?;
+    if let Some(path) = &args.csv {
+        std::fs::write(path, csv_text(&rows))
+            .with_context(|| format!("{}: cannot write", path.display()))?;
+    }
+    if let Some(path) = &args.svg {
+        super::chart::write_sweep_svg(path, &format!("{} (motion {index})", script.name), &rows)
+            .with_context(|| format!("{}: cannot write the chart", path.display()))?;
+    }
+    let all_stable = rows.iter().all(|r| {
+        r.stability
+            .is_some_and(|z| z > 0.0 && z >= script.min_stability)
+    });
+    Ok(if all_stable {
+        Outcome::Success
+    } else {
+        Outcome::Negative
+    })
+}

@@ -1,0 +1,237 @@
+//! The convex object used for contacts: hull vertices, polygon faces, edges, rest stability.
+//!
+//! Object frame: origin at the centre of mass, axes of the model file.
+
+use std::collections::BTreeMap;
+
+use nalgebra::Vector3;
+use parry3d_f64::math::Vector as PVec;
+use parry3d_f64::shape::ConvexPolyhedron;
+
+use crate::error::{Error, Result};
+
+/// A polygon face of the hull.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Face {
+    /// Outward unit normal (object frame).
+    pub normal: Vector3<f64>,
+    /// Vertex indices, counter-clockwise seen from outside.
+    pub vertices: Vec<usize>,
+    /// Area (m^2).
+    pub area: f64,
+    /// Distance from the centre of mass to the face plane (m): the rest height on this face.
+    pub height: f64,
+    /// Signed distance (m) from the projection of the centre of mass onto the face to the nearest
+    /// polygon edge, positive inside: the object rests stably on the face when it is positive.
+    pub margin: f64,
+}
+
+impl Face {
+    /// Stable resting face (the centre of mass projects strictly inside).
+    pub fn is_stable(&self) -> bool {
+        self.margin > 0.0
+    }
+}
+
+/// An edge of the hull between two faces.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Edge {
+    /// Endpoint vertex indices (smaller first).
+    pub vertices: [usize; 2],
+    /// The two adjacent faces (smaller index first).
+    pub faces: [usize; 2],
+    /// Angle between the two faces' outward normals (rad): how far the object rolls when tumbling
+    /// about this edge from one face to the other.
+    pub rolling_angle: f64,
+}
+
+/// The convex hull of an object, in the object frame.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ConvexObject {
+    /// Hull vertices (m, object frame).
+    pub vertices: Vec<Vector3<f64>>,
+    /// Polygon faces (coplanar hull triangles merged).
+    pub faces: Vec<Face>,
+    /// Edges, sorted by vertex indices.
+    pub edges: Vec<Edge>,
+}
+
+impl ConvexObject {
+    /// Hull of `points` (model frame), re-expressed about `center_of_mass`.
+    pub fn new(points: &[Vector3<f64>], center_of_mass: &Vector3<f64>) -> Result<ConvexObject> {
+        if points.iter().any(|p| !p.iter().all(|c| c.is_finite())) {
+            return Err(Error::invalid(
+                "mesh",
+                "vertex coordinates must be finite (NaN or infinity found)",
+            ));
+        }
+        if points.len() < 4 {
+            return Err(Error::invalid(
+                "mesh",
+                format!(
+                    "{} vertices: a solid needs at least 4 non-coplanar points",
+                    points.len()
+                ),
+            ));
+        }
+        let pts: Vec<PVec> = points
+            .iter()
+            .map(|p| {
+                let q = p - center_of_mass;
+                PVec::new(q.x, q.y, q.z)
+            })
+            .collect();
+        let poly = ConvexPolyhedron::from_convex_hull(&pts).ok_or_else(|| {
+            Error::invalid(
+                "mesh",
+                "the convex hull could not be built (degenerate points)",
+            )
+        })?;
+        let vertices: Vec<Vector3<f64>> = poly
+            .points()
+            .iter()
+            .map(|p| Vector3::new(p.x, p.y, p.z))
+            .collect();
+        let size = vertices.iter().map(|v| v.amax()).fold(0.0, f64::max);
+        let mut faces = Vec::new();
+        for f in poly.faces() {
+            let s = f.first_vertex_or_edge as usize;
+            let mut ids: Vec<usize> = poly.vertices_adj_to_face()
+                [s..s + f.num_vertices_or_edges as usize]
+                .iter()
+                .map(|&i| i as usize)
+                .collect();
+            let normal = Vector3::new(f.normal.x, f.normal.y, f.normal.z).normalize();
+            // Newell's normal gives the winding; make it counter-clockwise about the outward normal.
+            let newell = polygon_area_vector(&ids, &vertices);
+            if newell.dot(&normal) < 0.0 {
+                ids.reverse();
+            }
+            let area = newell.norm();
+            let height = normal.dot(&vertices[ids[0]]);
+            let margin = rest_margin(&ids, &vertices, &normal, height);
+            faces.push(Face {
+                normal,
+                vertices: ids,
+                area,
+                height,
+                margin,
+            });
+        }
+        let volume: f64 = faces.iter().map(|f| f.area * f.height / 3.0).sum();
+        let min_volume = 1e-12 * size.powi(3).max(f64::MIN_POSITIVE);
+        if faces.len() < 4 || volume.is_nan() || volume <= min_volume {
+            return Err(Error::invalid(
+                "mesh",
+                "zero volume: the points are coplanar (a solid needs 4 non-coplanar points)",
+            ));
+        }
+        let mut edge_faces: BTreeMap<(usize, usize), Vec<usize>> = BTreeMap::new();
+        for (fi, f) in faces.iter().enumerate() {
+            for k in 0..f.vertices.len() {
+                let (a, b) = (f.vertices[k], f.vertices[(k + 1) % f.vertices.len()]);
+                edge_faces.entry((a.min(b), a.max(b))).or_default().push(fi);
+            }
+        }
+        let edges = edge_faces
+            .into_iter()
+            .filter(|(_, fs)| fs.len() == 2)
+            .map(|((a, b), fs)| {
+                let c = faces[fs[0]]
+                    .normal
+                    .dot(&faces[fs[1]].normal)
+                    .clamp(-1.0, 1.0);
+                Edge {
+                    vertices: [a, b],
+                    faces: [fs[0].min(fs[1]), fs[0].max(fs[1])],
+                    rolling_angle: c.acos(),
+                }
+            })
+            .collect();
+        Ok(ConvexObject {
+            vertices,
+            faces,
+            edges,
+        })
+    }
+
+    /// Volume of the hull (m^3).
+    pub fn volume(&self) -> f64 {
+        self.faces.iter().map(|f| f.area * f.height / 3.0).sum()
+    }
+
+    /// The face whose outward normal is closest to `direction` (object frame), with the cosine.
+    pub fn face_towards(&self, direction: &Vector3<f64>) -> Option<(usize, f64)> {
+        let d = direction.try_normalize(1e-12)?;
+        self.faces
+            .iter()
+            .enumerate()
+            .map(|(i, f)| (i, f.normal.dot(&d)))
+            .max_by(|a, b| a.1.total_cmp(&b.1).then(b.0.cmp(&a.0)))
+    }
+
+    /// The edge shared by faces `a` and `b`.
+    pub fn edge_between(&self, a: usize, b: usize) -> Option<usize> {
+        let key = [a.min(b), a.max(b)];
+        self.edges.iter().position(|e| e.faces == key)
+    }
+
+    /// The edge with endpoints `a` and `b` (either order).
+    pub fn edge_with_vertices(&self, a: usize, b: usize) -> Option<usize> {
+        let key = [a.min(b), a.max(b)];
+        self.edges.iter().position(|e| e.vertices == key)
+    }
+
+    /// The nearest point on the hull surface to `p` (object frame): its face and the projected point.
+    pub fn snap_to_face(&self, p: &Vector3<f64>) -> (usize, Vector3<f64>, f64) {
+        let mut best = (0, *p, f64::INFINITY);
+        for (i, f) in self.faces.iter().enumerate() {
+            let q = project_onto_polygon(p, f, &self.vertices);
+            let d = (q - p).norm();
+            if d < best.2 - 1e-12 {
+                best = (i, q, d);
+            }
+        }
+        best
+    }
+}
+
+/// `sum (v_i x v_{i+1}) / 2`: normal times area of a planar polygon (sign gives the winding).
+fn polygon_area_vector(ids: &[usize], v: &[Vector3<f64>]) -> Vector3<f64> {
+    (0..ids.len())
+        .map(|k| v[ids[k]].cross(&v[ids[(k + 1) % ids.len()]]))
+        .sum::<Vector3<f64>>()
+        * 0.5
+}
+
+/// Signed distance from the centre of mass's projection to the polygon boundary (inside positive).
+fn rest_margin(ids: &[usize], v: &[Vector3<f64>], n: &Vector3<f64>, height: f64) -> f64 {
+    let p0 = n * height;
+    (0..ids.len())
+        .map(|k| {
+            let (a, b) = (v[ids[k]], v[ids[(k + 1) % ids.len()]]);
+            (b - a).cross(&(p0 - a)).dot(n) / (b - a).norm()
+        })
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// Closest point of the (convex, counter-clockwise) face polygon to `p`.
+fn project_onto_polygon(p: &Vector3<f64>, f: &Face, v: &[Vector3<f64>]) -> Vector3<f64> {
+    let q = p - f.normal * (f.normal.dot(p) - f.height);
+    let ids = &f.vertices;
+    let inside = (0..ids.len()).all(|k| {
+        let (a, b) = (v[ids[k]], v[ids[(k + 1) % ids.len()]]);
+        (b - a).cross(&(q - a)).dot(&f.normal) >= 0.0
+    });
+    if inside {
+        return q;
+    }
+    (0..ids.len())
+        .map(|k| {
+            let (a, b) = (v[ids[k]], v[ids[(k + 1) % ids.len()]]);
+            let t = ((q - a).dot(&(b - a)) / (b - a).norm_squared()).clamp(0.0, 1.0);
+            a + (b - a) * t
+        })
+        .min_by(|x, y| (x - p).norm().total_cmp(&(y - p).norm()))
+        .unwrap_or(q)
+}

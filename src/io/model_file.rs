@@ -1,0 +1,253 @@
+//! Model files: Wavefront OBJ (tobj), STL ASCII/binary (stl_io) and URDF (urdf-rs).
+//!
+//! URDF: the first link with a `<collision>` element is used (its first collision geometry, moved by
+//! the collision `<origin>`). Boxes become boxes, cylinders prisms with [`CYLINDER_SIDES`] sides, meshes
+//! are read relative to the URDF file (`package://NAME/...` is resolved to the nearest ancestor
+//! directory named `NAME`; there is no ROS look-up). Spheres and capsules are not polyhedra and are
+//! refused. The link's `<inertial>` is returned when its mass is positive.
+
+use std::path::{Path, PathBuf};
+
+use nalgebra::{Isometry3, Matrix3, Translation3, UnitQuaternion, Vector3};
+
+use crate::error::{Error, Result};
+use crate::geometry::{MassProperties, TriangleMesh, box_mesh, prism_mesh};
+
+/// Sides of the prism that stands for a URDF cylinder.
+pub const CYLINDER_SIDES: usize = 24;
+
+/// A model as read from a file: its mesh in the model frame and, from a URDF, its inertial.
+#[derive(Debug, Clone)]
+pub struct LoadedModel {
+    /// The mesh (model frame, m).
+    pub mesh: TriangleMesh,
+    /// Mass properties given by the file (URDF `<inertial>`), if any.
+    pub inertial: Option<MassProperties>,
+}
+
+fn bad(path: &Path, message: impl Into<String>) -> Error {
+    Error::Syntax {
+        path: path.to_path_buf(),
+        message: message.into(),
+    }
+}
+
+/// Read a model file (`.obj`, `.stl`, `.urdf`; by extension, case-insensitive).
+pub fn load_model(path: &Path) -> Result<LoadedModel> {
+    let ext = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase);
+    if !path.exists() {
+        return Err(Error::Io {
+            path: path.to_path_buf(),
+            error: std::io::Error::new(std::io::ErrorKind::NotFound, "no such file"),
+        });
+    }
+    let model = match ext.as_deref() {
+        Some("obj") => LoadedModel {
+            mesh: load_obj(path)?,
+            inertial: None,
+        },
+        Some("stl") => LoadedModel {
+            mesh: load_stl(path)?,
+            inertial: None,
+        },
+        Some("urdf") => load_urdf(path)?,
+        _ => {
+            return Err(bad(
+                path,
+                "unknown model type: expected .obj, .stl or .urdf",
+            ));
+        }
+    };
+    check_mesh(path, &model.mesh)?;
+    Ok(model)
+}
+
+fn check_mesh(path: &Path, mesh: &TriangleMesh) -> Result<()> {
+    if mesh
+        .vertices
+        .iter()
+        .any(|v| !v.iter().all(|c| c.is_finite()))
+    {
+        return Err(bad(
+            path,
+            "vertex coordinates must be finite (NaN or infinity found)",
+        ));
+    }
+    let n = mesh.vertices.len() as u32;
+    if let Some(t) = mesh.triangles.iter().find(|t| t.iter().any(|&i| i >= n)) {
+        return Err(bad(
+            path,
+            format!("triangle {t:?} refers to a missing vertex ({n} vertices)"),
+        ));
+    }
+    if mesh.triangles.is_empty() {
+        return Err(bad(path, "the mesh has no triangles"));
+    }
+    Ok(())
+}
+
+fn load_obj(path: &Path) -> Result<TriangleMesh> {
+    let opts = tobj::LoadOptions {
+        triangulate: true,
+        single_index: true,
+        ..Default::default()
+    };
+    let (models, _materials) =
+        tobj::load_obj(path, &opts).map_err(|e| bad(path, format!("invalid OBJ: {e}")))?;
+    let mut mesh = TriangleMesh {
+        vertices: Vec::new(),
+        triangles: Vec::new(),
+    };
+    for m in &models {
+        let base = mesh.vertices.len() as u32;
+        let p = &m.mesh.positions;
+        mesh.vertices
+            .extend(p.chunks_exact(3).map(|c| Vector3::new(c[0], c[1], c[2])));
+        mesh.triangles.extend(
+            m.mesh
+                .indices
+                .chunks_exact(3)
+                .map(|c| [base + c[0], base + c[1], base + c[2]]),
+        );
+    }
+    if mesh.vertices.is_empty() {
+        return Err(bad(path, "invalid OBJ: no vertices"));
+    }
+    Ok(mesh)
+}
+
+fn load_stl(path: &Path) -> Result<TriangleMesh> {
+    let mut f = std::fs::File::open(path).map_err(|error| Error::Io {
+        path: path.to_path_buf(),
+        error,
+    })?;
+    let stl = stl_io::read_stl(&mut f).map_err(|e| bad(path, format!("invalid STL: {e}")))?;
+    Ok(TriangleMesh {
+        vertices: stl
+            .vertices
+            .iter()
+            .map(|v| Vector3::new(f64::from(v[0]), f64::from(v[1]), f64::from(v[2])))
+            .collect(),
+        triangles: stl
+            .faces
+            .iter()
+            .map(|t| t.vertices.map(|i| i as u32))
+            .collect(),
+    })
+}
+
+fn pose_of(origin: &urdf_rs::Pose) -> Isometry3<f64> {
+    let [x, y, z] = *origin.xyz;
+    let [r, p, yaw] = *origin.rpy;
+    Isometry3::from_parts(
+        Translation3::new(x, y, z),
+        UnitQuaternion::from_euler_angles(r, p, yaw),
+    )
+}
+
+fn resolve_mesh_path(urdf: &Path, filename: &str) -> Result<PathBuf> {
+    let dir = urdf.parent().unwrap_or(Path::new("."));
+    let candidate = if let Some(rest) = filename.strip_prefix("package://") {
+        let (pkg, inner) = rest.split_once('/').unwrap_or((rest, ""));
+        dir.ancestors()
+            .find(|a| a.file_name().is_some_and(|n| n == pkg))
+            .map(|a| a.join(inner))
+            .ok_or_else(|| {
+                bad(urdf, format!("mesh {filename}: no ancestor directory named `{pkg}` (no ROS look-up is done)"))
+            })?
+    } else if let Some(p) = filename.strip_prefix("file://") {
+        PathBuf::from(p)
+    } else {
+        dir.join(filename)
+    };
+    if !candidate.exists() {
+        return Err(bad(
+            urdf,
+            format!("mesh file {} does not exist", candidate.display()),
+        ));
+    }
+    Ok(candidate)
+}
+
+fn load_urdf(path: &Path) -> Result<LoadedModel> {
+    let robot = urdf_rs::read_file(path).map_err(|e| bad(path, format!("invalid URDF: {e}")))?;
+    let link = robot
+        .links
+        .iter()
+        .find(|l| !l.collision.is_empty())
+        .ok_or_else(|| bad(path, "no link has a <collision> geometry"))?;
+    let collision = &link.collision[0];
+    let mesh = match &collision.geometry {
+        urdf_rs::Geometry::Box { size } => box_mesh(**size),
+        urdf_rs::Geometry::Cylinder { radius, length } => {
+            prism_mesh(*radius, *length, CYLINDER_SIDES)
+        }
+        urdf_rs::Geometry::Mesh { filename, scale } => {
+            let file = resolve_mesh_path(path, filename)?;
+            let inner = load_model(&file).map_err(|e| e.in_file(path))?;
+            let s = scale.map_or(Vector3::repeat(1.0), |s| Vector3::from(*s));
+            inner.mesh.scaled(&s)
+        }
+        other => {
+            return Err(bad(
+                path,
+                format!(
+                    "link `{}`: collision geometry {other:?} is not a polyhedron",
+                    link.name
+                ),
+            ));
+        }
+    }
+    .transformed(&pose_of(&collision.origin));
+    let i = &link.inertial;
+    let inertial = (i.mass.value > 0.0).then(|| {
+        let pose = pose_of(&i.origin);
+        let t = &i.inertia;
+        let local = Matrix3::new(
+            t.ixx, t.ixy, t.ixz, t.ixy, t.iyy, t.iyz, t.ixz, t.iyz, t.izz,
+        );
+        let r = pose.rotation.to_rotation_matrix();
+        MassProperties {
+            mass: i.mass.value,
+            center_of_mass: pose.translation.vector,
+            inertia: r.matrix() * local * r.matrix().transpose(),
+        }
+    });
+    Ok(LoadedModel { mesh, inertial })
+}
+
+/// A model file turned into a [`crate::geometry::RigidObject`], with the warnings to show the user.
+///
+/// Mass: `spec` (uniform density over the mesh) when given, else the URDF `<inertial>`; a mesh file
+/// without either is an error.
+pub fn load_object(
+    path: &Path,
+    spec: Option<crate::geometry::MassSpec>,
+) -> Result<(crate::geometry::RigidObject, Vec<String>)> {
+    let model = load_model(path)?;
+    let mass = match (spec, model.inertial) {
+        (Some(spec), _) => {
+            MassProperties::of_mesh(&model.mesh, spec).map_err(|e| e.in_file(path))?
+        }
+        (None, Some(inertial)) => inertial,
+        (None, None) => {
+            return Err(bad(
+                path,
+                "no mass: give `mass` or `density` (or use a URDF with <inertial>)",
+            ));
+        }
+    };
+    let object =
+        crate::geometry::RigidObject::new(&model.mesh, mass).map_err(|e| e.in_file(path))?;
+    let mut warnings = Vec::new();
+    if object.hulled {
+        warnings.push(format!(
+            "{}: the mesh is not convex; its convex hull is used for contacts",
+            path.display()
+        ));
+    }
+    Ok((object, warnings))
+}

@@ -1,0 +1,217 @@
+//! The plan file (`graspless-plan/1`, JSON), written by `graspless run` and the planner.
+
+use serde::{Deserialize, Serialize};
+
+use crate::geometry::RigidObject;
+use crate::io::SceneSpec;
+use crate::modes::Mode;
+use crate::numeric::{clean, clean3};
+use crate::states::{FingerPlacement, Instant, Primitive, SupportKind};
+
+/// Format tag of plan files.
+pub const PLAN_FORMAT: &str = "graspless-plan/1";
+
+/// Whether a plan was found.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum PlanStatus {
+    /// Every analysed instant reaches the required stability.
+    Found,
+    /// No plan (the search gave up, or a scripted instant is not stable enough).
+    NoPlan,
+}
+
+/// The object as the plan's steps refer to it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PlanObject {
+    /// Mass (kg).
+    pub mass: f64,
+    /// Centre of mass in the model frame (m).
+    pub center_of_mass: [f64; 3],
+    /// Inertia about the centre of mass, model axes (kg m^2).
+    pub inertia: [[f64; 3]; 3],
+    /// Hull vertices, object frame (m).
+    pub vertices: Vec<[f64; 3]>,
+    /// Hull faces as vertex indices, counter-clockwise seen from outside.
+    pub faces: Vec<Vec<usize>>,
+}
+
+impl From<&RigidObject> for PlanObject {
+    fn from(o: &RigidObject) -> Self {
+        PlanObject {
+            mass: clean(o.mass.mass),
+            center_of_mass: clean3(&o.mass.center_of_mass),
+            inertia: [0, 1, 2].map(|r| [0, 1, 2].map(|c| clean(o.mass.inertia[(r, c)]))),
+            vertices: o.hull.vertices.iter().map(clean3).collect(),
+            faces: o.hull.faces.iter().map(|f| f.vertices.clone()).collect(),
+        }
+    }
+}
+
+/// Object pose: object frame to world; `position` is the centre of mass.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PoseRecord {
+    /// Centre of mass in the world (m).
+    pub position: [f64; 3],
+    /// Orientation `[w, x, y, z]`.
+    pub quaternion: [f64; 4],
+}
+
+/// What touches the table.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SupportRecord {
+    /// `face`, `edge` or `vertex`.
+    pub kind: SupportKind,
+    /// Indices into `object.vertices`.
+    pub vertices: Vec<usize>,
+}
+
+/// One finger of a step.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FingerRecord {
+    /// Contact point, object frame (m).
+    pub point: [f64; 3],
+    /// Inward normal, object frame.
+    pub normal: [f64; 3],
+}
+
+/// One analysed instant of a plan.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Step {
+    /// Position in the plan, from 0.
+    pub index: usize,
+    /// The motion that starts at this instant.
+    pub primitive: Primitive,
+    /// Pose before moving.
+    pub pose: PoseRecord,
+    /// Support.
+    pub support: SupportRecord,
+    /// Finger points.
+    pub fingers: Vec<FingerRecord>,
+    /// Chosen mode per finger (`null` when no mode vector is admissible).
+    pub modes: Option<Vec<Mode>>,
+    /// Commanded normal force per finger (N; `null` for position fingers).
+    pub commanded_normal_forces: Option<Vec<Option<f64>>>,
+    /// Stability value reached (`null` when no mode vector is admissible).
+    pub stability: Option<f64>,
+    /// Fingers whose mode differs from the previous step's.
+    pub mode_switches: usize,
+    /// The full contact scene of this instant (re-check it with `graspless modes`).
+    pub scene: SceneSpec,
+}
+
+/// Totals of a plan.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Summary {
+    /// Motion cost + mode-switch cost + relocation cost.
+    pub cost: f64,
+    /// Number of steps.
+    pub steps: usize,
+    /// Total mode switches.
+    pub mode_switches: usize,
+    /// Number of relocations.
+    pub relocations: usize,
+    /// Smallest stability over the steps (`null` if some step has none).
+    pub min_stability: Option<f64>,
+    /// Search states expanded (0 for a scripted run).
+    pub expanded: usize,
+    /// LPs solved.
+    pub lp_solves: usize,
+    /// Wall time (s); the only field that changes from run to run.
+    pub seconds: f64,
+}
+
+/// A plan file.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Plan {
+    /// Always [`PLAN_FORMAT`].
+    pub format: String,
+    /// Task (or script) name.
+    pub task: String,
+    /// Found or not.
+    pub status: PlanStatus,
+    /// The object.
+    pub object: PlanObject,
+    /// The analysed instants in order; the last is the `rest` step.
+    pub steps: Vec<Step>,
+    /// Totals.
+    pub summary: Summary,
+}
+
+impl PoseRecord {
+    /// From an isometry.
+    pub fn of(pose: &nalgebra::Isometry3<f64>) -> PoseRecord {
+        let q = pose.rotation.quaternion();
+        // One sign convention for the quaternion: w >= 0.
+        let s = if q.w < 0.0 { -1.0 } else { 1.0 };
+        PoseRecord {
+            position: clean3(&pose.translation.vector),
+            quaternion: [q.w, q.i, q.j, q.k].map(|c| clean(s * c)),
+        }
+    }
+}
+
+impl Step {
+    /// Record an analysed instant.
+    pub fn record(
+        index: usize,
+        instant: &Instant,
+        fingers: &[FingerPlacement],
+        scene: SceneSpec,
+        best: Option<(Vec<Mode>, Vec<Option<f64>>, f64)>,
+        mode_switches: usize,
+    ) -> Step {
+        let (modes, forces, stability) = match best {
+            Some((m, f, z)) => (Some(m), Some(f), Some(z)),
+            None => (None, None, None),
+        };
+        Step {
+            index,
+            primitive: instant.primitive,
+            pose: PoseRecord::of(&instant.pose),
+            support: SupportRecord {
+                kind: instant.support_kind,
+                vertices: instant.support.clone(),
+            },
+            fingers: fingers
+                .iter()
+                .map(|f| FingerRecord {
+                    point: clean3(&f.point),
+                    normal: clean3(&f.normal),
+                })
+                .collect(),
+            modes,
+            commanded_normal_forces: forces,
+            stability,
+            mode_switches,
+            scene,
+        }
+    }
+}
+
+/// Clean rounding noise from every number of a scene (see [`clean`]).
+pub fn clean_scene(mut s: SceneSpec) -> SceneSpec {
+    let t3 = |v: &mut [f64; 3]| v.iter_mut().for_each(|x| *x = clean(*x));
+    t3(&mut s.gravity);
+    s.object.mass = clean(s.object.mass);
+    s.object.inertia.iter_mut().for_each(t3);
+    for e in &mut s.environment {
+        t3(&mut e.point);
+        t3(&mut e.normal);
+        if let Some(v) = e.velocity.as_mut() {
+            t3(v);
+        }
+    }
+    for f in &mut s.fingers {
+        t3(&mut f.point);
+        t3(&mut f.normal);
+    }
+    s
+}

@@ -1,0 +1,581 @@
+//! Scripted motions: a script file resolved against its model, expanded into analysed instants.
+
+use std::path::Path;
+
+use nalgebra::Vector3;
+
+use crate::error::{Error, Result};
+use crate::geometry::{MassSpec, RigidObject};
+use crate::io::{MotionSpec, ScriptSpec, VertexRef, load_object, parse, read_text};
+use crate::states::{
+    ContactParams, FingerPlacement, Instant, Placement, Stance, pivot, rotate, slide, tilt_down,
+    tilt_up, tumble,
+};
+
+/// How far (m, relative to the object's size) a finger point may be from the hull before snapping is
+/// reported as an error.
+const SNAP_TOLERANCE: f64 = 1e-6;
+
+/// An edge named by the face on its other side or by index.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum EdgeTarget {
+    /// The edge between the current support face and this face.
+    Face(usize),
+    /// A hull edge index.
+    Edge(usize),
+}
+
+/// A resolved primitive.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Motion {
+    /// Translate by `distance` (m) along `direction` (world, horizontal).
+    Slide {
+        /// Direction `[x, y]`.
+        direction: [f64; 2],
+        /// Distance (m).
+        distance: f64,
+    },
+    /// Rotate by `angle` (rad) about the vertical axis through `center` (default: the centre of mass).
+    Rotate {
+        /// Angle (rad).
+        angle: f64,
+        /// Axis position `[x, y]` (m).
+        center: Option<[f64; 2]>,
+    },
+    /// Tumble about an edge.
+    Tumble {
+        /// Which edge.
+        edge: EdgeTarget,
+        /// Sub-steps.
+        substeps: usize,
+    },
+    /// Pivot about `about` (hull vertex) by `angle` (rad) in a stance tilted by `tilt` (rad).
+    Pivot {
+        /// Support edge.
+        edge: EdgeTarget,
+        /// Sticking endpoint.
+        about: usize,
+        /// Rotation (rad).
+        angle: f64,
+        /// Stance tilt (rad).
+        tilt: f64,
+        /// Tilt sub-steps.
+        substeps: usize,
+    },
+    /// Move the fingers.
+    Relocate {
+        /// New placements.
+        fingers: Vec<FingerPlacement>,
+    },
+}
+
+/// A script resolved against its object.
+#[derive(Debug, Clone)]
+pub struct Script {
+    /// Name for the plan.
+    pub name: String,
+    /// The object.
+    pub object: RigidObject,
+    /// Contact parameters.
+    pub params: ContactParams,
+    /// Required stability of every instant.
+    pub min_stability: f64,
+    /// Cost per mode switch.
+    pub mode_switch_cost: f64,
+    /// Cost per relocation.
+    pub relocation_cost: f64,
+    /// Start placement.
+    pub start: Placement,
+    /// Initial fingers.
+    pub fingers: Vec<FingerPlacement>,
+    /// The primitives.
+    pub motions: Vec<Motion>,
+}
+
+/// One expanded instant: the instant, the fingers in effect, and its motion's index.
+#[derive(Debug, Clone)]
+pub struct ExpandedInstant {
+    /// The instant.
+    pub instant: Instant,
+    /// Fingers in effect.
+    pub fingers: Vec<FingerPlacement>,
+    /// Index of the script motion it belongs to (`None` for the final rest).
+    pub motion: Option<usize>,
+}
+
+/// Resolve a face by index or by outward normal (object frame = model axes).
+pub fn resolve_face(
+    object: &RigidObject,
+    field: &str,
+    face: Option<usize>,
+    down: Option<[f64; 3]>,
+) -> Result<usize> {
+    match (face, down) {
+        (Some(i), None) if i < object.hull.faces.len() => Ok(i),
+        (Some(i), None) => Err(Error::invalid(
+            format!("{field}.face"),
+            format!(
+                "face {i} does not exist (the hull has {} faces)",
+                object.hull.faces.len()
+            ),
+        )),
+        (None, Some(n)) => {
+            let (i, cos) = object
+                .hull
+                .face_towards(&Vector3::from(n))
+                .ok_or_else(|| Error::invalid(format!("{field}.down"), "zero-length normal"))?;
+            if cos < 0.999 {
+                return Err(Error::invalid(
+                    format!("{field}.down"),
+                    format!(
+                        "no face has outward normal {n:?} (nearest: face {i}, {:.1} deg away)",
+                        cos.clamp(-1.0, 1.0).acos().to_degrees()
+                    ),
+                ));
+            }
+            Ok(i)
+        }
+        (Some(_), Some(_)) => Err(Error::invalid(field, "give `face` or `down`, not both")),
+        (None, None) => Err(Error::invalid(field, "missing `face` or `down`")),
+    }
+}
+
+fn resolve_vertex(object: &RigidObject, field: &str, v: &VertexRef) -> Result<usize> {
+    match v {
+        VertexRef::Index(i) if *i < object.hull.vertices.len() => Ok(*i),
+        VertexRef::Index(i) => Err(Error::invalid(
+            field,
+            format!(
+                "vertex {i} does not exist (the hull has {} vertices)",
+                object.hull.vertices.len()
+            ),
+        )),
+        VertexRef::Point(p) => {
+            let q = Vector3::from(*p) - object.mass.center_of_mass;
+            let (i, d) = object
+                .hull
+                .vertices
+                .iter()
+                .enumerate()
+                .map(|(i, v)| (i, (v - q).norm()))
+                .min_by(|a, b| a.1.total_cmp(&b.1))
+                .ok_or_else(|| Error::invalid(field, "the hull has no vertices"))?;
+            if d > 1e-6 * object.radius().max(1.0) {
+                return Err(Error::invalid(
+                    field,
+                    format!("no hull vertex at {p:?} (nearest is {d:.6} m away)"),
+                ));
+            }
+            Ok(i)
+        }
+    }
+}
+
+fn resolve_edge(
+    object: &RigidObject,
+    field: &str,
+    face: Option<usize>,
+    down: Option<[f64; 3]>,
+    edge: &Option<[VertexRef; 2]>,
+) -> Result<EdgeTarget> {
+    match edge {
+        Some([a, b]) => {
+            if face.is_some() || down.is_some() {
+                return Err(Error::invalid(
+                    field,
+                    "give `edge` or `face`/`down`, not both",
+                ));
+            }
+            let (a, b) = (
+                resolve_vertex(object, &format!("{field}.edge[0]"), a)?,
+                resolve_vertex(object, &format!("{field}.edge[1]"), b)?,
+            );
+            object
+                .hull
+                .edge_with_vertices(a, b)
+                .map(EdgeTarget::Edge)
+                .ok_or_else(|| {
+                    Error::invalid(
+                        format!("{field}.edge"),
+                        format!("vertices {a} and {b} are not joined by a hull edge"),
+                    )
+                })
+        }
+        None => Ok(EdgeTarget::Face(resolve_face(object, field, face, down)?)),
+    }
+}
+
+/// Snap model-frame fingertip points onto the hull.
+pub fn place_fingers(
+    object: &RigidObject,
+    field: &str,
+    points: &[[f64; 3]],
+) -> Result<Vec<FingerPlacement>> {
+    if points.is_empty() {
+        return Err(Error::invalid(field, "no finger points"));
+    }
+    points
+        .iter()
+        .enumerate()
+        .map(|(i, p)| {
+            if !p.iter().all(|c| c.is_finite()) {
+                return Err(Error::invalid(format!("{field}[{i}]"), "must be finite"));
+            }
+            let q = Vector3::from(*p) - object.mass.center_of_mass;
+            let (f, d) = FingerPlacement::snapped(object, &q);
+            if d > SNAP_TOLERANCE * object.radius().max(1.0) {
+                return Err(Error::invalid(
+                    format!("{field}[{i}]"),
+                    format!("point {p:?} is {d:.6} m from the object's surface"),
+                ));
+            }
+            Ok(f)
+        })
+        .collect()
+}
+
+fn positive(field: &str, v: f64) -> Result<f64> {
+    if v.is_finite() && v > 0.0 {
+        Ok(v)
+    } else {
+        Err(Error::invalid(
+            field,
+            format!("must be a positive number (got {v})"),
+        ))
+    }
+}
+
+fn nonneg(field: &str, v: f64) -> Result<f64> {
+    if v.is_finite() && v >= 0.0 {
+        Ok(v)
+    } else {
+        Err(Error::invalid(
+            field,
+            format!("must be a number >= 0 (got {v})"),
+        ))
+    }
+}
+
+impl Script {
+    /// Load a script file; returns the script and warnings for the user.
+    pub fn load(path: &Path) -> Result<(Script, Vec<String>)> {
+        let spec: ScriptSpec = parse(path, &read_text(path)?)?;
+        let base = path.parent().unwrap_or(Path::new("."));
+        Script::from_spec(
+            &spec,
+            base,
+            path.file_stem()
+                .and_then(|s| s.to_str())
+                .unwrap_or("script"),
+        )
+        .map_err(|e| e.in_file(path))
+    }
+
+    /// Resolve a parsed script; model paths are relative to `base`.
+    pub fn from_spec(
+        spec: &ScriptSpec,
+        base: &Path,
+        default_name: &str,
+    ) -> Result<(Script, Vec<String>)> {
+        let mass = match (spec.object.mass, spec.object.density) {
+            (Some(m), None) => Some(MassSpec::Mass(positive("object.mass", m)?)),
+            (None, Some(d)) => Some(MassSpec::Density(positive("object.density", d)?)),
+            (None, None) => None,
+            (Some(_), Some(_)) => {
+                return Err(Error::invalid(
+                    "object",
+                    "give `mass` or `density`, not both",
+                ));
+            }
+        };
+        let (object, warnings) = load_object(&base.join(&spec.object.model), mass)?;
+        let env = &spec.environment;
+        let params = ContactParams {
+            gravity: positive("environment.gravity", env.gravity)?,
+            table_friction: nonneg("environment.friction", env.friction)?,
+            finger_friction: nonneg("fingers.friction", spec.fingers.friction)?,
+            max_normal_force: nonneg("fingers.max_normal_force", spec.fingers.max_normal_force)?,
+            cone_edges: env.cone_edges,
+        };
+        let a = &spec.analysis;
+        let face = resolve_face(&object, "start", spec.start.face, spec.start.down)?;
+        let start = Placement::resting(
+            &object,
+            face,
+            spec.start.yaw_deg.to_radians(),
+            spec.start.position,
+        );
+        let fingers = place_fingers(&object, "fingers.points", &spec.fingers.points)?;
+        let motions = spec
+            .motion
+            .iter()
+            .enumerate()
+            .map(|(i, m)| {
+                let field = format!("motion[{i}]");
+                Ok(match m {
+                    MotionSpec::Slide {
+                        direction,
+                        distance,
+                    } => Motion::Slide {
+                        direction: *direction,
+                        distance: nonneg(&format!("{field}.distance"), *distance)?,
+                    },
+                    MotionSpec::Rotate { angle_deg, center } => Motion::Rotate {
+                        angle: angle_deg.to_radians(),
+                        center: *center,
+                    },
+                    MotionSpec::Tumble {
+                        face,
+                        down,
+                        edge,
+                        substeps,
+                    } => Motion::Tumble {
+                        edge: resolve_edge(&object, &field, *face, *down, edge)?,
+                        substeps: substeps.unwrap_or(a.tumble_substeps).max(1),
+                    },
+                    MotionSpec::Pivot {
+                        face,
+                        down,
+                        edge,
+                        about,
+                        angle_deg,
+                        tilt_deg,
+                        substeps,
+                    } => Motion::Pivot {
+                        edge: resolve_edge(&object, &field, *face, *down, edge)?,
+                        about: resolve_vertex(&object, &format!("{field}.about"), about)?,
+                        angle: angle_deg.to_radians(),
+                        tilt: positive(
+                            &format!("{field}.tilt_deg"),
+                            tilt_deg.unwrap_or(a.pivot_tilt_deg),
+                        )?
+                        .to_radians(),
+                        substeps: substeps.unwrap_or(a.tumble_substeps).max(1),
+                    },
+                    MotionSpec::Relocate { points } => Motion::Relocate {
+                        fingers: place_fingers(&object, &format!("{field}.points"), points)?,
+                    },
+                })
+            })
+            .collect::<Result<Vec<_>>>()?;
+        let script = Script {
+            name: spec
+                .name
+                .clone()
+                .unwrap_or_else(|| default_name.to_string()),
+            object,
+            params,
+            min_stability: nonneg("analysis.min_stability", a.min_stability)?,
+            mode_switch_cost: nonneg("analysis.mode_switch_cost", a.mode_switch_cost)?,
+            relocation_cost: nonneg("analysis.relocation_cost", a.relocation_cost)?,
+            start,
+            fingers,
+            motions,
+        };
+        Ok((script, warnings))
+    }
+
+    /// The hull edge meant by `target` from `placement`.
+    pub fn edge_index(
+        &self,
+        target: EdgeTarget,
+        placement: &Placement,
+        field: &str,
+    ) -> Result<usize> {
+        match target {
+            EdgeTarget::Edge(e) => Ok(e),
+            EdgeTarget::Face(f) => {
+                let from = match placement.stance {
+                    Stance::Resting { face } => face,
+                    Stance::Tilted { from, .. } => from,
+                };
+                self.object.hull.edge_between(from, f).ok_or_else(|| {
+                    Error::invalid(
+                        field,
+                        format!("face {f} does not share an edge with the support face {from}"),
+                    )
+                })
+            }
+        }
+    }
+
+    /// Expand the motions (the first `limit` of them, all when `None`) into instants. Returns the
+    /// instants, the placement reached, the motion cost (m + rad) and the number of relocations.
+    pub fn expand(&self, limit: Option<usize>) -> Result<Expansion> {
+        let mut out = Expansion {
+            instants: Vec::new(),
+            placement: self.start.clone(),
+            fingers: self.fingers.clone(),
+            motion_cost: 0.0,
+            relocations: 0,
+        };
+        let n = limit.unwrap_or(self.motions.len()).min(self.motions.len());
+        for (i, m) in self.motions[..n].iter().enumerate() {
+            self.apply(&mut out, i, m).map_err(|e| match e {
+                Error::Invalid { field, message } if field == "motion" => {
+                    Error::invalid(format!("motion[{i}]"), message)
+                }
+                e => e,
+            })?;
+        }
+        if limit.is_none() {
+            if matches!(out.placement.stance, Stance::Tilted { .. }) {
+                let (inst, p) = tilt_down(&self.object, &out.placement, self.tilt_substeps())?;
+                out.motion_cost += tilt_of(&out.placement);
+                out.push(inst, None, &self.object)?;
+                out.placement = p;
+            }
+            let rest = out
+                .placement
+                .at_rest(&self.object, crate::states::Primitive::Rest)?;
+            out.push(vec![rest], None, &self.object)?;
+        }
+        Ok(out)
+    }
+
+    fn tilt_substeps(&self) -> usize {
+        self.motions
+            .iter()
+            .find_map(|m| match m {
+                Motion::Pivot { substeps, .. } => Some(*substeps),
+                _ => None,
+            })
+            .unwrap_or(6)
+    }
+
+    /// Apply motion `i` to the expansion.
+    pub fn apply(&self, out: &mut Expansion, i: usize, m: &Motion) -> Result<()> {
+        let field = format!("motion[{i}]");
+        let obj = &self.object;
+        // Leave a pivot stance first unless the motion is a pivot on the same edge.
+        if let Stance::Tilted { edge, .. } = out.placement.stance {
+            let keep = match m {
+                Motion::Pivot { edge: target, .. } => {
+                    self.edge_index(*target, &out.placement, &field)? == edge
+                }
+                _ => false,
+            };
+            if !keep {
+                let (inst, p) = tilt_down(obj, &out.placement, self.tilt_substeps())?;
+                out.motion_cost += tilt_of(&out.placement);
+                out.push(inst, Some(i), obj)?;
+                out.placement = p;
+            }
+        }
+        let (instants, next) = match m {
+            Motion::Slide {
+                direction,
+                distance,
+            } => {
+                out.motion_cost += distance;
+                slide(obj, &out.placement, *direction, *distance)?
+            }
+            Motion::Rotate { angle, center } => {
+                out.motion_cost += angle.abs();
+                let c = center.unwrap_or_else(|| {
+                    let t = out.placement.pose.translation.vector;
+                    [t.x, t.y]
+                });
+                rotate(obj, &out.placement, *angle, c)?
+            }
+            Motion::Tumble { edge, substeps } => {
+                let e = self.edge_index(*edge, &out.placement, &field)?;
+                out.motion_cost += obj.hull.edges[e].rolling_angle;
+                tumble(obj, &out.placement, e, *substeps)?
+            }
+            Motion::Pivot {
+                edge,
+                about,
+                angle,
+                tilt,
+                substeps,
+            } => {
+                let e = self.edge_index(*edge, &out.placement, &field)?;
+                if let Stance::Resting { .. } = out.placement.stance {
+                    let (inst, p) = tilt_up(obj, &out.placement, e, *tilt, *substeps)?;
+                    out.motion_cost += tilt;
+                    out.push(inst, Some(i), obj)?;
+                    out.placement = p;
+                }
+                out.motion_cost += angle.abs();
+                pivot(obj, &out.placement, *about, *angle)?
+            }
+            Motion::Relocate { fingers } => {
+                let face = out.placement.face("relocate")?;
+                if !obj.hull.faces[face].is_stable() {
+                    return Err(Error::invalid(
+                        &field,
+                        format!(
+                            "relocation needs a stable rest, but face {face} is not stable without fingers"
+                        ),
+                    ));
+                }
+                out.fingers = fingers.clone();
+                out.relocations += 1;
+                let inst = out
+                    .placement
+                    .at_rest(obj, crate::states::Primitive::Relocate)?;
+                (vec![inst], out.placement.clone())
+            }
+        };
+        out.push(instants, Some(i), obj)?;
+        out.placement = next;
+        Ok(())
+    }
+}
+
+fn tilt_of(p: &Placement) -> f64 {
+    match p.stance {
+        Stance::Tilted { tilt, .. } => tilt,
+        Stance::Resting { .. } => 0.0,
+    }
+}
+
+/// The instants of an expanded script and where it ends.
+#[derive(Debug, Clone)]
+pub struct Expansion {
+    /// Instants in order.
+    pub instants: Vec<ExpandedInstant>,
+    /// Placement reached.
+    pub placement: Placement,
+    /// Fingers in effect at the end.
+    pub fingers: Vec<FingerPlacement>,
+    /// Motion cost: metres slid plus radians turned, rolled and tilted.
+    pub motion_cost: f64,
+    /// Relocations.
+    pub relocations: usize,
+}
+
+impl Expansion {
+    fn push(
+        &mut self,
+        instants: Vec<Instant>,
+        motion: Option<usize>,
+        object: &RigidObject,
+    ) -> Result<()> {
+        for instant in instants {
+            instant.check_fingers(object, &self.fingers).map_err(|e| {
+                let where_ = match motion {
+                    Some(i) => format!(
+                        "motion[{i}] ({:?} step {})",
+                        instant.primitive,
+                        self.instants.len()
+                    ),
+                    None => format!("final {:?} step {}", instant.primitive, self.instants.len()),
+                };
+                match e {
+                    Error::Invalid { field, message } => {
+                        Error::invalid(where_, format!("{field} {message}"))
+                    }
+                    e => e,
+                }
+            })?;
+            self.instants.push(ExpandedInstant {
+                instant,
+                fingers: self.fingers.clone(),
+                motion,
+            });
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,16 @@
+//! Contact states of an object on the table and the motion primitives between them (DESIGN
+//! section 5): face rest, slide, rotate, tumble, pivot stance and pivot.
+//!
+//! World frame: table plane `z = 0`, up `+z`, gravity `(0, 0, -g)`. Object frame: origin at the centre
+//! of mass. Velocities are those of a unit-rate motion (1 m/s or 1 rad/s); only their directions
+//! matter to the mechanics.
+
+mod instant;
+mod motion;
+mod pose;
+
+pub use instant::{
+    ContactParams, FingerPlacement, Instant, Primitive, SupportKind, TABLE_CLEARANCE,
+};
+pub use motion::{Placement, Stance, pivot, rotate, slide, tilt_down, tilt_up, tumble};
+pub use pose::{face_down_rotation, face_rest_pose, rotate_about, to_world};

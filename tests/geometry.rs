@@ -1,0 +1,293 @@
+//! Models, mass properties, hulls, contact states and the mesh-derived paper cases.
+
+use std::path::{Path, PathBuf};
+
+use graspless::geometry::{MassSpec, RigidObject};
+use graspless::io::load_object;
+use graspless::modes::Mode;
+use graspless::plan::{Script, analyse, analyse_instant, place_fingers, resolve_face};
+use graspless::states::{ContactParams, Placement, tumble};
+use nalgebra::Matrix3;
+
+fn model(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("models")
+        .join(name)
+}
+
+fn object(name: &str, spec: Option<MassSpec>) -> RigidObject {
+    load_object(&model(name), spec).unwrap().0
+}
+
+fn temp(name: &str, bytes: &[u8]) -> PathBuf {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("geometry");
+    std::fs::create_dir_all(&dir).unwrap();
+    let p = dir.join(name);
+    std::fs::write(&p, bytes).unwrap();
+    p
+}
+
+fn assert_inertia(got: &Matrix3<f64>, diag: [f64; 3]) {
+    let want = Matrix3::from_diagonal(&diag.into());
+    assert!((got - want).abs().max() < 1e-9, "{got} vs {want}");
+}
+
+#[test]
+fn paper_inertias_from_meshes() {
+    let one = Some(MassSpec::Mass(1.0));
+    let c1 = object("cuboid_2x2x1.obj", one);
+    assert_inertia(&c1.mass.inertia, [5.0 / 12.0, 5.0 / 12.0, 2.0 / 3.0]);
+    let c2 = object("cuboid_1x1x2.obj", one);
+    assert_inertia(&c2.mass.inertia, [5.0 / 12.0, 5.0 / 12.0, 1.0 / 6.0]);
+    let p = object("pyramid_2x2x2.obj", one);
+    assert_inertia(&p.mass.inertia, [7.0 / 20.0, 7.0 / 20.0, 2.0 / 5.0]);
+    assert!(p.mass.center_of_mass.norm() < 1e-12);
+    // Density instead of mass: 2 x 2 x 1 at 3 kg/m^3 weighs 12 kg.
+    let d = object("cuboid_2x2x1.obj", Some(MassSpec::Density(3.0)));
+    assert!((d.mass.mass - 12.0).abs() < 1e-9);
+}
+
+#[test]
+fn hull_faces_edges_and_rest_stability() {
+    let one = Some(MassSpec::Mass(1.0));
+    for (name, faces, edges, vertices) in [
+        ("cuboid_2x2x1.obj", 6, 12, 8),
+        ("pyramid_2x2x2.obj", 5, 8, 5),
+        ("triangular_prism.stl", 5, 9, 6),
+        ("hexagonal_prism.stl", 8, 18, 12),
+    ] {
+        let o = object(name, one);
+        assert_eq!(o.hull.faces.len(), faces, "{name} faces");
+        assert_eq!(o.hull.edges.len(), edges, "{name} edges");
+        assert_eq!(o.hull.vertices.len(), vertices, "{name} vertices");
+        assert!(!o.hulled, "{name} is convex");
+        for f in &o.hull.faces {
+            // Counter-clockwise about the outward normal.
+            let v = &o.hull.vertices;
+            let n: nalgebra::Vector3<f64> = (0..f.vertices.len())
+                .map(|k| v[f.vertices[k]].cross(&v[f.vertices[(k + 1) % f.vertices.len()]]))
+                .sum();
+            assert!(n.dot(&f.normal) > 0.0, "{name}: winding");
+        }
+        // Euler: V - E + F = 2.
+        assert_eq!(vertices + faces, edges + 2);
+    }
+    let c = object("cuboid_2x2x1.obj", one);
+    let bottom = resolve_face(&c, "t", None, Some([0.0, 0.0, -1.0])).unwrap();
+    assert!((c.hull.faces[bottom].margin - 1.0).abs() < 1e-12);
+    let side = resolve_face(&c, "t", None, Some([1.0, 0.0, 0.0])).unwrap();
+    assert!((c.hull.faces[side].margin - 0.5).abs() < 1e-12);
+    assert!(
+        c.hull
+            .edges
+            .iter()
+            .all(|e| (e.rolling_angle - std::f64::consts::FRAC_PI_2).abs() < 1e-12)
+    );
+    let tri = object("triangular_prism.stl", one);
+    let rolls: Vec<f64> = tri
+        .hull
+        .edges
+        .iter()
+        .map(|e| e.rolling_angle.to_degrees())
+        .collect();
+    assert!(
+        rolls.iter().any(|a| (a - 120.0).abs() < 1e-6)
+            && rolls.iter().any(|a| (a - 90.0).abs() < 1e-6)
+    );
+}
+
+#[test]
+fn urdf_inertial_box_cylinder_and_mesh() {
+    let b = object("box.urdf", None);
+    assert!((b.mass.mass - 2.0).abs() < 1e-12);
+    assert_inertia(
+        &b.mass.inertia,
+        [
+            0.021666666666666667,
+            0.03333333333333333,
+            0.041666666666666664,
+        ],
+    );
+    assert_eq!(b.hull.faces.len(), 6);
+    // The mesh link is resolved next to the URDF and scaled by 0.5.
+    let m = object("prism_mesh.urdf", Some(MassSpec::Mass(1.0)));
+    assert_eq!(m.hull.faces.len(), 8);
+    let r = m
+        .hull
+        .vertices
+        .iter()
+        .map(|v| v.xy().norm())
+        .fold(0.0, f64::max);
+    assert!((r - 0.25).abs() < 1e-6, "radius {r}");
+    let cyl = temp(
+        "cyl.urdf",
+        br#"<robot name="c"><link name="c"><collision><geometry><cylinder radius="0.1" length="0.3"/></geometry></collision></link></robot>"#,
+    );
+    let c = object(cyl.to_str().unwrap(), Some(MassSpec::Mass(1.0)));
+    assert_eq!(c.hull.faces.len(), graspless::io::CYLINDER_SIDES + 2);
+    assert!(
+        load_object(&cyl, None)
+            .unwrap_err()
+            .to_string()
+            .contains("no mass")
+    );
+}
+
+#[test]
+fn non_convex_mesh_is_hulled_with_a_warning() {
+    let (o, warnings) = load_object(&model("l_block.obj"), Some(MassSpec::Mass(1.0))).unwrap();
+    assert!(o.hulled);
+    assert_eq!(warnings.len(), 1);
+    assert!(warnings[0].contains("not convex"));
+    // Mass properties are those of the L, not of its hull: centre of mass (5/6, 1/2, 5/6).
+    let com = o.mass.center_of_mass;
+    assert!((com - nalgebra::Vector3::new(5.0 / 6.0, 0.5, 5.0 / 6.0)).norm() < 1e-9);
+}
+
+#[test]
+fn bad_model_files_are_clear_errors() {
+    let cube = std::fs::read(model("cuboid_2x2x1.obj")).unwrap();
+    let stl = std::fs::read(model("hexagonal_prism.stl")).unwrap();
+    let cases: Vec<(&str, Vec<u8>, &str)> = vec![
+        ("truncated.stl", stl[..stl.len() / 2].to_vec(), "invalid STL"),
+        ("missing_vertex.obj", b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n".to_vec(), "OBJ"),
+        ("flat.obj", b"v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 3\nf 2 4 3\n".to_vec(), "zero volume"),
+        ("nan.obj", String::from_utf8(cube.clone()).unwrap().replacen("v -1.0", "v NaN", 1).into_bytes(), "finite"),
+        ("nocollision.urdf", br#"<robot name="r"><link name="a"/></robot>"#.to_vec(), "no link has a <collision>"),
+        ("nomesh.urdf", br#"<robot name="r"><link name="a"><collision><geometry><mesh filename="gone.stl"/></geometry></collision></link></robot>"#.to_vec(), "gone.stl does not exist"),
+        ("sphere.urdf", br#"<robot name="r"><link name="a"><collision><geometry><sphere radius="1"/></geometry></collision></link></robot>"#.to_vec(), "not a polyhedron"),
+        ("model.ply", cube.clone(), "unknown model type"),
+    ];
+    for (name, bytes, want) in cases {
+        let p = temp(name, &bytes);
+        let e = load_object(&p, Some(MassSpec::Mass(1.0)))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains(name) && e.contains(want), "{name}: {e}");
+    }
+    let e = load_object(Path::new("/nonexistent/x.obj"), None)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("/nonexistent/x.obj"), "{e}");
+}
+
+fn script(name: &str) -> Script {
+    let p = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("examples/scripts")
+        .join(name);
+    Script::load(&p).unwrap().0
+}
+
+/// Slides of the mesh models reproduce paper cases 1 and 3 (first step of each script).
+#[test]
+fn slides_from_meshes_reproduce_cases_1_and_3() {
+    use Mode::{Force as F, Position as P};
+    for (name, modes, z, f) in [
+        ("slide_push.toml", [P, P], 0.635, [None, None]),
+        ("slide_pinch.toml", [P, F], 2.372, [None, Some(6.48)]),
+        ("slide_drag.toml", [F, F], 1.667, [Some(10.0), Some(10.0)]),
+        ("pyramid_pinch_x.toml", [P, F], 3.963, [None, Some(10.0)]),
+        ("pyramid_pinch_y.toml", [P, F], 2.857, [None, Some(8.92)]),
+    ] {
+        let s = script(name);
+        let plan = analyse(&s, &s.expand(None).unwrap()).unwrap();
+        let step = &plan.steps[0];
+        assert_eq!(step.modes.as_deref(), Some(&modes[..]), "{name}");
+        assert!(
+            (step.stability.unwrap() - z).abs() <= 0.005,
+            "{name}: {:?}",
+            step.stability
+        );
+        for (g, r) in step.commanded_normal_forces.as_ref().unwrap().iter().zip(f) {
+            match (g, r) {
+                (Some(g), Some(r)) => assert!((g - r).abs() <= 0.05, "{name}: {g} vs {r}"),
+                (None, None) => {}
+                _ => panic!("{name}"),
+            }
+        }
+    }
+}
+
+/// Tumbling the 1 x 1 x 2 cuboid about its +x bottom edge reproduces paper case 2 at 30 degrees,
+/// for both finger placements.
+#[test]
+fn tumble_from_mesh_reproduces_case_2() {
+    use Mode::{Force as F, Position as P};
+    let o = object("cuboid_1x1x2.obj", Some(MassSpec::Mass(1.0)));
+    let params = ContactParams {
+        gravity: 9.8,
+        table_friction: 0.2,
+        finger_friction: 0.5,
+        max_normal_force: 10.0,
+        cone_edges: 6,
+    };
+    let bottom = resolve_face(&o, "t", None, Some([0.0, 0.0, -1.0])).unwrap();
+    let side = resolve_face(&o, "t", None, Some([1.0, 0.0, 0.0])).unwrap();
+    let start = Placement::resting(&o, bottom, 0.0, [0.0, 0.0]);
+    let edge = o.hull.edge_between(bottom, side).unwrap();
+    let (instants, end) = tumble(&o, &start, edge, 3).unwrap();
+    assert_eq!(instants.len(), 4);
+    assert!((instants[1].angle.to_degrees() - 30.0).abs() < 1e-9);
+    assert_eq!(end.face("t").unwrap(), side);
+    for (points, modes, z, f) in [
+        (
+            [[0.0, 0.5, 0.5], [0.0, -0.5, 0.5]],
+            [P, F],
+            2.550,
+            Some(8.83),
+        ),
+        ([[0.0, 0.0, 1.0], [0.5, 0.0, 0.5]], [P, P], 1.184, None),
+    ] {
+        let fingers = place_fingers(&o, "f", &points).unwrap();
+        let (scene, d) = analyse_instant(&o, &fingers, &instants[1], &params).unwrap();
+        let g = scene.gravity;
+        assert!(
+            (g[0] - 4.9).abs() < 1e-9 && (g[2] + 8.487048957).abs() < 1e-6,
+            "{g:?}"
+        );
+        let best = d.best().unwrap();
+        assert_eq!(best.modes, modes);
+        assert!(
+            (best.stability.unwrap() - z).abs() <= 0.005,
+            "{:?}",
+            best.stability
+        );
+        if let Some(f) = f {
+            assert!((best.forces.as_ref().unwrap()[1].unwrap() - f).abs() <= 0.05);
+        }
+    }
+}
+
+/// Kinematic consistency of a scripted plan: sticking contacts stay put in the world, fingers stay
+/// above the table, and a pivot keeps its sticking vertex fixed.
+#[test]
+fn scripted_instants_are_consistent() {
+    let s = script("walk_pivot.toml");
+    let e = s.expand(None).unwrap();
+    for w in e.instants.windows(2) {
+        let (a, b) = (&w[0].instant, &w[1].instant);
+        for (k, &v) in a.support.iter().enumerate() {
+            let sticking = a.velocities[k].norm() == 0.0;
+            if sticking
+                && b.support.contains(&v)
+                && a.primitive != graspless::states::Primitive::Slide
+            {
+                let pa = graspless::states::to_world(&a.pose, &s.object.hull.vertices[v]);
+                let pb = graspless::states::to_world(&b.pose, &s.object.hull.vertices[v]);
+                assert!(
+                    (pa - pb).norm() < 1e-9,
+                    "vertex {v} moved from {pa} to {pb}"
+                );
+            }
+        }
+    }
+    for inst in &e.instants {
+        for &v in &inst.instant.support {
+            let p = graspless::states::to_world(&inst.instant.pose, &s.object.hull.vertices[v]);
+            assert!(p.z.abs() < 1e-9, "support vertex {v} at height {}", p.z);
+        }
+        for v in &s.object.hull.vertices {
+            assert!(graspless::states::to_world(&inst.instant.pose, v).z > -1e-9);
+        }
+    }
+}
