@@ -242,3 +242,161 @@ fn usage_errors_exit_2() {
     let o = run(&["modes", "--min-stability", "nan", &scene("case1_push")]);
     assert_eq!(o.status.code(), Some(2));
 }
+
+fn example(path: &str) -> String {
+    format!("{}/{path}", env!("CARGO_MANIFEST_DIR"))
+}
+
+#[test]
+fn inspect_prints_faces_and_json() {
+    let o = run(&[
+        "inspect",
+        &example("models/pyramid_2x2x2.obj"),
+        "--mass",
+        "1",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let out = String::from_utf8(o.stdout).unwrap();
+    assert!(
+        out.contains("faces:") && out.contains("rolling angle"),
+        "{out}"
+    );
+    let o = run(&["inspect", "--json", &example("models/box.urdf")]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["mass"], 2.0);
+    assert_eq!(v["faces"].as_array().unwrap().len(), 6);
+    assert_eq!(v["edges"].as_array().unwrap().len(), 12);
+    let o = run(&["inspect", &example("models/l_block.obj")]);
+    assert!(stderr(&o).contains("not convex"));
+    let o = run(&["inspect", "/nonexistent/model.stl"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert_eq!(stderr(&o).lines().count(), 1);
+}
+
+#[test]
+fn run_writes_a_plan_that_modes_can_recheck() {
+    let plan_path = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("slide_pinch_plan.json");
+    let o = run(&[
+        "run",
+        &example("examples/scripts/slide_pinch.toml"),
+        "-o",
+        plan_path.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(String::from_utf8_lossy(&o.stdout).contains("every step stable"));
+    let plan: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&plan_path).unwrap()).unwrap();
+    assert_eq!(plan["format"], "graspless-plan/1");
+    assert_eq!(plan["status"], "found");
+    let steps = plan["steps"].as_array().unwrap();
+    assert_eq!(steps.last().unwrap()["primitive"], "rest");
+    // Re-check step 0's embedded scene with `graspless modes`.
+    let scene = temp_file("step0.json", &steps[0]["scene"].to_string());
+    let o = run(&["modes", "--json", scene.to_str().unwrap()]);
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["best"]["stability"], steps[0]["stability"]);
+    assert_eq!(v["best"]["modes"], steps[0]["modes"]);
+    // Same script, same plan bytes (but for the timing field).
+    let strip = |t: String| {
+        t.lines()
+            .filter(|l| !l.contains("\"seconds\""))
+            .collect::<Vec<_>>()
+            .join("\n")
+    };
+    let a = run(&["run", &example("examples/scripts/slide_pinch.toml")]);
+    let b = run(&["run", &example("examples/scripts/slide_pinch.toml")]);
+    assert_eq!(
+        strip(String::from_utf8(a.stdout).unwrap()),
+        strip(String::from_utf8(b.stdout).unwrap())
+    );
+}
+
+#[test]
+fn run_exits_1_when_an_instant_is_not_stable() {
+    // The tumble's first instant (edge contacts only, upright) cannot be held by this pinch.
+    let o = run(&["run", &example("examples/scripts/tumble_pinch.toml")]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(stderr(&o).contains("NOT every step"));
+}
+
+#[test]
+fn run_rejects_bad_scripts() {
+    let good = std::fs::read_to_string(example("examples/scripts/slide_pinch.toml"))
+        .unwrap()
+        .replace(
+            "../../models/",
+            &format!("{}/models/", env!("CARGO_MANIFEST_DIR")),
+        );
+    let cases = [
+        (
+            "noface.toml",
+            good.replace("down = [0.0, 0.0, -1.0]", "down = [0.3, 0.2, -1.0]"),
+            "start.down: no face has outward normal",
+        ),
+        (
+            "far.toml",
+            good.replace(
+                "[0.0, 1.0, 0.0], [0.0, -1.0, 0.0]",
+                "[0.0, 3.0, 0.0], [0.0, -1.0, 0.0]",
+            ),
+            "fingers.points[0]: point [0.0, 3.0, 0.0] is",
+        ),
+        (
+            "model.toml",
+            good.replace("cuboid_2x2x1.obj", "missing.obj"),
+            "missing.obj",
+        ),
+        (
+            "unknown.toml",
+            good.replace("distance = 1.0", "distance = 1.0\nspeed = 2.0"),
+            "unknown field `speed`",
+        ),
+        (
+            "bottom.toml",
+            good.replace(
+                "[0.0, 1.0, 0.0], [0.0, -1.0, 0.0]",
+                "[0.0, 0.0, -0.5], [0.0, -1.0, 0.0]",
+            ),
+            "sits on face",
+        ),
+    ];
+    for (name, text, want) in cases {
+        let p = temp_file(name, &text);
+        let o = run(&["run", p.to_str().unwrap()]);
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{name}: {err}");
+        assert_eq!(err.lines().count(), 1, "{name}: {err}");
+        assert!(err.contains(want), "{name}: {err}");
+    }
+}
+
+#[test]
+fn sweep_writes_csv_and_svg() {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR"));
+    let (csv, svg) = (dir.join("sweep.csv"), dir.join("sweep.svg"));
+    let o = run(&[
+        "sweep",
+        &example("examples/scripts/tumble_pinch.toml"),
+        "--steps",
+        "6",
+        "--csv",
+        csv.to_str().unwrap(),
+        "--svg",
+        svg.to_str().unwrap(),
+    ]);
+    assert_eq!(
+        o.status.code(),
+        Some(1),
+        "the upright instant is not stable: {}",
+        stderr(&o)
+    );
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    assert_eq!(lines[0], "angle_deg,modes,stability,force_0,force_1");
+    assert_eq!(lines.len(), 8);
+    assert!(lines[2].starts_with("15,PF,"), "{}", lines[2]);
+    assert!(lines[3].starts_with("30,PF,2.5495"), "{}", lines[3]);
+    let chart = std::fs::read_to_string(&svg).unwrap();
+    assert!(chart.starts_with("<svg") && chart.contains("P F"));
+}

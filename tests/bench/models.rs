@@ -1,0 +1,81 @@
+//! Benchmark of model loading and scripted analysis: `cargo bench --bench models`.
+//!
+//! For every file in `models/`: the median time to load it and build its object (mesh reading, mass
+//! properties, convex hull, faces, edges). For every script in `examples/scripts/`: the median time to
+//! load, expand and analyse it (mode determination on every instant).
+
+use std::path::Path;
+use std::time::{Duration, Instant};
+
+use graspless::geometry::MassSpec;
+use graspless::io::load_object;
+use graspless::plan::{Script, analyse};
+
+fn median(mut v: Vec<Duration>) -> Duration {
+    v.sort();
+    v[v.len() / 2]
+}
+
+fn files(dir: &str) -> Vec<std::path::PathBuf> {
+    let mut v: Vec<_> = std::fs::read_dir(Path::new(env!("CARGO_MANIFEST_DIR")).join(dir))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.is_file())
+        .collect();
+    v.sort();
+    v
+}
+
+fn main() {
+    let quick = !std::env::args().any(|a| a == "--bench");
+    let reps = if quick { 3 } else { 31 };
+    println!("load and build each model (median of {reps})");
+    println!(
+        "{:<24} {:>10} {:>6} {:>6} {:>6}",
+        "model", "ms", "verts", "faces", "edges"
+    );
+    for p in files("models") {
+        let mut times = Vec::new();
+        let mut counts = (0, 0, 0);
+        for _ in 0..reps {
+            let t = Instant::now();
+            let (o, _) = load_object(&p, Some(MassSpec::Mass(1.0))).unwrap();
+            times.push(t.elapsed());
+            counts = (
+                o.hull.vertices.len(),
+                o.hull.faces.len(),
+                o.hull.edges.len(),
+            );
+        }
+        let name = p.file_name().unwrap().to_string_lossy();
+        println!(
+            "{:<24} {:>10.3} {:>6} {:>6} {:>6}",
+            name,
+            median(times).as_secs_f64() * 1e3,
+            counts.0,
+            counts.1,
+            counts.2
+        );
+    }
+    println!("\nload, expand and analyse each script (median of {reps})");
+    println!("{:<24} {:>10} {:>6} {:>8}", "script", "ms", "steps", "LPs");
+    for p in files("examples/scripts") {
+        let mut times = Vec::new();
+        let mut counts = (0, 0);
+        for _ in 0..reps {
+            let t = Instant::now();
+            let (s, _) = Script::load(&p).unwrap();
+            let plan = analyse(&s, &s.expand(None).unwrap()).unwrap();
+            times.push(t.elapsed());
+            counts = (plan.steps.len(), plan.summary.lp_solves);
+        }
+        let name = p.file_name().unwrap().to_string_lossy();
+        println!(
+            "{:<24} {:>10.3} {:>6} {:>8}",
+            name,
+            median(times).as_secs_f64() * 1e3,
+            counts.0,
+            counts.1
+        );
+    }
+}
