@@ -291,3 +291,31 @@ fn scripted_instants_are_consistent() {
         }
     }
 }
+
+#[test]
+fn finger_candidates_lie_inside_faces() {
+    let o = object("pyramid_2x2x2.obj", Some(MassSpec::Mass(1.0)));
+    assert_eq!(
+        graspless::states::finger_candidates(&o, 1).len(),
+        o.hull.faces.len()
+    );
+    let c = graspless::states::finger_candidates(&o, 3);
+    // base: 1 + 8 targets x 2 levels = 17; each triangle: 1 + 6 x 2 = 13
+    assert_eq!(c.len(), 17 + 4 * 13);
+    for f in &c {
+        let face = &o.hull.faces[f.face];
+        assert!(
+            (face.normal.dot(&f.point) - face.height).abs() < 1e-12,
+            "on the plane"
+        );
+        let v = &face.vertices;
+        for k in 0..v.len() {
+            let (a, b) = (o.hull.vertices[v[k]], o.hull.vertices[v[(k + 1) % v.len()]]);
+            assert!(
+                (b - a).cross(&(f.point - a)).dot(&face.normal) > 1e-9,
+                "strictly inside"
+            );
+        }
+        assert_eq!(f.normal, -face.normal);
+    }
+}

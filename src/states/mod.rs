@@ -5,10 +5,12 @@
 //! of mass. Velocities are those of a unit-rate motion (1 m/s or 1 rad/s); only their directions
 //! matter to the mechanics.
 
+mod candidates;
 mod instant;
 mod motion;
 mod pose;
 
+pub use candidates::finger_candidates;
 pub use instant::{
     ContactParams, FingerPlacement, Instant, Primitive, SupportKind, TABLE_CLEARANCE,
 };
