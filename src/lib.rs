@@ -32,6 +32,7 @@ pub mod mechanics;
 pub mod modes;
 pub mod numeric;
 pub mod plan;
+pub mod planner;
 pub mod states;
 
 pub use error::{Error, Result};

@@ -400,3 +400,97 @@ fn sweep_writes_csv_and_svg() {
     let chart = std::fs::read_to_string(&svg).unwrap();
     assert!(chart.starts_with("<svg") && chart.contains("P F"));
 }
+
+#[test]
+fn plan_and_verify_exit_codes() {
+    let out = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("slide.plan.json");
+    let dot = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("slide.dot");
+    let o = run(&[
+        "plan",
+        &example("plans/slide.toml"),
+        "-o",
+        out.to_str().unwrap(),
+        "--dot",
+        dot.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(String::from_utf8_lossy(&o.stdout).contains("every step stable"));
+    assert!(
+        std::fs::read_to_string(&dot)
+            .unwrap()
+            .starts_with("digraph")
+    );
+    let o = run(&["verify", out.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    // A tampered plan fails verification with exit 1.
+    let text = std::fs::read_to_string(&out).unwrap().replacen(
+        "\"mode_switches\": 0",
+        "\"mode_switches\": 1",
+        1,
+    );
+    let bad = temp_file("tampered.plan.json", &text);
+    let o = run(&["verify", bad.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    // No plan: exit 1 with the reason.
+    let o = run(&[
+        "plan",
+        &example("plans/impossible.toml"),
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(1));
+    let err = stderr(&o);
+    assert!(
+        err.contains("no plan")
+            && err.contains("states explored")
+            && err.contains("most common rejection"),
+        "{err}"
+    );
+}
+
+#[test]
+fn bad_tasks_get_one_line_and_exit_2() {
+    let good = std::fs::read_to_string(example("plans/slide.toml"))
+        .unwrap()
+        .replace(
+            "../models/",
+            &format!("{}/models/", env!("CARGO_MANIFEST_DIR")),
+        );
+    let cases = [
+        (
+            "face.toml",
+            good.replace("[goal]\ndown = [0.0, 0.0, -1.0]", "[goal]\nface = 17"),
+            "goal.face: face 17 does not exist",
+        ),
+        (
+            "reach.toml",
+            good.replace("position = [1.0, 0.0]", "position = [100.0, 0.0]"),
+            "off the table's reach",
+        ),
+        (
+            "units.toml",
+            good.replace("slide_step = 0.25", "slide_step = 250.0"),
+            "planner.slide_step: must be in",
+        ),
+        (
+            "prim.toml",
+            good.replace("primitives = [\"slide\"]", "primitives = [\"fly\"]"),
+            "unknown primitive `fly`",
+        ),
+        (
+            "count.toml",
+            good.replace("count = 2", "count = 9"),
+            "1 to 4 fingers",
+        ),
+    ];
+    for (name, text, want) in cases {
+        let p = temp_file(name, &text);
+        let o = run(&["plan", p.to_str().unwrap()]);
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{name}: {err}");
+        assert_eq!(err.lines().count(), 1, "{name}: {err}");
+        assert!(err.contains(want), "{name}: {err}");
+    }
+    let o = run(&["verify", "/nonexistent/plan.json"]);
+    assert_eq!(o.status.code(), Some(2));
+}

@@ -6,6 +6,7 @@
 mod chart;
 mod inspect;
 mod modes;
+mod plan;
 mod run;
 mod table;
 
@@ -29,6 +30,10 @@ enum Command {
     Inspect(inspect::InspectArgs),
     /// Analyse a scripted motion (TOML) step by step and write the plan.
     Run(run::RunArgs),
+    /// Plan slides, tumbles and pivots from a start to a goal placement (task file, TOML).
+    Plan(plan::PlanArgs),
+    /// Re-check every step of a plan file (geometry, consistency, modes, summary).
+    Verify(plan::VerifyArgs),
     /// Modes along one tumble or pivot tilt at fine angular steps (table, CSV, SVG chart).
     Sweep(run::SweepArgs),
 }
@@ -56,6 +61,8 @@ pub fn run() -> ExitCode {
         Command::Inspect(args) => inspect::run(&args),
         Command::Run(args) => run::run(&args),
         Command::Sweep(args) => run::sweep(&args),
+        Command::Plan(args) => plan::run(&args),
+        Command::Verify(args) => plan::verify(&args),
     };
     match result {
         Ok(Outcome::Success) => ExitCode::SUCCESS,

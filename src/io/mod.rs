@@ -4,6 +4,7 @@ mod model_file;
 mod report;
 mod scene_file;
 mod script_file;
+mod task_file;
 
 pub use model_file::{CYLINDER_SIDES, LoadedModel, load_model, load_object};
 pub use report::{CombinationReport, ModesReport, SolutionReport};
@@ -14,3 +15,4 @@ pub use script_file::{
     AnalysisSection, EnvironmentSection, FingersSection, MotionSpec, ObjectSection, ScriptSpec,
     StartSection, VertexRef,
 };
+pub use task_file::{PlannerSection, TaskFingers, TaskPlacement, TaskSpec};

@@ -1,0 +1,109 @@
+//! `graspless plan` and `graspless verify`.
+
+use std::io::{IsTerminal, Write};
+use std::path::PathBuf;
+use std::time::{Duration, Instant};
+
+use anyhow::{Context, Result};
+use clap::Args;
+
+use super::Outcome;
+use graspless::io::{parse, read_text};
+use graspless::plan::{Plan, PlanStatus};
+use graspless::planner::{Task, plan, to_dot, verify_plan};
+
+#[derive(Debug, Args)]
+pub(crate) struct PlanArgs {
+    /// Task file (TOML).
+    task: PathBuf,
+    /// Write the plan (JSON) here; the step table then goes to stdout. Without it the plan goes to
+    /// stdout and the table to stderr.
+    #[arg(short, long, value_name = "PLAN")]
+    output: Option<PathBuf>,
+    /// Write the explored contact-state graph (Graphviz DOT) here.
+    #[arg(long, value_name = "FILE")]
+    dot: Option<PathBuf>,
+}
+
+#[derive(Debug, Args)]
+pub(crate) struct VerifyArgs {
+    /// Plan file (JSON).
+    plan: PathBuf,
+}
+
+pub(crate) fn run(args: &PlanArgs) -> Result<Outcome> {
+    let task = Task::load(&args.task)?;
+    let start = Instant::now();
+    let mut last = start;
+    let interactive = std::io::stderr().is_terminal();
+    let mut shown = false;
+    let mut progress = |expanded: usize| {
+        if interactive && last.elapsed() >= Duration::from_secs(1) {
+            last = Instant::now();
+            shown = true;
+            eprint!(
+                "\rsearching: {expanded} states expanded, {:.0} s",
+                start.elapsed().as_secs_f64()
+            );
+        }
+    };
+    let (plan_file, result) = plan(&task, &mut progress)?;
+    if shown {
+        eprintln!();
+    }
+    if let Some(path) = &args.dot {
+        std::fs::write(path, to_dot(&task, &result))
+            .with_context(|| format!("{}: cannot write", path.display()))?;
+    }
+    let json = serde_json::to_string_pretty(&plan_file)? + "\n";
+    let mut table: Box<dyn Write> = match &args.output {
+        Some(path) => {
+            std::fs::write(path, &json)
+                .with_context(|| format!("{}: cannot write", path.display()))?;
+            Box::new(std::io::stdout().lock())
+        }
+        None => {
+            std::io::stdout().lock().write_all(json.as_bytes())?;
+            Box::new(std::io::stderr().lock())
+        }
+    };
+    if plan_file.status == PlanStatus::Found {
+        super::run::write_steps(&mut table, &plan_file)?;
+        writeln!(
+            table,
+            "  {} states expanded, {} edges checked",
+            result.stats.expanded, result.stats.checked
+        )?;
+        Ok(Outcome::Success)
+    } else {
+        let why = result.gave_up.as_deref().unwrap_or("search ended");
+        let common = result
+            .stats
+            .most_common_rejection()
+            .map_or("none".to_string(), |(r, n)| format!("{r} ({n} times)"));
+        eprintln!(
+            "no plan for {}: {why}; {} states explored, {} edges checked; most common rejection: {common}",
+            task.name, result.stats.expanded, result.stats.checked
+        );
+        Ok(Outcome::Negative)
+    }
+}
+
+pub(crate) fn verify(args: &VerifyArgs) -> Result<Outcome> {
+    let plan: Plan = parse(&args.plan, &read_text(&args.plan)?)?;
+    let problems = verify_plan(&plan);
+    if problems.is_empty() {
+        println!(
+            "{}: {} steps verified",
+            args.plan.display(),
+            plan.steps.len()
+        );
+        Ok(Outcome::Success)
+    } else {
+        for p in &problems {
+            eprintln!("{}: {p}", args.plan.display());
+        }
+        eprintln!("{}: {} problems", args.plan.display(), problems.len());
+        Ok(Outcome::Negative)
+    }
+}

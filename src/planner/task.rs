@@ -1,0 +1,295 @@
+//! A task file resolved against its model: the discretised planning problem.
+
+use std::path::Path;
+
+use crate::error::{Error, Result};
+use crate::geometry::{MassSpec, RigidObject};
+use crate::io::{TaskPlacement, TaskSpec, load_object, parse, read_text};
+use crate::plan::{place_fingers, resolve_face};
+use crate::states::{ContactParams, FingerPlacement, finger_candidates};
+
+/// Half-width (m) of the square workspace the centre of mass must stay in (table reach).
+pub const DEFAULT_WORKSPACE: f64 = 5.0;
+
+/// The allowed primitives.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Primitives {
+    /// Slides along the 8 lattice directions (and a final straight approach).
+    pub slide: bool,
+    /// Rotations by the yaw step (and a final rotation to the goal yaw).
+    pub rotate: bool,
+    /// Tumbles onto adjacent faces.
+    pub tumble: bool,
+    /// Pivot macros: tilt up, pivot about one endpoint, tilt down.
+    pub pivot: bool,
+}
+
+/// The goal region.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Goal {
+    /// Resting face.
+    pub face: usize,
+    /// Centre-of-mass position (m).
+    pub position: [f64; 2],
+    /// Accepted distance (m).
+    pub tolerance: f64,
+    /// Required yaw (rad) and accepted error (rad), if any.
+    pub yaw: Option<(f64, f64)>,
+}
+
+/// A resolved planning task.
+#[derive(Debug, Clone)]
+pub struct Task {
+    /// Name.
+    pub name: String,
+    /// The object.
+    pub object: RigidObject,
+    /// Contact parameters.
+    pub params: ContactParams,
+    /// Number of fingers.
+    pub finger_count: usize,
+    /// Candidate finger points.
+    pub candidates: Vec<FingerPlacement>,
+    /// Start: face, position (m), yaw (rad).
+    pub start: (usize, [f64; 2], f64),
+    /// Goal.
+    pub goal: Goal,
+    /// Allowed primitives.
+    pub primitives: Primitives,
+    /// Slide step (m).
+    pub slide_step: f64,
+    /// Rotation step (rad).
+    pub yaw_step: f64,
+    /// Tumble and tilt sub-steps.
+    pub substeps: usize,
+    /// Pivot stance tilt (rad).
+    pub pivot_tilt: f64,
+    /// Pivot rotation (rad).
+    pub pivot_angle: f64,
+    /// Required stability of every instant.
+    pub min_stability: f64,
+    /// Cost per mode switch.
+    pub mode_switch_cost: f64,
+    /// Cost per relocation.
+    pub relocation_cost: f64,
+    /// Expansion limit.
+    pub max_expansions: usize,
+    /// Workspace half-width (m): the centre of mass stays within `|x|, |y| <= workspace`.
+    pub workspace: f64,
+}
+
+fn check(field: &str, v: f64, lo: f64, hi: f64, unit: &str) -> Result<f64> {
+    if v.is_finite() && v > lo && v <= hi {
+        Ok(v)
+    } else {
+        Err(Error::invalid(
+            field,
+            format!("must be in ({lo}, {hi}] {unit} (got {v})"),
+        ))
+    }
+}
+
+fn nonneg(field: &str, v: f64) -> Result<f64> {
+    if v.is_finite() && v >= 0.0 {
+        Ok(v)
+    } else {
+        Err(Error::invalid(
+            field,
+            format!("must be a number >= 0 (got {v})"),
+        ))
+    }
+}
+
+fn in_workspace(field: &str, p: [f64; 2], w: f64) -> Result<[f64; 2]> {
+    if p.iter().all(|c| c.is_finite() && c.abs() <= w) {
+        Ok(p)
+    } else {
+        Err(Error::invalid(
+            field,
+            format!("position {p:?} is off the table's reach (|x|, |y| <= {w} m)"),
+        ))
+    }
+}
+
+impl Task {
+    /// Load and validate a task file.
+    pub fn load(path: &Path) -> Result<Task> {
+        let spec: TaskSpec = parse(path, &read_text(path)?)?;
+        Task::from_spec(&spec, path.parent().unwrap_or(Path::new("."))).map_err(|e| e.in_file(path))
+    }
+
+    /// Resolve a parsed task; the model path is relative to `base`.
+    pub fn from_spec(spec: &TaskSpec, base: &Path) -> Result<Task> {
+        let mass = match (spec.object.mass, spec.object.density) {
+            (Some(m), None) => Some(MassSpec::Mass(check(
+                "object.mass",
+                m,
+                0.0,
+                f64::MAX,
+                "kg",
+            )?)),
+            (None, Some(d)) => Some(MassSpec::Density(check(
+                "object.density",
+                d,
+                0.0,
+                f64::MAX,
+                "kg/m^3",
+            )?)),
+            (None, None) => None,
+            _ => {
+                return Err(Error::invalid(
+                    "object",
+                    "give `mass` or `density`, not both",
+                ));
+            }
+        };
+        let (object, _) = load_object(&base.join(&spec.object.model), mass)?;
+        let p = &spec.planner;
+        let size = object.radius();
+        let workspace = DEFAULT_WORKSPACE.max(4.0 * size);
+        let params = ContactParams {
+            gravity: check(
+                "environment.gravity",
+                spec.environment.gravity,
+                0.0,
+                1000.0,
+                "m/s^2",
+            )?,
+            table_friction: nonneg("environment.friction", spec.environment.friction)?,
+            finger_friction: nonneg("fingers.friction", spec.fingers.friction)?,
+            max_normal_force: nonneg("fingers.max_normal_force", spec.fingers.max_normal_force)?,
+            cone_edges: spec.environment.cone_edges,
+        };
+        let f = &spec.fingers;
+        if f.count == 0 || f.count > 4 {
+            return Err(Error::invalid(
+                "fingers.count",
+                format!("the planner supports 1 to 4 fingers (got {})", f.count),
+            ));
+        }
+        let candidates = match &f.candidates {
+            Some(points) => place_fingers(&object, "fingers.candidates", points)?,
+            None => {
+                if f.grid == 0 || f.grid > 10 {
+                    return Err(Error::invalid(
+                        "fingers.grid",
+                        format!("must be 1 to 10 (got {})", f.grid),
+                    ));
+                }
+                finger_candidates(&object, f.grid)
+            }
+        };
+        if candidates.len() < f.count {
+            return Err(Error::invalid(
+                "fingers",
+                format!(
+                    "{} candidate points for {} fingers",
+                    candidates.len(),
+                    f.count
+                ),
+            ));
+        }
+        let start_face = resolve_face(&object, "start", spec.start.face, spec.start.down)?;
+        let goal_face = resolve_face(&object, "goal", spec.goal.face, spec.goal.down)?;
+        let placement = |field: &str, t: &TaskPlacement| {
+            in_workspace(&format!("{field}.position"), t.position, workspace)
+        };
+        let start_pos = placement("start", &spec.start)?;
+        let goal_pos = placement("goal", &spec.goal)?;
+        let tol = check(
+            "goal.position_tolerance",
+            spec.goal.position_tolerance,
+            0.0,
+            workspace,
+            "m",
+        )?;
+        let goal_yaw = match spec.goal.yaw_deg {
+            Some(y) if y.is_finite() => Some((
+                y.to_radians(),
+                check(
+                    "goal.yaw_tolerance_deg",
+                    spec.goal.yaw_tolerance_deg,
+                    0.0,
+                    180.0,
+                    "deg",
+                )?
+                .to_radians(),
+            )),
+            Some(y) => {
+                return Err(Error::invalid(
+                    "goal.yaw_deg",
+                    format!("must be finite (got {y})"),
+                ));
+            }
+            None => None,
+        };
+        let mut prims = Primitives {
+            slide: false,
+            rotate: false,
+            tumble: false,
+            pivot: false,
+        };
+        for (i, name) in p.primitives.iter().enumerate() {
+            match name.as_str() {
+                "slide" => prims.slide = true,
+                "rotate" => prims.rotate = true,
+                "tumble" => prims.tumble = true,
+                "pivot" => prims.pivot = true,
+                "relocate" => {}
+                other => {
+                    return Err(Error::invalid(
+                        format!("planner.primitives[{i}]"),
+                        format!(
+                            "unknown primitive `{other}` (slide, rotate, tumble, pivot, relocate)"
+                        ),
+                    ));
+                }
+            }
+        }
+        let start_yaw = spec.start.yaw_deg.unwrap_or(0.0);
+        if !start_yaw.is_finite() {
+            return Err(Error::invalid("start.yaw_deg", "must be finite"));
+        }
+        let substeps = p.tumble_substeps;
+        if substeps == 0 || substeps > 90 {
+            return Err(Error::invalid(
+                "planner.tumble_substeps",
+                format!("must be 1 to 90 (got {substeps})"),
+            ));
+        }
+        Ok(Task {
+            name: spec.name.clone(),
+            params,
+            finger_count: f.count,
+            candidates,
+            start: (start_face, start_pos, start_yaw.to_radians()),
+            goal: Goal {
+                face: goal_face,
+                position: goal_pos,
+                tolerance: tol,
+                yaw: goal_yaw,
+            },
+            primitives: prims,
+            slide_step: check("planner.slide_step", p.slide_step, 0.0, workspace, "m")?,
+            yaw_step: check("planner.yaw_step_deg", p.yaw_step_deg, 0.0, 180.0, "deg")?
+                .to_radians(),
+            substeps,
+            pivot_tilt: check("planner.pivot_tilt_deg", p.pivot_tilt_deg, 0.0, 89.0, "deg")?
+                .to_radians(),
+            pivot_angle: check(
+                "planner.pivot_angle_deg",
+                p.pivot_angle_deg,
+                0.0,
+                180.0,
+                "deg",
+            )?
+            .to_radians(),
+            min_stability: nonneg("planner.min_stability", p.min_stability)?,
+            mode_switch_cost: nonneg("planner.mode_switch_cost", p.mode_switch_cost)?,
+            relocation_cost: nonneg("planner.relocation_cost", p.relocation_cost)?,
+            max_expansions: p.max_expansions.max(1),
+            workspace,
+            object,
+        })
+    }
+}
