@@ -34,5 +34,6 @@ pub mod numeric;
 pub mod plan;
 pub mod planner;
 pub mod states;
+pub mod validate;
 
 pub use error::{Error, Result};

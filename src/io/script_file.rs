@@ -36,6 +36,23 @@ pub struct ObjectSection {
     pub density: Option<f64>,
 }
 
+impl ObjectSection {
+    /// The mass specification: `mass` or `density` (validated), `None` when neither is given.
+    pub fn mass_spec(&self) -> crate::error::Result<Option<crate::geometry::MassSpec>> {
+        use crate::geometry::MassSpec;
+        use crate::validate::positive;
+        match (self.mass, self.density) {
+            (Some(m), None) => Ok(Some(MassSpec::Mass(positive("object.mass", m)?))),
+            (None, Some(d)) => Ok(Some(MassSpec::Density(positive("object.density", d)?))),
+            (None, None) => Ok(None),
+            (Some(_), Some(_)) => Err(crate::error::Error::invalid(
+                "object",
+                "give `mass` or `density`, not both",
+            )),
+        }
+    }
+}
+
 /// Table and gravity.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]

@@ -5,12 +5,13 @@ use std::path::Path;
 use nalgebra::Vector3;
 
 use crate::error::{Error, Result};
-use crate::geometry::{MassSpec, RigidObject};
+use crate::geometry::RigidObject;
 use crate::io::{MotionSpec, ScriptSpec, VertexRef, load_object, parse, read_text};
 use crate::states::{
     ContactParams, FingerPlacement, Instant, Placement, Stance, pivot, rotate, slide, tilt_down,
     tilt_up, tumble,
 };
+use crate::validate::{nonneg, positive};
 
 /// How far (m, relative to the object's size) a finger point may be from the hull before snapping is
 /// reported as an error.
@@ -234,28 +235,6 @@ pub fn place_fingers(
         .collect()
 }
 
-fn positive(field: &str, v: f64) -> Result<f64> {
-    if v.is_finite() && v > 0.0 {
-        Ok(v)
-    } else {
-        Err(Error::invalid(
-            field,
-            format!("must be a positive number (got {v})"),
-        ))
-    }
-}
-
-fn nonneg(field: &str, v: f64) -> Result<f64> {
-    if v.is_finite() && v >= 0.0 {
-        Ok(v)
-    } else {
-        Err(Error::invalid(
-            field,
-            format!("must be a number >= 0 (got {v})"),
-        ))
-    }
-}
-
 impl Script {
     /// Load a script file; returns the script and warnings for the user.
     pub fn load(path: &Path) -> Result<(Script, Vec<String>)> {
@@ -277,17 +256,7 @@ impl Script {
         base: &Path,
         default_name: &str,
     ) -> Result<(Script, Vec<String>)> {
-        let mass = match (spec.object.mass, spec.object.density) {
-            (Some(m), None) => Some(MassSpec::Mass(positive("object.mass", m)?)),
-            (None, Some(d)) => Some(MassSpec::Density(positive("object.density", d)?)),
-            (None, None) => None,
-            (Some(_), Some(_)) => {
-                return Err(Error::invalid(
-                    "object",
-                    "give `mass` or `density`, not both",
-                ));
-            }
-        };
+        let mass = spec.object.mass_spec()?;
         let (object, warnings) = load_object(&base.join(&spec.object.model), mass)?;
         let env = &spec.environment;
         let params = ContactParams {

@@ -411,26 +411,23 @@ impl<'a> Search<'a> {
         }
         let goal = &task.goal;
         if task.primitives.slide {
-            for k in 0..8 {
-                let a = std::f64::consts::FRAC_PI_4 * k as f64;
-                let dir = [a.cos(), a.sin()];
-                let dist = task.slide_step;
-                push(
-                    Transition::Slide { dir, dist },
-                    slide(obj, &from, dir, dist),
-                    dist,
-                    0.0,
-                    fingers.clone(),
-                    stats,
-                );
-            }
+            // The 8 lattice directions, plus a straight approach when on the goal face.
+            let mut slides: Vec<([f64; 2], f64)> = (0..8)
+                .map(|k| {
+                    let a = std::f64::consts::FRAC_PI_4 * k as f64;
+                    ([a.cos(), a.sin()], task.slide_step)
+                })
+                .collect();
             let d = [goal.position[0] - s.pos[0], goal.position[1] - s.pos[1]];
             let dist = (d[0] * d[0] + d[1] * d[1]).sqrt();
             if s.face == goal.face && dist > goal.tolerance && dist > 1e-9 {
-                let dir = [d[0] / dist, d[1] / dist];
+                slides.push(([d[0] / dist, d[1] / dist], dist));
+            }
+            for (dir, dist) in slides {
+                let r = slide(obj, &from, dir, dist);
                 push(
                     Transition::Slide { dir, dist },
-                    slide(obj, &from, dir, dist),
+                    r,
                     dist,
                     0.0,
                     fingers.clone(),

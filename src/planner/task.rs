@@ -3,10 +3,11 @@
 use std::path::Path;
 
 use crate::error::{Error, Result};
-use crate::geometry::{MassSpec, RigidObject};
+use crate::geometry::RigidObject;
 use crate::io::{TaskPlacement, TaskSpec, load_object, parse, read_text};
 use crate::plan::{place_fingers, resolve_face};
 use crate::states::{ContactParams, FingerPlacement, finger_candidates};
+use crate::validate::{in_range, nonneg};
 
 /// Half-width (m) of the square workspace the centre of mass must stay in (table reach).
 pub const DEFAULT_WORKSPACE: f64 = 5.0;
@@ -78,28 +79,6 @@ pub struct Task {
     pub workspace: f64,
 }
 
-fn check(field: &str, v: f64, lo: f64, hi: f64, unit: &str) -> Result<f64> {
-    if v.is_finite() && v > lo && v <= hi {
-        Ok(v)
-    } else {
-        Err(Error::invalid(
-            field,
-            format!("must be in ({lo}, {hi}] {unit} (got {v})"),
-        ))
-    }
-}
-
-fn nonneg(field: &str, v: f64) -> Result<f64> {
-    if v.is_finite() && v >= 0.0 {
-        Ok(v)
-    } else {
-        Err(Error::invalid(
-            field,
-            format!("must be a number >= 0 (got {v})"),
-        ))
-    }
-}
-
 fn in_workspace(field: &str, p: [f64; 2], w: f64) -> Result<[f64; 2]> {
     if p.iter().all(|c| c.is_finite() && c.abs() <= w) {
         Ok(p)
@@ -120,35 +99,13 @@ impl Task {
 
     /// Resolve a parsed task; the model path is relative to `base`.
     pub fn from_spec(spec: &TaskSpec, base: &Path) -> Result<Task> {
-        let mass = match (spec.object.mass, spec.object.density) {
-            (Some(m), None) => Some(MassSpec::Mass(check(
-                "object.mass",
-                m,
-                0.0,
-                f64::MAX,
-                "kg",
-            )?)),
-            (None, Some(d)) => Some(MassSpec::Density(check(
-                "object.density",
-                d,
-                0.0,
-                f64::MAX,
-                "kg/m^3",
-            )?)),
-            (None, None) => None,
-            _ => {
-                return Err(Error::invalid(
-                    "object",
-                    "give `mass` or `density`, not both",
-                ));
-            }
-        };
+        let mass = spec.object.mass_spec()?;
         let (object, _) = load_object(&base.join(&spec.object.model), mass)?;
         let p = &spec.planner;
         let size = object.radius();
         let workspace = DEFAULT_WORKSPACE.max(4.0 * size);
         let params = ContactParams {
-            gravity: check(
+            gravity: in_range(
                 "environment.gravity",
                 spec.environment.gravity,
                 0.0,
@@ -196,7 +153,7 @@ impl Task {
         };
         let start_pos = placement("start", &spec.start)?;
         let goal_pos = placement("goal", &spec.goal)?;
-        let tol = check(
+        let tol = in_range(
             "goal.position_tolerance",
             spec.goal.position_tolerance,
             0.0,
@@ -206,7 +163,7 @@ impl Task {
         let goal_yaw = match spec.goal.yaw_deg {
             Some(y) if y.is_finite() => Some((
                 y.to_radians(),
-                check(
+                in_range(
                     "goal.yaw_tolerance_deg",
                     spec.goal.yaw_tolerance_deg,
                     0.0,
@@ -270,13 +227,13 @@ impl Task {
                 yaw: goal_yaw,
             },
             primitives: prims,
-            slide_step: check("planner.slide_step", p.slide_step, 0.0, workspace, "m")?,
-            yaw_step: check("planner.yaw_step_deg", p.yaw_step_deg, 0.0, 180.0, "deg")?
+            slide_step: in_range("planner.slide_step", p.slide_step, 0.0, workspace, "m")?,
+            yaw_step: in_range("planner.yaw_step_deg", p.yaw_step_deg, 0.0, 180.0, "deg")?
                 .to_radians(),
             substeps,
-            pivot_tilt: check("planner.pivot_tilt_deg", p.pivot_tilt_deg, 0.0, 89.0, "deg")?
+            pivot_tilt: in_range("planner.pivot_tilt_deg", p.pivot_tilt_deg, 0.0, 89.0, "deg")?
                 .to_radians(),
-            pivot_angle: check(
+            pivot_angle: in_range(
                 "planner.pivot_angle_deg",
                 p.pivot_angle_deg,
                 0.0,

@@ -72,6 +72,26 @@ impl Placement {
     }
 }
 
+/// World velocities of `vertices` for a unit-rate turn about the vertical axis through `center`, in
+/// the sense of `angle` (counter-clockwise seen from above when positive).
+fn turning_velocities(
+    object: &RigidObject,
+    pose: &Isometry3<f64>,
+    vertices: &[usize],
+    center: &Vector3<f64>,
+    angle: f64,
+) -> Vec<Vector3<f64>> {
+    let w = Vector3::z() * angle.signum();
+    vertices
+        .iter()
+        .map(|&v| {
+            let mut r = to_world(pose, &object.hull.vertices[v]) - center;
+            r.z = 0.0;
+            w.cross(&r)
+        })
+        .collect()
+}
+
 /// Slide `distance` (m) along the horizontal unit `direction`: one instant (the mechanics is the same
 /// all along a straight slide), every support vertex sliding with the object's velocity.
 pub fn slide(
@@ -109,16 +129,8 @@ pub fn rotate(
 ) -> Result<(Vec<Instant>, Placement)> {
     let face = from.face("rotate")?;
     let c = Vector3::new(center[0], center[1], 0.0);
-    let w = Vector3::z() * angle.signum();
     let support = object.hull.faces[face].vertices.clone();
-    let velocities = support
-        .iter()
-        .map(|&v| {
-            let mut r = to_world(&from.pose, &object.hull.vertices[v]) - c;
-            r.z = 0.0;
-            w.cross(&r)
-        })
-        .collect();
+    let velocities = turning_velocities(object, &from.pose, &support, &c, angle);
     let instant = Instant {
         primitive: Primitive::Rotate,
         pose: from.pose,
@@ -310,16 +322,7 @@ pub fn pivot(
         )));
     }
     let c = to_world(&from.pose, &object.hull.vertices[about]);
-    let w = Vector3::z() * angle.signum();
-    let velocities = e
-        .vertices
-        .iter()
-        .map(|&v| {
-            let mut r = to_world(&from.pose, &object.hull.vertices[v]) - c;
-            r.z = 0.0;
-            w.cross(&r)
-        })
-        .collect();
+    let velocities = turning_velocities(object, &from.pose, &e.vertices, &c, angle);
     let instant = Instant {
         primitive: Primitive::Pivot,
         pose: from.pose,

@@ -1,0 +1,39 @@
+//! Checks of user-supplied numbers, with errors that name the field.
+
+use crate::error::{Error, Result};
+
+/// `v` must be finite and `>= 0`.
+pub fn nonneg(field: &str, v: f64) -> Result<f64> {
+    if v.is_finite() && v >= 0.0 {
+        Ok(v)
+    } else {
+        Err(Error::invalid(
+            field,
+            format!("must be a number >= 0 (got {v})"),
+        ))
+    }
+}
+
+/// `v` must be finite and `> 0`.
+pub fn positive(field: &str, v: f64) -> Result<f64> {
+    if v.is_finite() && v > 0.0 {
+        Ok(v)
+    } else {
+        Err(Error::invalid(
+            field,
+            format!("must be a positive number (got {v})"),
+        ))
+    }
+}
+
+/// `v` must lie in `(lo, hi]` (in `unit`, named in the message).
+pub fn in_range(field: &str, v: f64, lo: f64, hi: f64, unit: &str) -> Result<f64> {
+    if v.is_finite() && v > lo && v <= hi {
+        Ok(v)
+    } else {
+        Err(Error::invalid(
+            field,
+            format!("must be in ({lo}, {hi}] {unit} (got {v})"),
+        ))
+    }
+}
