@@ -63,6 +63,38 @@ enum Stop {
     Limit,
 }
 
+/// A dense simplex tableau, row-major in one allocation; `t[i]` is row `i`.
+struct Tableau {
+    width: usize,
+    data: Vec<f64>,
+}
+
+impl Tableau {
+    fn new(rows: usize, width: usize) -> Tableau {
+        Tableau {
+            width,
+            data: vec![0.0; rows * width],
+        }
+    }
+
+    fn rows(&self) -> usize {
+        self.data.len() / self.width
+    }
+}
+
+impl std::ops::Index<usize> for Tableau {
+    type Output = [f64];
+    fn index(&self, i: usize) -> &[f64] {
+        &self.data[i * self.width..(i + 1) * self.width]
+    }
+}
+
+impl std::ops::IndexMut<usize> for Tableau {
+    fn index_mut(&mut self, i: usize) -> &mut [f64] {
+        &mut self.data[i * self.width..(i + 1) * self.width]
+    }
+}
+
 /// A [`LinearProgram`] in the dense form of [`DenseSystem`]: free variables are split into two
 /// non-negative columns (`x = x+ - x-`).
 #[derive(Debug, Clone)]
@@ -215,7 +247,7 @@ impl DenseSystem {
         let n_art = needs_art.iter().filter(|b| **b).count();
         let width = n + ml + n_art + 1;
         let rhs = width - 1;
-        let mut t = vec![vec![0.0; width]; m];
+        let mut t = Tableau::new(m, width);
         let mut basis = vec![0usize; m];
         let mut art = n + ml;
         for i in 0..m {
@@ -269,7 +301,7 @@ impl DenseSystem {
             for (i, &b) in basis.iter().enumerate() {
                 if b < n && cost2[b] != 0.0 {
                     let f = cost2[b];
-                    for (v, tv) in cost2.iter_mut().zip(&t[i]) {
+                    for (v, tv) in cost2.iter_mut().zip(t[i].iter()) {
                         *v -= f * tv;
                     }
                 }
@@ -297,12 +329,12 @@ impl DenseSystem {
 
 /// Pivot with Bland's rule until no column `< enter_limit` has a negative reduced cost.
 fn run(
-    t: &mut [Vec<f64>],
+    t: &mut Tableau,
     cost: &mut [f64],
     basis: &mut [usize],
     enter_limit: usize,
 ) -> Result<(), Stop> {
-    let m = t.len();
+    let m = t.rows();
     let rhs = cost.len() - 1;
     let mut pivot_row = vec![0.0; cost.len()];
     for pivot in 0..MAX_PIVOTS {
@@ -345,7 +377,8 @@ fn run(
             *v /= p;
         }
         pivot_row.copy_from_slice(&t[r]);
-        for (i, row) in t.iter_mut().enumerate() {
+        let width = t.width;
+        for (i, row) in t.data.chunks_exact_mut(width).enumerate() {
             if i != r && row[enter] != 0.0 {
                 let f = row[enter];
                 for (v, pv) in row.iter_mut().zip(&pivot_row) {

@@ -51,7 +51,7 @@ struct Checker<'a> {
     /// one per position finger (`n . k <= f_max`).
     system: DenseSystem,
     /// The same with a leading variable `t` and wrench rows `G k - t l = -q` (column filled per call).
-    ray_system: DenseSystem,
+    ray_system: RefCell<DenseSystem>,
     force_fingers: Vec<usize>,
     position_limits: Vec<f64>,
     pool: RefCell<Vec<Basis>>,
@@ -100,7 +100,7 @@ impl<'a> Checker<'a> {
         Checker {
             statics,
             system,
-            ray_system,
+            ray_system: RefCell::new(ray_system),
             force_fingers,
             position_limits,
             pool: RefCell::new(Vec::new()),
@@ -196,7 +196,7 @@ impl<'a> Checker<'a> {
     /// Estimate of how far the ray along `l` reaches into the resisted set (`t` with `t l`
     /// resisted), used only to pick the directions that are likely to bind.
     fn reach(&self, l: &Vector6<f64>, forces: &[Option<f64>]) -> f64 {
-        let mut sys = self.ray_system.clone();
+        let mut sys = self.ray_system.borrow_mut();
         for r in 0..6 {
             sys.a_eq[r][0] = -l[r];
         }
