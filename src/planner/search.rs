@@ -239,6 +239,8 @@ pub struct Search<'a> {
     phi_min: f64,
     rate_min: f64,
     yaw_rate_min: f64,
+    /// Worker threads for edge checks (the available cores, read once).
+    threads: usize,
 }
 
 fn combinations(n: usize, k: usize) -> Vec<Vec<usize>> {
@@ -301,6 +303,7 @@ impl<'a> Search<'a> {
             phi_min,
             rate_min,
             yaw_rate_min,
+            threads: std::thread::available_parallelism().map_or(1, |n| n.get()),
         }
     }
 
@@ -530,55 +533,56 @@ impl<'a> Search<'a> {
         out
     }
 
-    /// Admissible mode vectors of one instant (cached by its scene).
-    fn choices(
-        &mut self,
+    /// The scene of an instant and its cache key.
+    fn scene_of(
+        &self,
         instant: &Instant,
         fingers: &[FingerPlacement],
-        stats: &mut SearchStats,
-    ) -> Result<Rc<Vec<Choice>>> {
+    ) -> Result<(SceneSpec, String)> {
         let scene = instant.scene(&self.task.object, fingers, &self.task.params)?;
         let spec = clean_scene(SceneSpec::from(&scene));
         let key = scene_key(&spec);
-        if let Some(c) = self.cache.get(&key) {
-            return Ok(c.clone());
+        Ok((spec, key))
+    }
+
+    /// Evaluate the scenes not yet cached (in parallel over the available cores; each result depends
+    /// only on its scene, so the outcome does not depend on the thread count) and cache them.
+    fn evaluate(&mut self, scenes: &[(SceneSpec, String)], stats: &mut SearchStats) -> Result<()> {
+        let mut todo: Vec<&(SceneSpec, String)> = Vec::new();
+        for s in scenes {
+            if !self.cache.contains_key(&s.1) && !todo.iter().any(|t| t.1 == s.1) {
+                todo.push(s);
+            }
         }
-        let analyzer = Analyzer::new(spec.to_scene()?);
         let min = self.task.min_stability;
-        // Pruned determination first: if even the best vector misses min_stability, no vector reaches
-        // it (the best is the maximum), and the exhaustive evaluation is not needed.
-        let quick = analyzer.determine(&DetermineOptions::default())?;
-        stats.lp_solves += quick.lp_solves;
-        if quick
-            .best()
-            .and_then(|c| c.stability)
-            .is_none_or(|z| z <= 0.0 || z < min - 1e-9)
-        {
-            let none = Rc::new(Vec::new());
-            self.cache.insert(key, none.clone());
-            return Ok(none);
-        }
-        let d = analyzer.determine(&DetermineOptions {
-            exhaustive: true,
-            ..Default::default()
-        })?;
-        stats.lp_solves += d.lp_solves;
-        let c: Vec<Choice> = d
-            .combinations
-            .iter()
-            .filter(|c| c.status == Status::Evaluated)
-            .filter_map(|c| {
-                let z = c.stability?;
-                (z > 0.0 && z >= min - 1e-9).then(|| Choice {
-                    modes: c.modes.clone(),
-                    stability: z,
-                    forces: c.forces.clone().unwrap_or_default(),
-                })
+        let threads = self.threads.min(todo.len());
+        let results: Vec<Result<(Vec<Choice>, usize)>> = if threads <= 1 {
+            todo.iter().map(|s| admissible(&s.0, min)).collect()
+        } else {
+            let chunk = todo.len().div_ceil(threads);
+            std::thread::scope(|sc| {
+                let handles: Vec<_> = todo
+                    .chunks(chunk)
+                    .map(|part| {
+                        sc.spawn(move || {
+                            part.iter()
+                                .map(|s| admissible(&s.0, min))
+                                .collect::<Vec<_>>()
+                        })
+                    })
+                    .collect();
+                handles
+                    .into_iter()
+                    .flat_map(|h| h.join().unwrap_or_else(|p| std::panic::resume_unwind(p)))
+                    .collect()
             })
-            .collect();
-        let c = Rc::new(c);
-        self.cache.insert(key, c.clone());
-        Ok(c)
+        };
+        for (s, r) in todo.iter().zip(results) {
+            let (choices, lps) = r?;
+            stats.lp_solves += lps;
+            self.cache.insert(s.1.clone(), Rc::new(choices));
+        }
+        Ok(())
     }
 
     /// Check a tentative edge: per final mode vector, the fewest switches and the choices.
@@ -590,7 +594,6 @@ impl<'a> Search<'a> {
     ) -> Result<Vec<(usize, Vec<Choice>)>> {
         stats.checked += 1;
         let fingers = self.placements(t.end.fingers.as_deref().unwrap_or(&[]));
-        let mut layers: Vec<Rc<Vec<Choice>>> = Vec::with_capacity(t.instants.len());
         for inst in &t.instants {
             if let Err(e) = inst.check_fingers(&self.task.object, &fingers) {
                 stats.reject(format!(
@@ -600,15 +603,31 @@ impl<'a> Search<'a> {
                 ));
                 return Ok(Vec::new());
             }
-            let c = self.choices(inst, &fingers, stats)?;
-            if c.is_empty() {
-                stats.reject(format!(
-                    "{}: an instant below min_stability",
-                    t.transition.name()
-                ));
-                return Ok(Vec::new());
-            }
-            layers.push(c);
+        }
+        let scenes = t
+            .instants
+            .iter()
+            .map(|i| self.scene_of(i, &fingers))
+            .collect::<Result<Vec<_>>>()?;
+        // The first instant alone first (most rejections happen there: lifting off a face), then
+        // the rest together.
+        self.evaluate(&scenes[..1.min(scenes.len())], stats)?;
+        if scenes.first().is_some_and(|s| self.cache[&s.1].is_empty()) {
+            stats.reject(format!(
+                "{}: an instant below min_stability",
+                t.transition.name()
+            ));
+            return Ok(Vec::new());
+        }
+        self.evaluate(&scenes, stats)?;
+        let layers: Vec<Rc<Vec<Choice>>> =
+            scenes.iter().map(|s| self.cache[&s.1].clone()).collect();
+        if layers.iter().any(|l| l.is_empty()) {
+            stats.reject(format!(
+                "{}: an instant below min_stability",
+                t.transition.name()
+            ));
+            return Ok(Vec::new());
         }
         // Dynamic programme: (switches, -sum of stability) per choice of the current layer.
         let mut best: Vec<(usize, f64, Vec<usize>)> = layers[0]
@@ -803,6 +822,39 @@ impl<'a> Search<'a> {
 
 fn short(s: &str) -> String {
     s.split(": ").last().unwrap_or(s).to_string()
+}
+
+/// The admissible mode vectors of a scene (stable and reaching `min`), and the LPs solved.
+fn admissible(spec: &SceneSpec, min: f64) -> Result<(Vec<Choice>, usize)> {
+    let analyzer = Analyzer::new(spec.to_scene()?);
+    // Pruned determination first: if even the best vector misses min_stability, no vector reaches
+    // it (the best is the maximum), and the exhaustive evaluation is not needed.
+    let quick = analyzer.determine(&DetermineOptions::default())?;
+    if quick
+        .best()
+        .and_then(|c| c.stability)
+        .is_none_or(|z| z <= 0.0 || z < min - 1e-9)
+    {
+        return Ok((Vec::new(), quick.lp_solves));
+    }
+    let d = analyzer.determine(&DetermineOptions {
+        exhaustive: true,
+        ..Default::default()
+    })?;
+    let choices = d
+        .combinations
+        .iter()
+        .filter(|c| c.status == Status::Evaluated)
+        .filter_map(|c| {
+            let z = c.stability?;
+            (z > 0.0 && z >= min - 1e-9).then(|| Choice {
+                modes: c.modes.clone(),
+                stability: z,
+                forces: c.forces.clone().unwrap_or_default(),
+            })
+        })
+        .collect();
+    Ok((choices, quick.lp_solves + d.lp_solves))
 }
 
 /// A cache key for a scene: its JSON with numbers rounded to 1e-9.
