@@ -20,7 +20,9 @@
 //! ```
 //!
 //! Modules: [`mechanics`] (contacts, cones, wrenches, scenes), [`lp`] (the solver adapter),
-//! [`modes`] (the mode engine), [`io`] (files and reports).
+//! [`modes`] (the mode engine), [`geometry`] (meshes, mass properties, hulls), [`states`] (poses,
+//! contact states, primitives), [`plan`] (plan files, scripted motions, sweeps), [`planner`] (tasks,
+//! search, verification), [`io`] (files and reports).
 
 #![warn(missing_docs)]
 

@@ -9,7 +9,7 @@ use serde::Serialize;
 
 use super::Outcome;
 use graspless::geometry::MassSpec;
-use graspless::io::load_object;
+use graspless::io::{load_model, object_from_model};
 use graspless::numeric::{clean, clean3};
 
 #[derive(Debug, Args)]
@@ -67,19 +67,10 @@ pub(crate) fn run(args: &InspectArgs) -> Result<Outcome> {
     {
         anyhow::bail!("--mass/--density: must be a positive number (got {v})");
     }
-    let is_urdf = args
-        .model
-        .extension()
-        .is_some_and(|e| e.eq_ignore_ascii_case("urdf"));
-    let result = load_object(&args.model, spec);
-    let (object, warnings) = match result {
-        Err(graspless::Error::Syntax { message, .. })
-            if !is_urdf && spec.is_none() && message.starts_with("no mass") =>
-        {
-            load_object(&args.model, Some(MassSpec::Mass(1.0)))?
-        }
-        other => other?,
-    };
+    let model = load_model(&args.model)?;
+    // Without a mass: the URDF inertial, else 1 kg.
+    let spec = spec.or_else(|| model.inertial.is_none().then_some(MassSpec::Mass(1.0)));
+    let (object, warnings) = object_from_model(&args.model, model, spec)?;
     for w in &warnings {
         eprintln!("warning: {w}");
     }

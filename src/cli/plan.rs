@@ -33,6 +33,9 @@ pub(crate) struct VerifyArgs {
 
 pub(crate) fn run(args: &PlanArgs) -> Result<Outcome> {
     let task = Task::load(&args.task)?;
+    for w in &task.warnings {
+        eprintln!("warning: {w}");
+    }
     let start = Instant::now();
     let mut last = start;
     let interactive = std::io::stderr().is_terminal();

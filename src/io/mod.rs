@@ -6,7 +6,7 @@ mod scene_file;
 mod script_file;
 mod task_file;
 
-pub use model_file::{CYLINDER_SIDES, LoadedModel, load_model, load_object};
+pub use model_file::{CYLINDER_SIDES, LoadedModel, load_model, load_object, object_from_model};
 pub use report::{CombinationReport, ModesReport, SolutionReport};
 pub use scene_file::{
     EnvironmentSpec, FingerSpec, Format, ObjectSpec, SceneSpec, load_scene, parse, read_text,

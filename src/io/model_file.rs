@@ -227,7 +227,15 @@ pub fn load_object(
     path: &Path,
     spec: Option<crate::geometry::MassSpec>,
 ) -> Result<(crate::geometry::RigidObject, Vec<String>)> {
-    let model = load_model(path)?;
+    object_from_model(path, load_model(path)?, spec)
+}
+
+/// [`load_object`] for a model already read from `path`.
+pub fn object_from_model(
+    path: &Path,
+    model: LoadedModel,
+    spec: Option<crate::geometry::MassSpec>,
+) -> Result<(crate::geometry::RigidObject, Vec<String>)> {
     let mass = match (spec, model.inertial) {
         (Some(spec), _) => {
             MassProperties::of_mesh(&model.mesh, spec).map_err(|e| e.in_file(path))?

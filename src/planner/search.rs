@@ -9,7 +9,7 @@
 //! direction with the same fingers is solved once.
 
 use std::cmp::Ordering;
-use std::collections::{BTreeMap, BinaryHeap, HashMap};
+use std::collections::{BTreeMap, BinaryHeap, HashMap, HashSet};
 use std::rc::Rc;
 
 use nalgebra::Vector3;
@@ -690,7 +690,7 @@ impl<'a> Search<'a> {
         let mut tentatives: Vec<Tentative> = Vec::new();
         let mut heap = BinaryHeap::new();
         let mut best_g: HashMap<Key, f64> = HashMap::new();
-        let mut closed: HashMap<Key, ()> = HashMap::new();
+        let mut closed: HashSet<Key> = HashSet::new();
         let mut tick = 0u64;
         let root = State {
             face: task.start.0,
@@ -784,7 +784,7 @@ impl<'a> Search<'a> {
                 });
             }
             let key = node.state.key(false);
-            if closed.insert(key, ()).is_some() {
+            if !closed.insert(key) {
                 continue;
             }
             if stats.expanded >= task.max_expansions {

@@ -77,6 +77,8 @@ pub struct Task {
     pub max_expansions: usize,
     /// Workspace half-width (m): the centre of mass stays within `|x|, |y| <= workspace`.
     pub workspace: f64,
+    /// Warnings for the user (e.g. a non-convex model was hulled).
+    pub warnings: Vec<String>,
 }
 
 fn in_workspace(field: &str, p: [f64; 2], w: f64) -> Result<[f64; 2]> {
@@ -100,7 +102,7 @@ impl Task {
     /// Resolve a parsed task; the model path is relative to `base`.
     pub fn from_spec(spec: &TaskSpec, base: &Path) -> Result<Task> {
         let mass = spec.object.mass_spec()?;
-        let (object, _) = load_object(&base.join(&spec.object.model), mass)?;
+        let (object, warnings) = load_object(&base.join(&spec.object.model), mass)?;
         let p = &spec.planner;
         let size = object.radius();
         let workspace = DEFAULT_WORKSPACE.max(4.0 * size);
@@ -247,6 +249,7 @@ impl Task {
             max_expansions: p.max_expansions.max(1),
             workspace,
             object,
+            warnings,
         })
     }
 }
