@@ -33,6 +33,7 @@ pub mod lp;
 pub mod mechanics;
 pub mod modes;
 pub mod numeric;
+pub mod parallel;
 pub mod plan;
 pub mod planner;
 pub mod states;

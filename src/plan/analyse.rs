@@ -29,28 +29,10 @@ pub fn analyse_instant(
 pub fn analyse(script: &Script, expansion: &Expansion) -> Result<Plan> {
     let clock = Clock::now();
     let items = &expansion.instants;
-    let threads = std::thread::available_parallelism()
-        .map_or(1, |n| n.get())
-        .min(items.len().max(1));
-    let chunk = items.len().div_ceil(threads).max(1);
-    let results: Vec<Result<(SceneSpec, Determination)>> = std::thread::scope(|s| {
-        let handles: Vec<_> = items
-            .chunks(chunk)
-            .map(|part| {
-                s.spawn(move || {
-                    part.iter()
-                        .map(|e| {
-                            analyse_instant(&script.object, &e.fingers, &e.instant, &script.params)
-                        })
-                        .collect::<Vec<_>>()
-                })
-            })
-            .collect();
-        handles
-            .into_iter()
-            .flat_map(|h| h.join().unwrap_or_else(|p| std::panic::resume_unwind(p)))
-            .collect()
-    });
+    let results: Vec<Result<(SceneSpec, Determination)>> =
+        crate::parallel::map_in_order(items, crate::parallel::available_threads(), |e| {
+            analyse_instant(&script.object, &e.fingers, &e.instant, &script.params)
+        });
     let mut steps = Vec::with_capacity(items.len());
     let mut previous: Option<Vec<Mode>> = None;
     let (mut switches, mut lp_solves) = (0, 0);

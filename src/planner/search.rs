@@ -303,7 +303,7 @@ impl<'a> Search<'a> {
             phi_min,
             rate_min,
             yaw_rate_min,
-            threads: std::thread::available_parallelism().map_or(1, |n| n.get()),
+            threads: crate::parallel::available_threads(),
         }
     }
 
@@ -555,28 +555,7 @@ impl<'a> Search<'a> {
             }
         }
         let min = self.task.min_stability;
-        let threads = self.threads.min(todo.len());
-        let results: Vec<Result<(Vec<Choice>, usize)>> = if threads <= 1 {
-            todo.iter().map(|s| admissible(&s.0, min)).collect()
-        } else {
-            let chunk = todo.len().div_ceil(threads);
-            std::thread::scope(|sc| {
-                let handles: Vec<_> = todo
-                    .chunks(chunk)
-                    .map(|part| {
-                        sc.spawn(move || {
-                            part.iter()
-                                .map(|s| admissible(&s.0, min))
-                                .collect::<Vec<_>>()
-                        })
-                    })
-                    .collect();
-                handles
-                    .into_iter()
-                    .flat_map(|h| h.join().unwrap_or_else(|p| std::panic::resume_unwind(p)))
-                    .collect()
-            })
-        };
+        let results = crate::parallel::map_in_order(&todo, self.threads, |s| admissible(&s.0, min));
         for (s, r) in todo.iter().zip(results) {
             let (choices, lps) = r?;
             stats.lp_solves += lps;
