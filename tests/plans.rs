@@ -189,3 +189,24 @@ fn verify_catches_tampering() {
     below.steps[2].pose.position[2] -= 0.2;
     assert!(!verify_plan(&below).is_empty(), "below the table");
 }
+
+/// The plan does not depend on the number of threads checking edges.
+#[test]
+fn plans_do_not_depend_on_the_thread_count() {
+    use graspless::planner::{Search, build_plan};
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("plans");
+    let task = Task::load(&dir.join("pivot_walk.toml")).unwrap();
+    let one = Search::new(&task).with_threads(1).run(&mut |_| {}).unwrap();
+    let four = Search::new(&task).with_threads(4).run(&mut |_| {}).unwrap();
+    let (mut a, mut b) = (
+        build_plan(&task, &one, 0.0).unwrap(),
+        build_plan(&task, &four, 0.0).unwrap(),
+    );
+    assert_eq!(one.stats, four.stats);
+    a.summary.seconds = 0.0;
+    b.summary.seconds = 0.0;
+    assert_eq!(
+        serde_json::to_string(&a).unwrap(),
+        serde_json::to_string(&b).unwrap()
+    );
+}

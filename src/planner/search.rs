@@ -307,6 +307,13 @@ impl<'a> Search<'a> {
         }
     }
 
+    /// Use `threads` worker threads for edge checks (default: the available cores). The result does
+    /// not depend on it.
+    pub fn with_threads(mut self, threads: usize) -> Search<'a> {
+        self.threads = threads.max(1);
+        self
+    }
+
     fn placements(&self, set: &[usize]) -> Vec<FingerPlacement> {
         set.iter()
             .map(|&i| self.task.candidates[i].clone())
