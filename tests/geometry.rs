@@ -319,3 +319,20 @@ fn finger_candidates_lie_inside_faces() {
         assert_eq!(f.normal, -face.normal);
     }
 }
+
+/// Every scripted plan passes `verify` (geometry, consistency, modes, summary), stable or not.
+#[test]
+fn scripted_plans_verify() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/scripts");
+    let mut names: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .collect();
+    names.sort();
+    for p in names {
+        let (s, _) = Script::load(&p).unwrap();
+        let plan = analyse(&s, &s.expand(None).unwrap()).unwrap();
+        let problems = graspless::planner::verify_plan(&plan);
+        assert!(problems.is_empty(), "{}: {problems:?}", p.display());
+    }
+}
