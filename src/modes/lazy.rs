@@ -231,8 +231,18 @@ fn seed_directions(
     dirs: &[Vector6<f64>],
     forces: &[Option<f64>],
 ) -> Vec<usize> {
-    let reach = checker.ranked(dirs, 0..dirs.len(), forces);
+    // Exact reaches of the 12 axis directions only; then the other directions are merely checked at
+    // the smallest axis reach: those not resisted there bind first, the most violated first.
+    let axes = 12.min(dirs.len());
+    let reach = checker.ranked(dirs, 0..axes, forces);
     let min = reach[0].0;
+    if min.is_finite() && min > 0.0 && dirs.len() > axes {
+        let axis_set: Vec<usize> = (0..axes).collect();
+        let violated = checker.violated(dirs, &axis_set, min, forces);
+        if !violated.is_empty() {
+            return violated.into_iter().take(SEED_MAX).collect();
+        }
+    }
     let limit = if min > 0.0 { min * SEED_RATIO } else { min };
     let mut seeds: Vec<usize> = reach
         .iter()
