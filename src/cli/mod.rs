@@ -24,7 +24,7 @@ struct Cli {
 
 #[derive(Debug, Subcommand)]
 enum Command {
-    /// Determine finger control modes for contact scenes (TOML or JSON, DESIGN section 4).
+    /// Determine finger control modes for contact scenes (TOML or JSON; schema in the README).
     Modes(modes::ModesArgs),
     /// Show a model's mass properties, hull faces (with rest stability), edges and vertices.
     Inspect(inspect::InspectArgs),

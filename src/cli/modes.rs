@@ -15,7 +15,7 @@ pub(crate) struct ModesArgs {
     /// Scene files (.toml or .json).
     #[arg(required = true, value_name = "SCENE")]
     scenes: Vec<PathBuf>,
-    /// Print one JSON object per scene on its own line (DESIGN section 4) instead of tables.
+    /// Print one JSON object per scene on its own line instead of tables.
     #[arg(long)]
     json: bool,
     /// Evaluate every mode vector (no pruning).
