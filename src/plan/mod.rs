@@ -7,7 +7,7 @@ mod sweep;
 
 pub use analyse::{analyse, analyse_instant};
 pub use model::{
-    FingerRecord, PLAN_FORMAT, Plan, PlanObject, PlanStatus, PoseRecord, Step, Summary,
+    FingerRecord, PLAN_FORMAT, Plan, PlanObject, PlanStatus, PoseRecord, Step, StepList, Summary,
     SupportRecord, clean_scene,
 };
 pub use script::{

@@ -196,6 +196,87 @@ impl Step {
     }
 }
 
+/// The steps of a plan as they are recorded: numbered in order, each with its mode switches against
+/// the previous step.
+#[derive(Debug, Default)]
+pub struct StepList {
+    steps: Vec<Step>,
+    previous: Option<Vec<Mode>>,
+}
+
+impl StepList {
+    /// An empty list.
+    pub fn new() -> StepList {
+        StepList::default()
+    }
+
+    /// Record an analysed instant with its chosen `(modes, forces, stability)` (`None`: no admissible
+    /// mode vector).
+    pub fn push(
+        &mut self,
+        instant: &Instant,
+        fingers: &[FingerPlacement],
+        scene: SceneSpec,
+        best: Option<(Vec<Mode>, Vec<Option<f64>>, f64)>,
+    ) {
+        let switches = match (&self.previous, &best) {
+            (Some(p), Some((m, _, _))) if p.len() == m.len() => {
+                p.iter().zip(m).filter(|(a, b)| a != b).count()
+            }
+            _ => 0,
+        };
+        self.previous = best.as_ref().map(|b| b.0.clone());
+        let index = self.steps.len();
+        self.steps
+            .push(Step::record(index, instant, fingers, scene, best, switches));
+    }
+
+    /// Mode switches so far.
+    pub fn mode_switches(&self) -> usize {
+        self.steps.iter().map(|s| s.mode_switches).sum()
+    }
+
+    /// The plan of these steps; the summary's counts are taken from the steps.
+    #[allow(clippy::too_many_arguments)]
+    pub fn into_plan(
+        self,
+        task: &str,
+        status: PlanStatus,
+        object: &RigidObject,
+        cost: f64,
+        expanded: usize,
+        lp_solves: usize,
+        seconds: f64,
+    ) -> Plan {
+        let steps = self.steps;
+        let min_stability = steps
+            .iter()
+            .map(|s| s.stability)
+            .try_fold(f64::INFINITY, |m, z| z.map(|z| m.min(z)))
+            .filter(|m| m.is_finite());
+        Plan {
+            format: PLAN_FORMAT.to_string(),
+            task: task.to_string(),
+            status,
+            object: PlanObject::from(object),
+            summary: Summary {
+                cost: crate::numeric::tidy(cost),
+                steps: steps.len(),
+                mode_switches: steps.iter().map(|s| s.mode_switches).sum(),
+                relocations: steps
+                    .iter()
+                    .filter(|s| s.primitive == Primitive::Relocate)
+                    .count(),
+                min_stability,
+                expanded,
+                lp_solves,
+                seconds: (seconds * 1e3).round() / 1e3,
+            },
+            steps,
+        }
+    }
+}
+
 /// Clean rounding noise from every number of a scene (see [`clean`]).
 pub fn clean_scene(mut s: SceneSpec) -> SceneSpec {
     let t3 = |v: &mut [f64; 3]| v.iter_mut().for_each(|x| *x = clean(*x));

@@ -2,11 +2,10 @@
 
 use std::fmt::Write;
 
-use super::search::{Node, SearchResult, Transition};
+use super::search::{Node, SearchResult};
 use super::task::Task;
 use crate::io::SceneSpec;
-use crate::modes::Mode;
-use crate::plan::{PLAN_FORMAT, Plan, PlanObject, PlanStatus, Step, Summary, clean_scene};
+use crate::plan::{Plan, PlanStatus, StepList, clean_scene};
 use crate::states::FingerPlacement;
 
 /// The plan of a search result (`no_plan` with no steps when the search failed).
@@ -18,14 +17,8 @@ pub fn build_plan(task: &Task, result: &SearchResult, seconds: f64) -> crate::er
         cur = result.nodes[i].parent;
     }
     path.reverse();
-    let mut steps = Vec::new();
-    let mut previous: Option<Vec<Mode>> = None;
-    let (mut switches, mut relocations) = (0, 0);
-    let mut min_stability = f64::INFINITY;
+    let mut steps = StepList::new();
     for node in &path {
-        if matches!(node.transition, Some(Transition::Relocate(_))) {
-            relocations += 1;
-        }
         let fingers: Vec<FingerPlacement> = node
             .state
             .fingers
@@ -34,48 +27,33 @@ pub fn build_plan(task: &Task, result: &SearchResult, seconds: f64) -> crate::er
             .map(|&i| task.candidates[i].clone())
             .collect();
         for (inst, choice) in node.instants.iter().zip(&node.choices) {
-            let scene = clean_scene(SceneSpec::from(&inst.scene(
-                &task.object,
-                &fingers,
-                &task.params,
-            )?));
-            let sw = previous.as_ref().map_or(0, |p| {
-                p.iter().zip(&choice.modes).filter(|(a, b)| a != b).count()
-            });
-            switches += sw;
-            min_stability = min_stability.min(choice.stability);
-            previous = Some(choice.modes.clone());
-            let best = Some((
+            let scene = inst.scene(&task.object, &fingers, &task.params)?;
+            let best = (
                 choice.modes.clone(),
                 choice.forces.clone(),
                 choice.stability,
-            ));
-            steps.push(Step::record(steps.len(), inst, &fingers, scene, best, sw));
+            );
+            steps.push(
+                inst,
+                &fingers,
+                clean_scene(SceneSpec::from(&scene)),
+                Some(best),
+            );
         }
     }
-    let found = result.goal.is_some();
-    let cost = result.goal.map_or(0.0, |g| result.nodes[g].g);
-    Ok(Plan {
-        format: PLAN_FORMAT.to_string(),
-        task: task.name.clone(),
-        status: if found {
-            PlanStatus::Found
-        } else {
-            PlanStatus::NoPlan
-        },
-        object: PlanObject::from(&task.object),
-        summary: Summary {
-            cost: crate::numeric::tidy(cost),
-            steps: steps.len(),
-            mode_switches: switches,
-            relocations,
-            min_stability: min_stability.is_finite().then_some(min_stability),
-            expanded: result.stats.expanded,
-            lp_solves: result.stats.lp_solves,
-            seconds: (seconds * 1e3).round() / 1e3,
-        },
-        steps,
-    })
+    let (status, cost) = match result.goal {
+        Some(g) => (PlanStatus::Found, result.nodes[g].g),
+        None => (PlanStatus::NoPlan, 0.0),
+    };
+    Ok(steps.into_plan(
+        &task.name,
+        status,
+        &task.object,
+        cost,
+        result.stats.expanded,
+        result.stats.lp_solves,
+        seconds,
+    ))
 }
 
 /// The explored contact-state graph in Graphviz DOT (checked states and the motions between them; the
