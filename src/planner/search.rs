@@ -446,29 +446,25 @@ impl<'a> Search<'a> {
             }
         }
         if task.primitives.rotate {
+            // Both yaw steps, plus a rotation straight to the goal yaw when on the goal face.
             let c = [s.pos[0], s.pos[1]];
-            for angle in [task.yaw_step, -task.yaw_step] {
+            let mut angles = vec![task.yaw_step, -task.yaw_step];
+            if let Some((y, tol)) = goal.yaw {
+                let angle = wrap(y - s.yaw);
+                if s.face == goal.face && angle.abs() > tol {
+                    angles.push(angle);
+                }
+            }
+            for angle in angles {
+                let r = rotate(obj, &from, angle, c);
                 push(
                     Transition::Rotate { angle },
-                    rotate(obj, &from, angle, c),
+                    r,
                     angle.abs(),
                     0.0,
                     fingers.clone(),
                     stats,
                 );
-            }
-            if let Some((y, tol)) = goal.yaw {
-                let angle = wrap(y - s.yaw);
-                if s.face == goal.face && angle.abs() > tol {
-                    push(
-                        Transition::Rotate { angle },
-                        rotate(obj, &from, angle, c),
-                        angle.abs(),
-                        0.0,
-                        fingers.clone(),
-                        stats,
-                    );
-                }
             }
         }
         let face_edges: Vec<usize> = (0..obj.hull.edges.len())
