@@ -1,5 +1,7 @@
 //! Models, mass properties, hulls, contact states and the mesh-derived paper cases.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 
 use graspless::geometry::{MassSpec, RigidObject};
@@ -323,13 +325,7 @@ fn finger_candidates_lie_inside_faces() {
 /// Every scripted plan passes `verify` (geometry, consistency, modes, summary), stable or not.
 #[test]
 fn scripted_plans_verify() {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/scripts");
-    let mut names: Vec<_> = std::fs::read_dir(&dir)
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .collect();
-    names.sort();
-    for p in names {
+    for p in common::project_files("examples/scripts", Some("toml")) {
         let (s, _) = Script::load(&p).unwrap();
         let plan = analyse(&s, &s.expand(None).unwrap()).unwrap();
         let problems = graspless::planner::verify_plan(&plan);

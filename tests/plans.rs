@@ -4,20 +4,15 @@
 //!
 //! Regenerate the expected plans with `GRASPLESS_BLESS=1 cargo test --release --test plans`.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 
 use graspless::plan::{Plan, PlanStatus};
 use graspless::planner::{Task, plan, verify_plan};
 
 fn tasks() -> Vec<PathBuf> {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("plans");
-    let mut v: Vec<PathBuf> = std::fs::read_dir(&dir)
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
-        .collect();
-    v.sort();
-    v
+    common::project_files("plans", Some("toml"))
 }
 
 fn close(a: f64, b: f64, tol: f64) -> bool {

@@ -4,7 +4,9 @@
 //! properties, convex hull, faces, edges). For every script in `examples/scripts/`: the median time to
 //! load, expand and analyse it (mode determination on every instant).
 
-use std::path::Path;
+#[path = "../common/mod.rs"]
+mod common;
+
 use std::time::{Duration, Instant};
 
 use graspless::geometry::MassSpec;
@@ -16,16 +18,6 @@ fn median(mut v: Vec<Duration>) -> Duration {
     v[v.len() / 2]
 }
 
-fn files(dir: &str) -> Vec<std::path::PathBuf> {
-    let mut v: Vec<_> = std::fs::read_dir(Path::new(env!("CARGO_MANIFEST_DIR")).join(dir))
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .filter(|p| p.is_file())
-        .collect();
-    v.sort();
-    v
-}
-
 fn main() {
     let quick = !std::env::args().any(|a| a == "--bench");
     let reps = if quick { 3 } else { 31 };
@@ -34,7 +26,7 @@ fn main() {
         "{:<24} {:>10} {:>6} {:>6} {:>6}",
         "model", "ms", "verts", "faces", "edges"
     );
-    for p in files("models") {
+    for p in common::project_files("models", None) {
         let mut times = Vec::new();
         let mut counts = (0, 0, 0);
         for _ in 0..reps {
@@ -59,7 +51,7 @@ fn main() {
     }
     println!("\nload, expand and analyse each script (median of {reps})");
     println!("{:<24} {:>10} {:>6} {:>8}", "script", "ms", "steps", "LPs");
-    for p in files("examples/scripts") {
+    for p in common::project_files("examples/scripts", None) {
         let mut times = Vec::new();
         let mut counts = (0, 0);
         for _ in 0..reps {

@@ -4,6 +4,9 @@
 //! generated candidate grids 1-4 and with 3 fingers instead of 2 (grid 1; grid 2 took 228 s and is
 //! left out), to show how the search grows.
 
+#[path = "../common/mod.rs"]
+mod common;
+
 use std::path::Path;
 use std::time::Instant;
 
@@ -24,12 +27,7 @@ fn run(task: &Task) -> (f64, usize, usize, bool, usize) {
 
 fn main() {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("plans");
-    let mut tasks: Vec<_> = std::fs::read_dir(&dir)
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
-        .collect();
-    tasks.sort();
+    let tasks = common::project_files("plans", Some("toml"));
     println!("planning every task in plans/ (one run each, release)");
     println!(
         "{:<22} {:>9} {:>9} {:>9} {:>7}",

@@ -77,3 +77,16 @@ pub fn random_box_scene(rng: &mut Rng, fingers: usize) -> Scene {
         .collect();
     Scene::new(mass, inertia, [0.0, 0.0, -9.8], None, 6, &env, &fingers).expect("valid scene")
 }
+
+/// The files in the project folder `dir` (e.g. `"plans"`), optionally only those ending in `.ext`,
+/// sorted by path.
+pub fn project_files(dir: &str, ext: Option<&str>) -> Vec<std::path::PathBuf> {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(dir);
+    let mut v: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.is_file() && ext.is_none_or(|x| p.extension().is_some_and(|e| e == x)))
+        .collect();
+    v.sort();
+    v
+}
