@@ -34,6 +34,7 @@ pub mod mechanics;
 pub mod modes;
 pub mod numeric;
 pub mod parallel;
+pub mod placement;
 pub mod plan;
 pub mod planner;
 pub mod states;

@@ -70,24 +70,42 @@ pub(crate) fn run(args: &PlanArgs) -> Result<Outcome> {
             Box::new(std::io::stderr().lock())
         }
     };
+    let st = &result.stats;
+    let counts = format!(
+        "{} states expanded, {} motions checked, {} finger sets decided ({} by the finger rules, {} by cuts, {} by the all-position bound, {} by the mode engine rejected; {} admitted), {} LPs",
+        st.expanded,
+        st.checked,
+        st.placement.sets_decided,
+        st.placement.rejected_by_rule,
+        st.placement.rejected_by_cut,
+        st.placement.rejected_by_bound,
+        st.placement.rejected_by_engine,
+        st.placement.admitted,
+        st.lp_solves
+    );
     if plan_file.status == PlanStatus::Found {
         super::run::write_steps(&mut table, &plan_file)?;
-        writeln!(
-            table,
-            "  {} states expanded, {} edges checked",
-            result.stats.expanded, result.stats.checked
-        )?;
+        if let Some(lb) = plan_file.summary.cost_lower_bound {
+            writeln!(
+                table,
+                "  optimal cost lies in [{lb:.4}, {:.4}]",
+                plan_file.summary.cost
+            )?;
+        }
+        if let Some(why) = &result.gave_up {
+            writeln!(table, "  search stopped early: {why}; the plan may not be the best")?;
+        }
+        writeln!(table, "  {counts}")?;
         Ok(Outcome::Success)
     } else {
         let why = result.gave_up.as_deref().unwrap_or("search ended");
-        let common = result
-            .stats
-            .most_common_rejection()
-            .map_or("none".to_string(), |(r, n)| format!("{r} ({n} times)"));
-        eprintln!(
-            "no plan for {}: {why}; {} states explored, {} edges checked; most common rejection: {common}",
-            task.name, result.stats.expanded, result.stats.checked
-        );
+        eprintln!("no plan for {}: {why}", task.name);
+        if let Some(d) = &result.diagnosis {
+            eprintln!("  {}", d.message());
+        } else if let Some(((name, r), n)) = st.most_common_rejection() {
+            eprintln!("  most common rejection: {name}: {} ({n} times)", r.describe());
+        }
+        eprintln!("  {counts}");
         Ok(Outcome::Negative)
     }
 }

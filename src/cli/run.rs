@@ -202,7 +202,7 @@ pub(crate) fn sweep(args: &SweepArgs) -> Result<Outcome> {
     }
     let all_stable = rows.iter().all(|r| {
         r.stability
-            .is_some_and(|z| z > 0.0 && z >= script.min_stability)
+            .is_some_and(|z| graspless::modes::meets_stability(z, script.min_stability))
     });
     Ok(if all_stable {
         Outcome::Success

@@ -46,7 +46,13 @@ fn default_relocation_cost() -> f64 {
     2.0
 }
 fn default_max_expansions() -> usize {
-    4000
+    20_000
+}
+fn default_max_set_checks() -> u64 {
+    200_000
+}
+fn default_time_limit() -> f64 {
+    60.0
 }
 
 /// Fingers of a task.
@@ -126,6 +132,12 @@ pub struct PlannerSection {
     /// Search limit: states expanded before giving up with "no plan".
     #[serde(default = "default_max_expansions")]
     pub max_expansions: usize,
+    /// Work limit: (motion, finger set) pairs the placement module may decide.
+    #[serde(default = "default_max_set_checks")]
+    pub max_set_checks: u64,
+    /// Time limit (s) of the search; when it is hit the result depends on the machine's speed.
+    #[serde(default = "default_time_limit")]
+    pub time_limit_s: f64,
 }
 
 impl Default for PlannerSection {
@@ -141,6 +153,8 @@ impl Default for PlannerSection {
             mode_switch_cost: default_switch_cost(),
             relocation_cost: default_relocation_cost(),
             max_expansions: default_max_expansions(),
+            max_set_checks: default_max_set_checks(),
+            time_limit_s: default_time_limit(),
         }
     }
 }

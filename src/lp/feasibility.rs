@@ -194,13 +194,70 @@ impl DenseSystem {
         b_eq: &[f64],
         b_le: &[f64],
     ) -> Result<(Vec<f64>, Option<Basis>), Failure> {
-        self.simplex(b_eq, b_le, None)
+        self.simplex(b_eq, b_le, None, &mut None)
             .map(|(x, _, basis)| (x, basis))
+    }
+
+    /// Decide whether a point exists, with evidence either way: `Ok(x)` is a point (checked against
+    /// the rows to a relative `1e-9`) with its basis when reusable, `Err(Some(y))` a Farkas vector (one entry per row, equality
+    /// rows first) checked from the data: `y . A_j <= tol` for every column `j`, `y_le <= 0` and
+    /// `y . b > tol`, which proves that no `x >= 0` exists. `Err(None)`: neither could be shown.
+    #[allow(clippy::type_complexity)]
+    pub fn decide(
+        &self,
+        b_eq: &[f64],
+        b_le: &[f64],
+    ) -> Result<(Vec<f64>, Option<Basis>), Option<Vec<f64>>> {
+        let mut dual = None;
+        match self.simplex(b_eq, b_le, None, &mut dual) {
+            Ok((x, _, basis)) if self.satisfies(&x, b_eq, b_le) => Ok((x, basis)),
+            Ok(_) => Err(None),
+            Err(_) => Err(dual.filter(|y| self.is_farkas(y, b_eq, b_le))),
+        }
+    }
+
+    /// Whether `x >= 0` satisfies the rows to a relative `1e-9` (a point checked from the data).
+    pub fn satisfies(&self, x: &[f64], b_eq: &[f64], b_le: &[f64]) -> bool {
+        let dot = |r: &[f64]| r.iter().zip(x).map(|(a, b)| a * b).sum::<f64>();
+        let size = |r: &[f64]| r.iter().zip(x).map(|(a, b)| (a * b).abs()).sum::<f64>();
+        x.iter().all(|v| *v >= 0.0)
+            && self
+                .a_eq
+                .iter()
+                .zip(b_eq)
+                .all(|(r, b)| (dot(r) - b).abs() <= 1e-9 * (1.0 + size(r) + b.abs()))
+            && self
+                .a_le
+                .iter()
+                .zip(b_le)
+                .all(|(r, b)| dot(r) - b <= 1e-9 * (1.0 + size(r) + b.abs()))
+    }
+
+    /// Whether `y` is a Farkas vector of the system (see [`DenseSystem::decide`]).
+    pub fn is_farkas(&self, y: &[f64], b_eq: &[f64], b_le: &[f64]) -> bool {
+        let me = self.a_eq.len();
+        if y.len() != self.rows() || y.iter().any(|v| !v.is_finite()) {
+            return false;
+        }
+        let ynorm = y.iter().map(|v| v.abs()).fold(0.0, f64::max);
+        if ynorm == 0.0 || y[me..].iter().any(|v| *v > 0.0) {
+            return false;
+        }
+        let rows = || self.a_eq.iter().chain(&self.a_le);
+        let yb: f64 = y.iter().zip(b_eq.iter().chain(b_le)).map(|(a, b)| a * b).sum();
+        let bnorm = b_eq.iter().chain(b_le).map(|v| v.abs()).fold(0.0, f64::max);
+        let columns_ok = (0..self.n).all(|j| {
+            let (dot, size) = rows()
+                .zip(y)
+                .fold((0.0, 0.0), |(d, s), (r, yi)| (d + r[j] * yi, s + (r[j] * yi).abs()));
+            dot <= 1e-12 * size.max(ynorm)
+        });
+        columns_ok && yb > 1e-9 * ynorm * bnorm.max(1e-300)
     }
 
     /// Maximise `objective . x` over the system (heuristic: the optimum is not certified).
     pub fn maximise(&self, objective: &[f64], b_eq: &[f64], b_le: &[f64]) -> SmallLpResult {
-        match self.simplex(b_eq, b_le, Some(objective)) {
+        match self.simplex(b_eq, b_le, Some(objective), &mut None) {
             Ok((x, false, _)) => SmallLpResult::Point(x),
             Ok((_, true, _)) => SmallLpResult::Unbounded,
             Err(_) => SmallLpResult::NotFound,
@@ -237,6 +294,7 @@ impl DenseSystem {
         b_eq: &[f64],
         b_le: &[f64],
         objective: Option<&[f64]>,
+        dual: &mut Option<Vec<f64>>,
     ) -> Result<(Vec<f64>, bool, Option<Basis>), Failure> {
         let n = self.n;
         let me = self.a_eq.len();
@@ -289,6 +347,22 @@ impl DenseSystem {
         let infeasibility = -cost[rhs];
         let scale = 1.0 + b_eq.iter().chain(b_le).fold(0.0f64, |a, b| a.max(b.abs()));
         if infeasibility > 1e-9 * scale {
+            // Phase-1 duals from the final reduced costs: an artificial column `e_i` has reduced
+            // cost `1 - y_i`, a slack column `e_i` has `-y_i`; undo the row sign flips.
+            let mut y = vec![0.0; m];
+            let mut a = n + ml;
+            for (i, yi) in y.iter_mut().enumerate() {
+                let sign = if i < me { b_eq[i] } else { b_le[i - me] };
+                let sign = if sign < 0.0 { -1.0 } else { 1.0 };
+                let v = if needs_art[i] {
+                    a += 1;
+                    1.0 - cost[a - 1]
+                } else {
+                    -cost[n + i - me]
+                };
+                *yi = sign * v;
+            }
+            *dual = Some(y);
             return Err(Failure::Infeasible(infeasibility / scale));
         }
         let mut unbounded = false;
@@ -430,6 +504,28 @@ mod tests {
                 .find_point(&[3.0], &[2.0])
                 .is_err()
         );
+    }
+
+    #[test]
+    fn decides_with_a_point_or_a_checked_farkas_vector() {
+        // x0 + x1 = 1, x0 <= 2: feasible.
+        let s = sys(2, vec![vec![1.0, 1.0]], vec![vec![1.0, 0.0]]);
+        assert!(s.decide(&[1.0], &[2.0]).is_ok());
+        // x0 + x1 = 3 with x0 <= 1, x1 <= 1: infeasible; y = (1, -1, -1) proves it.
+        let s = sys(
+            2,
+            vec![vec![1.0, 1.0]],
+            vec![vec![1.0, 0.0], vec![0.0, 1.0]],
+        );
+        let y = s.decide(&[3.0], &[1.0, 1.0]).expect_err("infeasible");
+        let y = y.expect("a certificate");
+        assert!(s.is_farkas(&y, &[3.0], &[1.0, 1.0]));
+        // A negative equality right-hand side (row sign flip) and x0 - x1 = -1 with x1 <= 0.5.
+        let s = sys(2, vec![vec![1.0, -1.0]], vec![vec![0.0, 1.0]]);
+        let y = s.decide(&[-1.0], &[0.5]).expect_err("infeasible").expect("certificate");
+        assert!(s.is_farkas(&y, &[-1.0], &[0.5]));
+        // A wrong vector is refused.
+        assert!(!s.is_farkas(&[1.0, 0.0], &[-1.0], &[0.5]));
     }
 
     #[test]

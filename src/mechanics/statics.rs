@@ -1,6 +1,6 @@
 //! The scene turned into the matrices of the paper's LPs, computed once per scene.
 
-use nalgebra::{Matrix6, Vector6};
+use nalgebra::{Matrix6, Vector3, Vector6};
 
 use super::cone::{cone_edges, sliding_edge};
 use super::scene::Scene;
@@ -15,6 +15,26 @@ pub struct FingerColumns {
     pub normal_components: Vec<f64>,
     /// The finger's normal-force limit (N).
     pub max_normal_force: f64,
+}
+
+impl FingerColumns {
+    /// The columns of a finger at `point` with inward unit `normal` (object frame), friction `mu`,
+    /// `s` cone edges and normal-force limit `max_normal_force` (N), scaled by `u`.
+    pub fn new(
+        u: &Matrix6<f64>,
+        point: &Vector3<f64>,
+        normal: &Vector3<f64>,
+        mu: f64,
+        s: usize,
+        max_normal_force: f64,
+    ) -> FingerColumns {
+        let edges = cone_edges(normal, mu, s);
+        FingerColumns {
+            columns: edges.iter().map(|e| u * wrench(point, e)).collect(),
+            normal_components: edges.iter().map(|e| e.dot(normal)).collect(),
+            max_normal_force,
+        }
+    }
 }
 
 /// Everything the stability LP (eq. 5) and the internal-force LP (eq. 8) need, in scaled wrench space
@@ -58,12 +78,7 @@ impl Statics {
             .iter()
             .map(|f| {
                 let c = &f.contact;
-                let edges = cone_edges(&c.normal, c.friction, s);
-                FingerColumns {
-                    columns: edges.iter().map(|e| u * wrench(&c.point, e)).collect(),
-                    normal_components: edges.iter().map(|e| e.dot(&c.normal)).collect(),
-                    max_normal_force: f.max_normal_force,
-                }
+                FingerColumns::new(&u, &c.point, &c.normal, c.friction, s, f.max_normal_force)
             })
             .collect();
         Statics {

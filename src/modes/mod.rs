@@ -1,12 +1,14 @@
 //! Finger control-mode determination (paper section III): the stability LP (eq. 5), the
 //! internal-force test (eq. 8) and the enumeration with pruning.
 
+mod acceptance;
 mod analyzer;
 mod internal_force;
 mod lazy;
 mod mode;
 mod stability;
 
+pub use acceptance::{STABILITY_SLACK, meets_stability};
 pub use analyzer::{
     Analyzer, Combination, Criterion, Determination, DetermineOptions, Evaluation, Status,
     Strategy, TIE_TOLERANCE,

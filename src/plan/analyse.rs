@@ -44,7 +44,7 @@ pub fn analyse(script: &Script, expansion: &Expansion) -> Result<Plan> {
             .and_then(|c| Some((c.modes.clone(), c.forces.clone()?, c.stability?)));
         all_ok &= best
             .as_ref()
-            .is_some_and(|b| b.2 > 0.0 && b.2 >= script.min_stability);
+            .is_some_and(|b| crate::modes::meets_stability(b.2, script.min_stability));
         steps.push(&e.instant, &e.fingers, scene, best);
     }
     let cost = expansion.motion_cost

@@ -125,6 +125,10 @@ pub struct Summary {
     pub lp_solves: usize,
     /// Wall time (s); the only field that changes from run to run.
     pub seconds: f64,
+    /// Planner only: a lower bound of the optimal cost for the task's lattice and candidates (the
+    /// optimum lies in `[cost_lower_bound, cost]`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cost_lower_bound: Option<f64>,
 }
 
 /// A plan file.
@@ -271,6 +275,7 @@ impl StepList {
                 expanded,
                 lp_solves,
                 seconds: (seconds * 1e3).round() / 1e3,
+                cost_lower_bound: None,
             },
             steps,
         }

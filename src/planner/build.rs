@@ -2,31 +2,29 @@
 
 use std::fmt::Write;
 
-use super::search::{Node, SearchResult};
+use super::assign::PlannedPath;
+use super::search::SearchResult;
 use super::task::Task;
 use crate::io::SceneSpec;
 use crate::plan::{Plan, PlanStatus, StepList, clean_scene};
 use crate::states::FingerPlacement;
 
-/// The plan of a search result (`no_plan` with no steps when the search failed).
-pub fn build_plan(task: &Task, result: &SearchResult, seconds: f64) -> crate::error::Result<Plan> {
-    let mut path: Vec<&Node> = Vec::new();
-    let mut cur = result.goal;
-    while let Some(i) = cur {
-        path.push(&result.nodes[i]);
-        cur = result.nodes[i].parent;
-    }
-    path.reverse();
+/// The plan of a planned path (`no_plan` with no steps when there is none).
+pub fn plan_of(
+    task: &Task,
+    path: Option<&PlannedPath>,
+    expanded: usize,
+    lp_solves: usize,
+    seconds: f64,
+) -> crate::error::Result<Plan> {
     let mut steps = StepList::new();
-    for node in &path {
-        let fingers: Vec<FingerPlacement> = node
-            .state
+    for m in path.iter().flat_map(|p| &p.motions) {
+        let fingers: Vec<FingerPlacement> = m
             .fingers
-            .iter()
-            .flatten()
-            .map(|&i| task.candidates[i].clone())
+            .indices()
+            .map(|i| task.candidates[i].clone())
             .collect();
-        for (inst, choice) in node.instants.iter().zip(&node.choices) {
+        for (inst, choice) in m.instants.iter().zip(&m.choices) {
             let scene = inst.scene(&task.object, &fingers, &task.params)?;
             let best = (
                 choice.modes.clone(),
@@ -41,8 +39,8 @@ pub fn build_plan(task: &Task, result: &SearchResult, seconds: f64) -> crate::er
             );
         }
     }
-    let (status, cost) = match result.goal {
-        Some(g) => (PlanStatus::Found, result.nodes[g].g),
+    let (status, cost) = match path {
+        Some(p) => (PlanStatus::Found, p.cost),
         None => (PlanStatus::NoPlan, 0.0),
     };
     Ok(steps.into_plan(
@@ -50,79 +48,72 @@ pub fn build_plan(task: &Task, result: &SearchResult, seconds: f64) -> crate::er
         status,
         &task.object,
         cost,
-        result.stats.expanded,
-        result.stats.lp_solves,
+        expanded,
+        lp_solves,
         seconds,
     ))
 }
 
-/// The explored contact-state graph in Graphviz DOT (checked states and the motions between them; the
-/// plan's path in bold).
-pub fn to_dot(task: &Task, result: &SearchResult) -> String {
-    let mut g = petgraph::graph::DiGraph::<String, String>::new();
-    let ids: Vec<_> = result
-        .nodes
-        .iter()
-        .map(|n| {
-            let s = &n.state;
-            let modes = s
-                .modes
-                .as_deref()
-                .map_or("-".to_string(), crate::modes::mode_string);
-            let label = if n.terminal {
-                format!("goal\\ncost {:.3}", n.g)
-            } else {
-                format!(
-                    "face {} ({:.2}, {:.2}) yaw {:.0}\\nfingers {:?} {}\\ng {:.3}",
-                    s.face,
-                    s.pos[0],
-                    s.pos[1],
-                    s.yaw.to_degrees(),
-                    s.fingers.as_deref().unwrap_or(&[]),
-                    modes,
-                    n.g
-                )
-            };
-            g.add_node(label)
-        })
-        .collect();
-    for (i, n) in result.nodes.iter().enumerate() {
-        if let (Some(p), Some(t)) = (n.parent, &n.transition) {
-            g.add_edge(ids[p], ids[i], t.name().to_string());
-        }
+/// The plan of a search result, with its cost lower bound.
+pub fn build_plan(task: &Task, result: &SearchResult, seconds: f64) -> crate::error::Result<Plan> {
+    let mut plan = plan_of(
+        task,
+        result.path.as_ref(),
+        result.stats.expanded,
+        result.stats.lp_solves,
+        seconds,
+    )?;
+    if result.path.is_some() {
+        plan.summary.cost_lower_bound = result.lower_bound.map(crate::numeric::tidy);
     }
-    let mut on_path = vec![false; result.nodes.len()];
+    Ok(plan)
+}
+
+/// The explored contact-state graph in Graphviz DOT: checked states (face, position, yaw, the
+/// number of motions constraining the fingers, the witness finger set) and the motions between
+/// them; the plan's path in bold.
+pub fn to_dot(task: &Task, result: &SearchResult) -> String {
+    let n = result.nodes.len();
+    let mut on_path = vec![false; n];
     let mut cur = result.goal;
     while let Some(i) = cur {
         on_path[i] = true;
         cur = result.nodes[i].parent;
     }
+    let bold = |b: bool| if b { ", style=bold, color=blue" } else { "" };
     let mut out = String::new();
     let _ = writeln!(out, "digraph \"{}\" {{", task.name.replace('"', "'"));
     let _ = writeln!(out, "  node [shape=box, fontsize=10];");
-    for (i, idx) in ids.iter().enumerate() {
-        let style = if on_path[i] {
-            ", style=bold, color=blue"
+    for (i, node) in result.nodes.iter().enumerate() {
+        let s = &node.state;
+        let label = if node.terminal {
+            format!("goal\\nmotion cost {:.3}", node.g)
         } else {
-            ""
+            let w = node
+                .witness
+                .as_ref()
+                .map_or("-".to_string(), |w| format!("{:?}", w.0));
+            format!(
+                "face {} ({:.2}, {:.2}) yaw {:.0}\\n{} motions, fingers {w}\\ng {:.3}",
+                s.face,
+                s.pos[0],
+                s.pos[1],
+                s.yaw.to_degrees(),
+                node.constraints.len(),
+                node.g
+            )
         };
-        let _ = writeln!(out, "  n{} [label=\"{}\"{}];", idx.index(), g[*idx], style);
+        let _ = writeln!(out, "  n{i} [label=\"{label}\"{}];", bold(on_path[i]));
     }
-    for e in g.edge_indices() {
-        let (a, b) = g.edge_endpoints(e).expect("edge");
-        let style = if on_path[a.index()] && on_path[b.index()] {
-            ", style=bold, color=blue"
-        } else {
-            ""
-        };
-        let _ = writeln!(
-            out,
-            "  n{} -> n{} [label=\"{}\"{}];",
-            a.index(),
-            b.index(),
-            g[e],
-            style
-        );
+    for (i, node) in result.nodes.iter().enumerate() {
+        if let (Some(p), Some(e)) = (node.parent, &node.edge) {
+            let _ = writeln!(
+                out,
+                "  n{p} -> n{i} [label=\"{}\"{}];",
+                e.transition.name(),
+                bold(on_path[p] && on_path[i])
+            );
+        }
     }
     out.push_str("}\n");
     out

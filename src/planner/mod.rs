@@ -1,12 +1,23 @@
-//! The planner: A* over contact states with the mode engine on every edge (see `search`).
+//! The planner: lazy A* over object contact states with finger sets as a second level (see
+//! `search`), the reference exhaustive planner, plan building and verification.
 
+mod assign;
 mod build;
+mod diagnosis;
+mod exhaustive;
+mod lattice;
+mod rejection;
 mod search;
 mod task;
 mod verify;
 
-pub use build::{build_plan, to_dot};
-pub use search::{Choice, Node, Search, SearchResult, SearchStats, State, Transition};
+pub use assign::{PlannedMotion, PlannedPath, mode_switches};
+pub use build::{build_plan, plan_of, to_dot};
+pub use diagnosis::{Diagnosis, Limitation};
+pub use exhaustive::{EXHAUSTIVE_MAX_EXPANSIONS, ExhaustiveResult, plan_exhaustive, plan_switches};
+pub use lattice::{KEY_RESOLUTION, Lattice, MotionEdge, ObjectState, Transition, wrap};
+pub use rejection::{Rejection, SearchStats};
+pub use search::{ASSIGN_SETS, EdgeRecord, Node, Search, SearchResult};
 pub use task::{DEFAULT_WORKSPACE, Goal, Primitives, Task};
 pub use verify::verify_plan;
 

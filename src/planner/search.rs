@@ -1,173 +1,78 @@
-//! Lazy A* over contact states, finger placements and current modes.
+//! The planner's search: lazy A* over object contact states whose edges are kept when the placement
+//! module finds a finger set for them, then an assignment of finger sets and modes along the path.
 //!
-//! A search state is (resting face, centre-of-mass position, yaw, finger points, current modes).
-//! Successors are generated with their geometry only (cheap) and pushed as *tentative* edges with an
-//! optimistic cost; an edge is checked (every analysed instant through the mode engine) only when it is
-//! popped. A checked edge yields one real state per admissible final mode vector, with the fewest mode
-//! switches along the motion (a small dynamic programme over the instants). Mode-engine results are
-//! cached by the contact scene in the object frame, so e.g. every straight slide in the same object-frame
-//! direction with the same fingers is solved once.
+//! A node is an object state (face, position, yaw) plus the *constraints* of its current segment:
+//! the object-frame motions done since the fingers were placed (or last relocated). Its fingers are
+//! not fixed: any finger set admitted by every constraint will do, and the node carries one such set
+//! (a witness). A motion out of a node is kept when the parent's witness, or else some other set
+//! found by the placement module, is admitted by the motion and all the constraints; a relocation
+//! starts a new segment. Edges are pushed with an optimistic cost and checked only when popped.
+//!
+//! The A* cost is motion cost + relocation cost, with the admissible heuristic of the lattice, so
+//! the first goal popped has the least such cost over all plans (a plan's fingers satisfy its
+//! segments' constraints, so its path is in this graph). Each goal popped is completed by the
+//! assignment (see `assign`): finger sets per segment (among the first [`ASSIGN_SETS`] admitted
+//! ones) and modes per instant with the fewest mode switches. The search goes on while a node could
+//! still lead to a cheaper complete plan. Guarantee, stated in the summary: the optimal cost lies
+//! in `[lower_bound, cost]`, where `lower_bound` is the motion + relocation cost of the first goal;
+//! the gap is at most the plan's mode-switch cost, and the plan is optimal (for the lattice and the
+//! candidates) when `mode_switch_cost = 0`. Complete: if some single finger set makes a lattice
+//! path stable, every prefix of that path keeps a witness, so a plan is found (within the limits).
 
 use std::cmp::Ordering;
-use std::collections::{BTreeMap, BinaryHeap, HashMap, HashSet};
+use std::collections::{BinaryHeap, HashMap, HashSet};
 use std::rc::Rc;
 
-use nalgebra::Vector3;
-
+use super::assign::{PlannedPath, Segment, SegmentMotion, assign};
+use super::diagnosis::{Diagnosis, diagnose};
+use super::lattice::{Lattice, ObjectState, StateKey, Transition};
+use super::rejection::{Rejection, SearchStats};
 use super::task::Task;
 use crate::error::Result;
-use crate::io::SceneSpec;
-use crate::modes::{Analyzer, DetermineOptions, Mode, Status};
-use crate::plan::clean_scene;
-use crate::states::{
-    FingerPlacement, Instant, Placement, Primitive, face_down_rotation, pivot, rotate, slide,
-    tilt_down, tilt_up, tumble,
-};
+use crate::placement::{FingerSet, MotionId, PlacementLimits, Placer};
+use crate::states::Instant;
 
-/// Positions and yaws are merged into one search state when they agree to this resolution (m, rad).
-const KEY_RESOLUTION: f64 = 1e-6;
+/// Finger sets per segment offered to the assignment.
+pub const ASSIGN_SETS: usize = 24;
 
-/// One admissible mode vector at an instant.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Choice {
-    /// Modes.
-    pub modes: Vec<Mode>,
-    /// Stability value.
-    pub stability: f64,
-    /// Commanded normal forces (N).
-    pub forces: Vec<Option<f64>>,
-}
-
-/// A motion between search states.
-#[derive(Debug, Clone, PartialEq)]
-pub enum Transition {
-    /// Initial finger placement (free, no instant).
-    Place(Vec<usize>),
-    /// Slide.
-    Slide {
-        /// Horizontal unit direction (world).
-        dir: [f64; 2],
-        /// Distance (m).
-        dist: f64,
-    },
-    /// Rotate about the vertical axis through the centre of mass.
-    Rotate {
-        /// Angle (rad), counter-clockwise seen from above.
-        angle: f64,
-    },
-    /// Tumble about a support edge.
-    Tumble {
-        /// Hull edge index.
-        edge: usize,
-    },
-    /// Tilt up on `edge`, pivot about vertex `about` by `angle`, tilt down.
-    Pivot {
-        /// Hull edge index.
-        edge: usize,
-        /// Sticking endpoint (hull vertex).
-        about: usize,
-        /// Rotation (rad).
-        angle: f64,
-    },
-    /// Move the fingers.
-    Relocate(Vec<usize>),
-    /// The final rest at the goal.
-    Finish,
-}
-
-impl Transition {
-    /// Short name for graphs and messages.
-    pub fn name(&self) -> &'static str {
-        match self {
-            Transition::Place(_) => "place",
-            Transition::Slide { .. } => "slide",
-            Transition::Rotate { .. } => "rotate",
-            Transition::Tumble { .. } => "tumble",
-            Transition::Pivot { .. } => "pivot",
-            Transition::Relocate(_) => "relocate",
-            Transition::Finish => "rest",
-        }
-    }
-}
-
-/// A search state.
-#[derive(Debug, Clone, PartialEq)]
-pub struct State {
-    /// Resting face.
-    pub face: usize,
-    /// Centre of mass on the table (m).
-    pub pos: [f64; 2],
-    /// Yaw (rad) of `Rz(yaw) R_face`.
-    pub yaw: f64,
-    /// Candidate indices of the fingers (sorted), `None` before placement.
-    pub fingers: Option<Vec<usize>>,
-    /// Current modes, `None` before the first analysed instant.
-    pub modes: Option<Vec<Mode>>,
-}
-
-#[derive(Debug, Clone, PartialEq, Eq, Hash, PartialOrd, Ord)]
-struct Key(
-    usize,
-    i64,
-    i64,
-    i64,
-    Option<Vec<usize>>,
-    Option<Vec<Mode>>,
-    bool,
-);
-
-fn quantise(v: f64) -> i64 {
-    (v / KEY_RESOLUTION).round() as i64
-}
-
-fn wrap(a: f64) -> f64 {
-    let t = std::f64::consts::TAU;
-    let r = a.rem_euclid(t);
-    if r > std::f64::consts::PI { r - t } else { r }
-}
-
-impl State {
-    fn key(&self, terminal: bool) -> Key {
-        Key(
-            self.face,
-            quantise(self.pos[0]),
-            quantise(self.pos[1]),
-            quantise(wrap(self.yaw)),
-            self.fingers.clone(),
-            self.modes.clone(),
-            terminal,
-        )
-    }
+/// A motion of the search with its object-frame identity.
+#[derive(Debug, Clone)]
+pub struct EdgeRecord {
+    /// The motion.
+    pub transition: Transition,
+    /// Its analysed instants.
+    pub instants: Vec<Instant>,
+    /// Its object-frame motion in the placement module.
+    pub motion: MotionId,
+    /// Motion cost.
+    pub motion_cost: f64,
+    /// Other cost (relocation).
+    pub extra_cost: f64,
 }
 
 /// A checked node of the search.
 #[derive(Debug, Clone)]
 pub struct Node {
-    /// The state reached.
-    pub state: State,
-    /// Cost so far.
+    /// The object state reached.
+    pub state: ObjectState,
+    /// Motion + relocation cost so far.
     pub g: f64,
     /// Parent node.
     pub parent: Option<usize>,
     /// The motion from the parent.
-    pub transition: Option<Transition>,
-    /// Its analysed instants.
-    pub instants: Vec<Instant>,
-    /// The mode vector used at each instant.
-    pub choices: Vec<Choice>,
-    /// Motion cost of the transition.
-    pub motion_cost: f64,
+    pub edge: Option<Rc<EdgeRecord>>,
+    /// The motions of the current segment (sorted, no repeats).
+    pub constraints: Rc<Vec<MotionId>>,
+    /// A finger set admitted by every constraint (`None` before the first motion).
+    pub witness: Option<FingerSet>,
     /// The rest step at the goal has been checked: this is a plan.
     pub terminal: bool,
 }
 
 struct Tentative {
     parent: usize,
-    transition: Transition,
-    instants: Vec<Instant>,
-    end: State,
-    motion_cost: f64,
-    extra_cost: f64,
+    edge: Rc<EdgeRecord>,
+    end: ObjectState,
 }
 
 #[derive(PartialEq)]
@@ -191,33 +96,6 @@ impl PartialOrd for Entry {
     }
 }
 
-/// Counters of a search.
-#[derive(Debug, Clone, Default, PartialEq)]
-pub struct SearchStats {
-    /// States expanded.
-    pub expanded: usize,
-    /// Edges checked.
-    pub checked: usize,
-    /// LPs solved by the mode engine.
-    pub lp_solves: usize,
-    /// Rejected edges by reason.
-    pub rejections: BTreeMap<String, usize>,
-}
-
-impl SearchStats {
-    fn reject(&mut self, why: String) {
-        *self.rejections.entry(why).or_default() += 1;
-    }
-
-    /// The most common rejection and its count.
-    pub fn most_common_rejection(&self) -> Option<(&str, usize)> {
-        self.rejections
-            .iter()
-            .max_by(|a, b| a.1.cmp(b.1).then(b.0.cmp(a.0)))
-            .map(|(k, v)| (k.as_str(), *v))
-    }
-}
-
 /// The result of a search.
 #[derive(Debug)]
 pub struct SearchResult {
@@ -225,443 +103,184 @@ pub struct SearchResult {
     pub nodes: Vec<Node>,
     /// The terminal node of the plan, if one was found.
     pub goal: Option<usize>,
+    /// The plan: fingers and modes along the path.
+    pub path: Option<PlannedPath>,
+    /// A lower bound of the optimal cost (motion + relocation cost of the first goal reached).
+    pub lower_bound: Option<f64>,
     /// Counters.
     pub stats: SearchStats,
-    /// Why the search stopped without a plan.
+    /// Why the search stopped without a plan (or stopped early with one).
     pub gave_up: Option<String>,
+    /// What blocked the search, when there is no plan.
+    pub diagnosis: Option<Diagnosis>,
 }
 
 /// The planner's search engine for one task.
 pub struct Search<'a> {
     task: &'a Task,
-    finger_sets: Vec<Vec<usize>>,
-    cache: HashMap<String, Rc<Vec<Choice>>>,
-    phi_min: f64,
-    rate_min: f64,
-    yaw_rate_min: f64,
-    /// Worker threads for edge checks (the available cores, read once).
-    threads: usize,
+    lattice: Lattice<'a>,
+    placer: Placer<'a>,
 }
 
-fn combinations(n: usize, k: usize) -> Vec<Vec<usize>> {
-    let mut out = Vec::new();
-    let mut cur = Vec::with_capacity(k);
-    fn rec(start: usize, n: usize, k: usize, cur: &mut Vec<usize>, out: &mut Vec<Vec<usize>>) {
-        if cur.len() == k {
-            out.push(cur.clone());
-            return;
-        }
-        for i in start..n {
-            cur.push(i);
-            rec(i + 1, n, k, cur, out);
-            cur.pop();
-        }
+fn with(constraints: &[MotionId], m: MotionId) -> Vec<MotionId> {
+    let mut c = constraints.to_vec();
+    if let Err(at) = c.binary_search(&m) {
+        c.insert(at, m);
     }
-    rec(0, n, k, &mut cur, &mut out);
-    out
+    c
 }
 
-fn mode_switches(a: &[Mode], b: &[Mode]) -> usize {
-    a.iter().zip(b).filter(|(x, y)| x != y).count()
-}
+type NodeKey = (StateKey, Rc<Vec<MotionId>>, bool);
 
 impl<'a> Search<'a> {
     /// Prepare the search of `task`.
     pub fn new(task: &'a Task) -> Search<'a> {
-        let o = &task.object;
-        let phi_min = o
-            .hull
-            .edges
-            .iter()
-            .map(|e| e.rolling_angle)
-            .fold(f64::INFINITY, f64::min);
-        let r = o.radius().max(1e-9);
-        let p = task.primitives;
-        let mut rate_min = f64::INFINITY;
-        if p.slide {
-            rate_min = rate_min.min(1.0);
-        }
-        if p.tumble {
-            rate_min = rate_min.min(phi_min / (2.0 * r));
-        }
-        if p.pivot {
-            rate_min = rate_min.min(1.0 / r);
-        }
-        // Cost per radian of yaw change: rotations and pivots at least 1, a tumble at least
-        // phi_min per (at most) half a turn.
-        let mut yaw_rate_min = f64::INFINITY;
-        if p.rotate || p.pivot {
-            yaw_rate_min = 1.0;
-        }
-        if p.tumble {
-            yaw_rate_min = yaw_rate_min.min(phi_min / std::f64::consts::PI);
-        }
+        let deadline = std::time::Instant::now()
+            .checked_add(std::time::Duration::from_secs_f64(task.time_limit));
+        let placer = Placer::new(
+            &task.object,
+            task.params,
+            &task.candidates,
+            task.finger_count,
+            task.min_stability,
+            PlacementLimits {
+                max_set_checks: task.max_set_checks,
+                deadline,
+            },
+        );
         Search {
             task,
-            finger_sets: combinations(task.candidates.len(), task.finger_count),
-            cache: HashMap::new(),
-            phi_min,
-            rate_min,
-            yaw_rate_min,
-            threads: crate::parallel::available_threads(),
+            lattice: Lattice::new(task),
+            placer,
         }
     }
 
-    /// Use `threads` worker threads for edge checks (default: the available cores). The result does
-    /// not depend on it.
+    /// Use `threads` worker threads for the mode engine (default: the available cores). The result
+    /// does not depend on it.
     pub fn with_threads(mut self, threads: usize) -> Search<'a> {
-        self.threads = threads.max(1);
+        self.placer = self.placer.with_threads(threads);
         self
     }
 
-    fn placements(&self, set: &[usize]) -> Vec<FingerPlacement> {
-        set.iter()
-            .map(|&i| self.task.candidates[i].clone())
-            .collect()
-    }
-
-    fn at_goal(&self, s: &State) -> bool {
-        let g = &self.task.goal;
-        let d = ((s.pos[0] - g.position[0]).powi(2) + (s.pos[1] - g.position[1]).powi(2)).sqrt();
-        s.face == g.face
-            && d <= g.tolerance + 1e-9
-            && g.yaw
-                .is_none_or(|(y, tol)| wrap(s.yaw - y).abs() <= tol + 1e-9)
-    }
-
-    /// Admissible lower bound of the remaining cost: the largest of (distance beyond the tolerance) x
-    /// (cheapest cost per metre of the allowed primitives), the smallest rolling angle when the face
-    /// must change, and (yaw error beyond the tolerance) x (cheapest cost per radian of yaw).
-    fn heuristic(&self, s: &State) -> f64 {
-        let g = &self.task.goal;
-        let d = ((s.pos[0] - g.position[0]).powi(2) + (s.pos[1] - g.position[1]).powi(2)).sqrt();
-        let dist = (d - g.tolerance).max(0.0);
-        let h1 = if dist > 0.0 {
-            dist * self.rate_min
-        } else {
-            0.0
-        };
-        let h2 = if s.face != g.face { self.phi_min } else { 0.0 };
-        let h3 = g.yaw.map_or(0.0, |(y, tol)| {
-            let dy = (wrap(s.yaw - y).abs() - tol).max(0.0);
-            if dy > 0.0 {
-                dy * self.yaw_rate_min
-            } else {
-                0.0
-            }
-        });
-        let h = h1.max(h2).max(h3);
-        if h.is_finite() { h } else { 1e12 }
-    }
-
-    fn placement(&self, s: &State) -> Placement {
-        Placement::resting(&self.task.object, s.face, s.yaw, s.pos)
-    }
-
-    /// Yaw of a resting pose on `face`.
-    fn yaw_of(&self, p: &Placement, face: usize) -> f64 {
-        let rz = p.pose.rotation
-            * face_down_rotation(&self.task.object.hull.faces[face].normal).inverse();
-        let x = rz * Vector3::x();
-        x.y.atan2(x.x)
-    }
-
-    fn end_state(&self, from: &State, p: &Placement, fingers: Option<Vec<usize>>) -> State {
-        let face = p.face("search").unwrap_or(from.face);
-        let t = p.pose.translation.vector;
-        State {
-            face,
-            pos: [t.x, t.y],
-            yaw: self.yaw_of(p, face),
-            fingers,
-            modes: from.modes.clone(),
-        }
-    }
-
-    /// The geometric successors of a checked node (no LP yet).
-    fn successors(&self, index: usize, node: &Node, stats: &mut SearchStats) -> Vec<Tentative> {
-        let task = self.task;
-        let obj = &task.object;
-        let s = &node.state;
-        let mut out = Vec::new();
-        let Some(fingers) = s.fingers.clone() else {
-            return out;
-        };
-        let from = self.placement(s);
-        let mut push = |transition: Transition,
-                        r: Result<(Vec<Instant>, Placement)>,
-                        motion: f64,
-                        extra: f64,
-                        fingers: Vec<usize>,
-                        stats: &mut SearchStats| {
-            match r {
-                Ok((instants, p)) => {
-                    let end = self.end_state(s, &p, Some(fingers));
-                    if end.pos.iter().any(|c| c.abs() > task.workspace) {
-                        stats.reject(format!("{} leaves the workspace", transition.name()));
-                        return;
-                    }
-                    out.push(Tentative {
-                        parent: index,
-                        transition,
-                        instants,
-                        end,
-                        motion_cost: motion,
-                        extra_cost: extra,
-                    });
-                }
-                Err(e) => stats.reject(format!("{}: {e}", transition.name())),
-            }
-        };
-        if self.at_goal(s) {
-            let inst = from
-                .at_rest(obj, Primitive::Rest)
-                .map(|i| (vec![i], from.clone()));
-            push(Transition::Finish, inst, 0.0, 0.0, fingers.clone(), stats);
-        }
-        let goal = &task.goal;
-        if task.primitives.slide {
-            // The 8 lattice directions, plus a straight approach when on the goal face.
-            let mut slides: Vec<([f64; 2], f64)> = (0..8)
-                .map(|k| {
-                    let a = std::f64::consts::FRAC_PI_4 * k as f64;
-                    ([a.cos(), a.sin()], task.slide_step)
-                })
-                .collect();
-            let d = [goal.position[0] - s.pos[0], goal.position[1] - s.pos[1]];
-            let dist = (d[0] * d[0] + d[1] * d[1]).sqrt();
-            if s.face == goal.face && dist > goal.tolerance && dist > 1e-9 {
-                slides.push(([d[0] / dist, d[1] / dist], dist));
-            }
-            for (dir, dist) in slides {
-                let r = slide(obj, &from, dir, dist);
-                push(
-                    Transition::Slide { dir, dist },
-                    r,
-                    dist,
-                    0.0,
-                    fingers.clone(),
-                    stats,
-                );
-            }
-        }
-        if task.primitives.rotate {
-            // Both yaw steps, plus a rotation straight to the goal yaw when on the goal face.
-            let c = [s.pos[0], s.pos[1]];
-            let mut angles = vec![task.yaw_step, -task.yaw_step];
-            if let Some((y, tol)) = goal.yaw {
-                let angle = wrap(y - s.yaw);
-                if s.face == goal.face && angle.abs() > tol {
-                    angles.push(angle);
-                }
-            }
-            for angle in angles {
-                let r = rotate(obj, &from, angle, c);
-                push(
-                    Transition::Rotate { angle },
-                    r,
-                    angle.abs(),
-                    0.0,
-                    fingers.clone(),
-                    stats,
-                );
-            }
-        }
-        let face_edges: Vec<usize> = (0..obj.hull.edges.len())
-            .filter(|&e| obj.hull.edges[e].faces.contains(&s.face))
-            .collect();
-        if task.primitives.tumble {
-            for &e in &face_edges {
-                let r = tumble(obj, &from, e, task.substeps);
-                push(
-                    Transition::Tumble { edge: e },
-                    r,
-                    obj.hull.edges[e].rolling_angle,
-                    0.0,
-                    fingers.clone(),
-                    stats,
-                );
-            }
-        }
-        if task.primitives.pivot {
-            for &e in &face_edges {
-                if obj.hull.edges[e].rolling_angle <= task.pivot_tilt {
-                    continue;
-                }
-                for &about in &obj.hull.edges[e].vertices {
-                    for angle in [task.pivot_angle, -task.pivot_angle] {
-                        let r = pivot_macro(
-                            obj,
-                            &from,
-                            e,
-                            about,
-                            angle,
-                            task.pivot_tilt,
-                            task.substeps,
-                        );
-                        let motion = 2.0 * task.pivot_tilt + angle.abs();
-                        push(
-                            Transition::Pivot {
-                                edge: e,
-                                about,
-                                angle,
-                            },
-                            r,
-                            motion,
-                            0.0,
-                            fingers.clone(),
-                            stats,
-                        );
-                    }
-                }
-            }
-        }
-        if obj.hull.faces[s.face].is_stable() && s.modes.is_some() {
-            for set in &self.finger_sets {
-                if *set != fingers && set.iter().all(|&i| task.candidates[i].face != s.face) {
-                    let inst = from
-                        .at_rest(obj, Primitive::Relocate)
-                        .map(|i| (vec![i], from.clone()));
-                    push(
-                        Transition::Relocate(set.clone()),
-                        inst,
-                        0.0,
-                        task.relocation_cost,
-                        set.clone(),
-                        stats,
-                    );
-                }
-            }
-        }
-        out
-    }
-
-    /// The scene of an instant and its cache key.
-    fn scene_of(
-        &self,
-        instant: &Instant,
-        fingers: &[FingerPlacement],
-    ) -> Result<(SceneSpec, String)> {
-        let scene = instant.scene(&self.task.object, fingers, &self.task.params)?;
-        let spec = clean_scene(SceneSpec::from(&scene));
-        let key = scene_key(&spec);
-        Ok((spec, key))
-    }
-
-    /// Evaluate the scenes not yet cached (in parallel over the available cores; each result depends
-    /// only on its scene, so the outcome does not depend on the thread count) and cache them.
-    fn evaluate(&mut self, scenes: &[(SceneSpec, String)], stats: &mut SearchStats) -> Result<()> {
-        let mut todo: Vec<&(SceneSpec, String)> = Vec::new();
-        for s in scenes {
-            if !self.cache.contains_key(&s.1) && !todo.iter().any(|t| t.1 == s.1) {
-                todo.push(s);
-            }
-        }
-        let min = self.task.min_stability;
-        let results = crate::parallel::map_in_order(&todo, self.threads, |s| admissible(&s.0, min));
-        for (s, r) in todo.iter().zip(results) {
-            let (choices, lps) = r?;
-            stats.lp_solves += lps;
-            self.cache.insert(s.1.clone(), Rc::new(choices));
-        }
-        Ok(())
-    }
-
-    /// Check a tentative edge: per final mode vector, the fewest switches and the choices.
-    fn check(
-        &mut self,
-        t: &Tentative,
-        start_modes: &Option<Vec<Mode>>,
-        stats: &mut SearchStats,
-    ) -> Result<Vec<(usize, Vec<Choice>)>> {
+    /// Check a popped tentative edge: the constraints and a witness of the child, or `None`.
+    fn check(&mut self, parent: &Node, edge: &EdgeRecord, stats: &mut SearchStats) -> Result<Option<(Vec<MotionId>, FingerSet)>> {
         stats.checked += 1;
-        let fingers = self.placements(t.end.fingers.as_deref().unwrap_or(&[]));
-        for inst in &t.instants {
-            if let Err(e) = inst.check_fingers(&self.task.object, &fingers) {
-                stats.reject(format!(
-                    "{}: finger rule ({})",
-                    t.transition.name(),
-                    short(&e.to_string())
-                ));
-                return Ok(Vec::new());
+        let m = edge.motion;
+        let name = edge.transition.name();
+        if self.placer.too_few_candidates(m) {
+            stats.reject(name, Rejection::FingerRule);
+            return Ok(None);
+        }
+        let constraints = if edge.transition == Transition::Relocate {
+            vec![m]
+        } else {
+            with(&parent.constraints, m)
+        };
+        if edge.transition != Transition::Relocate
+            && let Some(w) = &parent.witness
+            && self.placer.admits(m, w)?
+        {
+            return Ok(Some((constraints, w.clone())));
+        }
+        match self.placer.witness(&constraints)? {
+            Some(w) => Ok(Some((constraints, w))),
+            None => {
+                stats.reject(name, Rejection::NoFingerSet);
+                Ok(None)
             }
         }
-        let scenes = t
-            .instants
-            .iter()
-            .map(|i| self.scene_of(i, &fingers))
-            .collect::<Result<Vec<_>>>()?;
-        // The first instant alone first (most rejections happen there: lifting off a face), then
-        // the rest together.
-        self.evaluate(&scenes[..1.min(scenes.len())], stats)?;
-        if scenes.first().is_some_and(|s| self.cache[&s.1].is_empty()) {
-            stats.reject(format!(
-                "{}: an instant below min_stability",
-                t.transition.name()
-            ));
-            return Ok(Vec::new());
+    }
+
+    /// The first rejected motion (in search order) that no finger set can do even alone.
+    fn blocked_motion<'t>(
+        &mut self,
+        tentatives: &'t [Tentative],
+        rejected: &[usize],
+    ) -> Result<Option<&'t Tentative>> {
+        self.placer.extend_limits(20_000, 30.0);
+        let mut seen = HashSet::new();
+        for &i in rejected {
+            let t = &tentatives[i];
+            if !seen.insert(t.edge.motion) || seen.len() > 64 {
+                continue;
+            }
+            if self.placer.witness(&[t.edge.motion])?.is_none() {
+                return Ok(Some(t));
+            }
         }
-        self.evaluate(&scenes, stats)?;
-        let layers: Vec<Rc<Vec<Choice>>> =
-            scenes.iter().map(|s| self.cache[&s.1].clone()).collect();
-        if layers.iter().any(|l| l.is_empty()) {
-            stats.reject(format!(
-                "{}: an instant below min_stability",
-                t.transition.name()
-            ));
-            return Ok(Vec::new());
+        Ok(None)
+    }
+
+    /// Complete the path ending at `goal` with finger sets and modes.
+    fn complete(&mut self, nodes: &[Node], goal: usize) -> Result<Option<PlannedPath>> {
+        let mut path = Vec::new();
+        let mut cur = Some(goal);
+        while let Some(i) = cur {
+            path.push(i);
+            cur = nodes[i].parent;
         }
-        // Dynamic programme: (switches, -sum of stability) per choice of the current layer.
-        let mut best: Vec<(usize, f64, Vec<usize>)> = layers[0]
+        path.reverse();
+        // Segments: runs of edges, a relocation starting a new one; each ends at a node whose
+        // constraints are the whole segment's.
+        let mut runs: Vec<(Vec<usize>, usize)> = Vec::new();
+        for &i in &path[1..] {
+            let edge = nodes[i].edge.as_ref().expect("non-root node has an edge");
+            if runs.is_empty() || edge.transition == Transition::Relocate {
+                runs.push((Vec::new(), i));
+            }
+            let run = runs.last_mut().expect("a run");
+            run.0.push(i);
+            run.1 = i;
+        }
+        let mut sets_per_run = Vec::with_capacity(runs.len());
+        for (_, last) in &runs {
+            let sets = self.placer.search(&nodes[*last].constraints, ASSIGN_SETS)?;
+            if sets.is_empty() {
+                return Ok(None);
+            }
+            sets_per_run.push(sets);
+        }
+        let certs: Vec<Vec<Vec<_>>> = runs
             .iter()
-            .enumerate()
-            .map(|(i, c)| {
-                (
-                    start_modes
-                        .as_ref()
-                        .map_or(0, |m| mode_switches(m, &c.modes)),
-                    -c.stability,
-                    vec![i],
-                )
+            .zip(&sets_per_run)
+            .map(|((members, _), sets)| {
+                members
+                    .iter()
+                    .map(|&i| {
+                        let m = nodes[i].edge.as_ref().expect("edge").motion;
+                        sets.iter()
+                            .map(|s| self.placer.certificates(m, s).expect("admitted set"))
+                            .collect()
+                    })
+                    .collect()
             })
             .collect();
-        for l in 1..layers.len() {
-            best = layers[l]
-                .iter()
-                .enumerate()
-                .map(|(i, c)| {
-                    let (sw, neg, path) = best
-                        .iter()
-                        .map(|(sw, neg, path)| {
-                            (
-                                sw + mode_switches(
-                                    &layers[l - 1][*path.last().unwrap_or(&0)].modes,
-                                    &c.modes,
-                                ),
-                                *neg,
-                                path,
-                            )
-                        })
-                        .min_by(|a, b| a.0.cmp(&b.0).then(a.1.total_cmp(&b.1)))
-                        .expect("non-empty layer");
-                    let mut p = path.clone();
-                    p.push(i);
-                    (sw, neg - c.stability, p)
-                })
-                .collect();
-        }
-        Ok(best
-            .into_iter()
-            .map(|(sw, _, path)| {
-                (
-                    sw,
-                    path.iter()
-                        .zip(&layers)
-                        .map(|(&i, l)| l[i].clone())
-                        .collect(),
-                )
+        let segments: Vec<Segment> = runs
+            .iter()
+            .zip(sets_per_run)
+            .zip(&certs)
+            .map(|(((members, _), sets), certs)| Segment {
+                sets,
+                motions: members
+                    .iter()
+                    .zip(certs)
+                    .map(|(&i, per_set)| {
+                        let e = nodes[i].edge.as_ref().expect("edge");
+                        SegmentMotion {
+                            transition: &e.transition,
+                            instants: &e.instants,
+                            motion_cost: e.motion_cost,
+                            extra_cost: e.extra_cost,
+                            choices: per_set
+                                .iter()
+                                .map(|c| c.iter().map(|c| c.choices.as_slice()).collect())
+                                .collect(),
+                        }
+                    })
+                    .collect(),
             })
-            .collect())
+            .collect();
+        Ok(assign(&segments, self.task.mode_switch_cost))
     }
 
     /// Run the search. `progress` is called after every expansion with the expansion count.
@@ -671,119 +290,114 @@ impl<'a> Search<'a> {
         let mut nodes: Vec<Node> = Vec::new();
         let mut tentatives: Vec<Tentative> = Vec::new();
         let mut heap = BinaryHeap::new();
-        let mut best_g: HashMap<Key, f64> = HashMap::new();
-        let mut closed: HashSet<Key> = HashSet::new();
+        let mut best_g: HashMap<NodeKey, f64> = HashMap::new();
+        let mut closed: HashSet<NodeKey> = HashSet::new();
         let mut tick = 0u64;
-        let root = State {
-            face: task.start.0,
-            pos: task.start.1,
-            yaw: task.start.2,
-            fingers: None,
-            modes: None,
-        };
-        // Initial finger placements: free, no instant.
-        for set in &self.finger_sets {
-            if set.iter().any(|&i| task.candidates[i].face == task.start.0) {
-                continue;
-            }
-            let state = State {
-                fingers: Some(set.clone()),
-                ..root.clone()
-            };
-            let h = self.heuristic(&state);
-            nodes.push(Node {
-                state,
-                g: 0.0,
-                parent: None,
-                transition: Some(Transition::Place(set.clone())),
-                instants: Vec::new(),
-                choices: Vec::new(),
-                motion_cost: 0.0,
-                terminal: false,
-            });
-            heap.push(Entry {
-                f: h,
-                tick,
-                tentative: false,
-                index: nodes.len() - 1,
-            });
-            tick += 1;
-        }
+        let mut best: Option<(usize, PlannedPath)> = None;
+        let mut lower_bound = None;
+        let mut gave_up = None;
+        let mut rejected: Vec<usize> = Vec::new();
+        let start = self.lattice.start();
+        let h0 = self.lattice.heuristic(&start);
+        nodes.push(Node {
+            state: start,
+            g: 0.0,
+            parent: None,
+            edge: None,
+            constraints: Rc::new(Vec::new()),
+            witness: None,
+            terminal: false,
+        });
+        heap.push(Entry {
+            f: h0,
+            tick,
+            tentative: false,
+            index: 0,
+        });
         while let Some(entry) = heap.pop() {
+            if let Some((_, p)) = &best
+                && entry.f >= p.cost - 1e-12
+            {
+                break;
+            }
+            if let Some(why) = self.placer.limit_reached() {
+                gave_up = Some(why.to_string());
+                break;
+            }
             if entry.tentative {
                 let t = &tentatives[entry.index];
-                let parent = &nodes[t.parent];
-                let start_modes = parent.state.modes.clone();
-                let g0 = parent.g;
-                let results = self.check(t, &start_modes, &mut stats)?;
-                let t = &tentatives[entry.index];
-                for (switches, choices) in results {
-                    let modes = choices.last().map(|c| c.modes.clone());
-                    let state = State {
-                        modes,
-                        ..t.end.clone()
-                    };
-                    let terminal = t.transition == Transition::Finish;
-                    let g =
-                        g0 + t.motion_cost + t.extra_cost + task.mode_switch_cost * switches as f64;
-                    let key = state.key(terminal);
-                    if best_g.get(&key).is_some_and(|&b| b <= g + 1e-12) {
-                        continue;
-                    }
-                    best_g.insert(key, g);
-                    let h = if terminal {
-                        0.0
-                    } else {
-                        self.heuristic(&state)
-                    };
-                    nodes.push(Node {
-                        state,
-                        g,
-                        parent: Some(t.parent),
-                        transition: Some(t.transition.clone()),
-                        instants: t.instants.clone(),
-                        choices,
-                        motion_cost: t.motion_cost,
-                        terminal,
-                    });
-                    heap.push(Entry {
-                        f: g + h,
-                        tick,
-                        tentative: false,
-                        index: nodes.len() - 1,
-                    });
-                    tick += 1;
+                let (parent, edge, end) = (t.parent, t.edge.clone(), t.end.clone());
+                let Some((constraints, witness)) = self.check(&nodes[parent], &edge, &mut stats)?
+                else {
+                    rejected.push(entry.index);
+                    continue;
+                };
+                let terminal = edge.transition == Transition::Finish;
+                let g = nodes[parent].g + edge.motion_cost + edge.extra_cost;
+                let constraints = Rc::new(constraints);
+                let key = (end.key(), constraints.clone(), terminal);
+                if best_g.get(&key).is_some_and(|&b| b <= g + 1e-12) {
+                    continue;
+                }
+                best_g.insert(key, g);
+                let h = if terminal { 0.0 } else { self.lattice.heuristic(&end) };
+                nodes.push(Node {
+                    state: end,
+                    g,
+                    parent: Some(parent),
+                    edge: Some(edge),
+                    constraints,
+                    witness: Some(witness),
+                    terminal,
+                });
+                heap.push(Entry {
+                    f: g + h,
+                    tick,
+                    tentative: false,
+                    index: nodes.len() - 1,
+                });
+                tick += 1;
+                continue;
+            }
+            let index = entry.index;
+            if nodes[index].terminal {
+                lower_bound.get_or_insert(nodes[index].g);
+                if let Some(p) = self.complete(&nodes, index)?
+                    && best.as_ref().is_none_or(|(_, b)| p.cost < b.cost - 1e-12)
+                {
+                    best = Some((index, p));
                 }
                 continue;
             }
-            let node = &nodes[entry.index];
-            if node.terminal {
-                return Ok(SearchResult {
-                    goal: Some(entry.index),
-                    nodes,
-                    stats,
-                    gave_up: None,
-                });
-            }
-            let key = node.state.key(false);
+            let key = (nodes[index].state.key(), nodes[index].constraints.clone(), false);
             if !closed.insert(key) {
                 continue;
             }
             if stats.expanded >= task.max_expansions {
-                let reason = format!("expansion limit of {} states reached", task.max_expansions);
-                return Ok(SearchResult {
-                    goal: None,
-                    nodes,
-                    stats,
-                    gave_up: Some(reason),
-                });
+                gave_up = Some(format!(
+                    "the expansion limit (planner.max_expansions = {}) was reached",
+                    task.max_expansions
+                ));
+                break;
             }
             stats.expanded += 1;
             progress(stats.expanded);
-            let g = node.g;
-            for t in self.successors(entry.index, &nodes[entry.index], &mut stats) {
-                let f = g + t.motion_cost + t.extra_cost + self.heuristic(&t.end);
-                tentatives.push(t);
+            let placed = nodes[index].witness.is_some();
+            let g = nodes[index].g;
+            for e in self.lattice.successors(&nodes[index].state, placed, &mut stats) {
+                let motion = self.placer.motion(&e.instants);
+                let f = g + e.motion_cost + e.extra_cost + self.lattice.heuristic(&e.end);
+                tentatives.push(Tentative {
+                    parent: index,
+                    end: e.end,
+                    edge: Rc::new(EdgeRecord {
+                        transition: e.transition,
+                        instants: e.instants,
+                        motion,
+                        motion_cost: e.motion_cost,
+                        extra_cost: e.extra_cost,
+                    }),
+                });
                 heap.push(Entry {
                     f,
                     tick,
@@ -793,106 +407,30 @@ impl<'a> Search<'a> {
                 tick += 1;
             }
         }
+        if best.is_none() && gave_up.is_none() {
+            gave_up = Some("every reachable state was explored".into());
+        }
+        stats.placement = self.placer.stats().clone();
+        stats.lp_solves = stats.placement.lp_solves;
+        let diagnosis = if best.is_none() {
+            self.blocked_motion(&tentatives, &rejected)?
+                .map(|t| diagnose(task, &mut self.placer, &nodes[t.parent].state, &t.edge))
+                .transpose()?
+        } else {
+            None
+        };
+        let (goal, path) = match best {
+            Some((g, p)) => (Some(g), Some(p)),
+            None => (None, None),
+        };
         Ok(SearchResult {
-            goal: None,
             nodes,
+            goal,
+            path,
+            lower_bound,
             stats,
-            gave_up: Some("every reachable state was explored".into()),
+            gave_up,
+            diagnosis,
         })
     }
-}
-
-fn short(s: &str) -> String {
-    s.split(": ").last().unwrap_or(s).to_string()
-}
-
-/// The admissible mode vectors of a scene (stable and reaching `min`), and the LPs solved.
-fn admissible(spec: &SceneSpec, min: f64) -> Result<(Vec<Choice>, usize)> {
-    let analyzer = Analyzer::new(spec.to_scene()?);
-    // Pruned determination first: if even the best vector misses min_stability, no vector reaches
-    // it (the best is the maximum), and the exhaustive evaluation is not needed.
-    let quick = analyzer.determine(&DetermineOptions::default())?;
-    if quick
-        .best()
-        .and_then(|c| c.stability)
-        .is_none_or(|z| z <= 0.0 || z < min - 1e-9)
-    {
-        return Ok((Vec::new(), quick.lp_solves));
-    }
-    let d = analyzer.determine(&DetermineOptions {
-        exhaustive: true,
-        ..Default::default()
-    })?;
-    let choices = d
-        .combinations
-        .iter()
-        .filter(|c| c.status == Status::Evaluated)
-        .filter_map(|c| {
-            let z = c.stability?;
-            (z > 0.0 && z >= min - 1e-9).then(|| Choice {
-                modes: c.modes.clone(),
-                stability: z,
-                forces: c.forces.clone().unwrap_or_default(),
-            })
-        })
-        .collect();
-    Ok((choices, quick.lp_solves + d.lp_solves))
-}
-
-/// A cache key for a scene: its JSON with numbers rounded to 1e-9.
-fn scene_key(s: &SceneSpec) -> String {
-    let t = |v: &[f64]| {
-        v.iter()
-            .map(|x| format!("{:.9}", crate::numeric::tidy(*x)))
-            .collect::<Vec<_>>()
-            .join(",")
-    };
-    let mut k = format!("{}|{}|", t(&s.gravity), s.cone_edges);
-    k += &format!(
-        "{}|{}|",
-        t(&[s.object.mass]),
-        s.object
-            .inertia
-            .iter()
-            .map(|r| t(r))
-            .collect::<Vec<_>>()
-            .join(";")
-    );
-    for e in &s.environment {
-        k += &format!(
-            "e{};{};{};{}|",
-            t(&e.point),
-            t(&e.normal),
-            t(&[e.friction]),
-            e.velocity.map_or(String::new(), |v| t(&v))
-        );
-    }
-    for f in &s.fingers {
-        k += &format!(
-            "f{};{};{};{}|",
-            t(&f.point),
-            t(&f.normal),
-            t(&[f.friction]),
-            t(&[f.max_normal_force])
-        );
-    }
-    k
-}
-
-/// Tilt up on `edge`, pivot about `about` by `angle`, tilt down: the instants of the whole macro.
-fn pivot_macro(
-    obj: &crate::geometry::RigidObject,
-    from: &Placement,
-    edge: usize,
-    about: usize,
-    angle: f64,
-    tilt: f64,
-    substeps: usize,
-) -> Result<(Vec<Instant>, Placement)> {
-    let (mut instants, p) = tilt_up(obj, from, edge, tilt, substeps)?;
-    let (pi, p) = pivot(obj, &p, about, angle)?;
-    instants.extend(pi);
-    let (down, p) = tilt_down(obj, &p, substeps)?;
-    instants.extend(down);
-    Ok((instants, p))
 }

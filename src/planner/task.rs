@@ -9,6 +9,18 @@ use crate::plan::{place_fingers, resolve_face};
 use crate::states::{ContactParams, FingerPlacement, finger_candidates};
 use crate::validate::{in_range, nonneg};
 
+/// Most finger sets (`C(candidates, fingers)`) a task may imply.
+pub const MAX_FINGER_SETS: u64 = 5_000_000;
+/// Most candidate finger points.
+pub const MAX_CANDIDATES: usize = 2000;
+/// Largest `planner.max_expansions`: each expansion keeps its motions (instants and poses) until the
+/// search ends, and above this the search could pass 1 GB.
+pub const MAX_EXPANSIONS: usize = 100_000;
+/// Largest `planner.max_set_checks`: every decided (motion, set) pair is cached.
+pub const MAX_SET_CHECKS: u64 = 2_000_000;
+/// Largest `planner.time_limit_s` (s).
+pub const MAX_TIME_LIMIT: f64 = 3600.0;
+
 /// Half-width (m) of the square workspace the centre of mass must stay in (table reach).
 pub const DEFAULT_WORKSPACE: f64 = 5.0;
 
@@ -75,10 +87,27 @@ pub struct Task {
     pub relocation_cost: f64,
     /// Expansion limit.
     pub max_expansions: usize,
+    /// Limit on (motion, finger set) pairs decided by the placement module.
+    pub max_set_checks: u64,
+    /// Time limit (s).
+    pub time_limit: f64,
     /// Workspace half-width (m): the centre of mass stays within `|x|, |y| <= workspace`.
     pub workspace: f64,
     /// Warnings for the user (e.g. a non-convex model was hulled).
     pub warnings: Vec<String>,
+}
+
+fn limit<T: PartialOrd + Default + std::fmt::Display + Copy>(field: &str, v: T, max: T) -> Result<T> {
+    if v <= T::default() {
+        return Err(Error::invalid(field, format!("must be at least 1 (got {v})")));
+    }
+    if v > max {
+        return Err(Error::invalid(
+            field,
+            format!("{v} is above the supported {max}: the search's memory would pass 1 GB"),
+        ));
+    }
+    Ok(v)
 }
 
 fn in_workspace(field: &str, p: [f64; 2], w: f64) -> Result<[f64; 2]> {
@@ -138,6 +167,27 @@ impl Task {
                 finger_candidates(&object, f.grid)
             }
         };
+        if candidates.len() > MAX_CANDIDATES {
+            return Err(Error::invalid(
+                "fingers",
+                format!(
+                    "{} candidate points; at most {MAX_CANDIDATES} are supported",
+                    candidates.len()
+                ),
+            ));
+        }
+        let sets = crate::placement::set_count(candidates.len(), f.count);
+        if sets > MAX_FINGER_SETS {
+            return Err(Error::invalid(
+                if f.candidates.is_some() { "fingers.candidates" } else { "fingers.grid" },
+                format!(
+                    "{} candidate points for {} fingers give {sets} finger sets; at most \
+                     {MAX_FINGER_SETS} are supported (use a coarser grid or fewer fingers)",
+                    candidates.len(),
+                    f.count
+                ),
+            ));
+        }
         if candidates.len() < f.count {
             return Err(Error::invalid(
                 "fingers",
@@ -246,7 +296,22 @@ impl Task {
             min_stability: nonneg("planner.min_stability", p.min_stability)?,
             mode_switch_cost: nonneg("planner.mode_switch_cost", p.mode_switch_cost)?,
             relocation_cost: nonneg("planner.relocation_cost", p.relocation_cost)?,
-            max_expansions: p.max_expansions.max(1),
+            max_expansions: limit("planner.max_expansions", p.max_expansions, MAX_EXPANSIONS)?,
+            max_set_checks: limit("planner.max_set_checks", p.max_set_checks, MAX_SET_CHECKS)?,
+            time_limit: in_range(
+                "planner.time_limit_s",
+                p.time_limit_s,
+                0.0,
+                MAX_TIME_LIMIT,
+                "s",
+            )
+            .and_then(|t| {
+                if t > 0.0 {
+                    Ok(t)
+                } else {
+                    Err(Error::invalid("planner.time_limit_s", "must be positive"))
+                }
+            })?,
             workspace,
             object,
             warnings,

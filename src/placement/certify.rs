@@ -1,0 +1,65 @@
+//! The mode engine's verdict on one instant with one finger set: every admissible mode vector.
+
+use crate::error::Result;
+use crate::mechanics::Scene;
+use crate::modes::{Analyzer, DetermineOptions, Mode, Status, meets_stability};
+
+/// One admissible mode vector at an instant.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Choice {
+    /// Modes, one per finger.
+    pub modes: Vec<Mode>,
+    /// Stability value (dimensionless, the radius of the certified ball in scaled wrench space).
+    pub stability: f64,
+    /// Commanded normal forces (N), `None` for position fingers.
+    pub forces: Vec<Option<f64>>,
+}
+
+/// What the mode engine found for one scene.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Certificate {
+    /// The admissible mode vectors (stable, reaching the required stability), in enumeration order.
+    pub choices: Vec<Choice>,
+    /// The best stability of any vector without excessive internal force (`None`: no equilibrium).
+    pub best: Option<f64>,
+    /// LPs solved.
+    pub lp_solves: usize,
+}
+
+/// Every admissible mode vector of `scene` at required stability `min`.
+pub fn certify(scene: Scene, min: f64) -> Result<Certificate> {
+    let analyzer = Analyzer::new(scene);
+    // Pruned determination first: if even the best vector misses `min`, no vector reaches it (the
+    // best is the maximum), and the exhaustive evaluation is not needed.
+    let quick = analyzer.determine(&DetermineOptions::default())?;
+    let best = quick.best().and_then(|c| c.stability);
+    if !best.is_some_and(|z| meets_stability(z, min)) {
+        return Ok(Certificate {
+            choices: Vec::new(),
+            best,
+            lp_solves: quick.lp_solves,
+        });
+    }
+    let d = analyzer.determine(&DetermineOptions {
+        exhaustive: true,
+        ..Default::default()
+    })?;
+    let choices = d
+        .combinations
+        .iter()
+        .filter(|c| c.status == Status::Evaluated)
+        .filter_map(|c| {
+            let z = c.stability?;
+            meets_stability(z, min).then(|| Choice {
+                modes: c.modes.clone(),
+                stability: z,
+                forces: c.forces.clone().unwrap_or_default(),
+            })
+        })
+        .collect();
+    Ok(Certificate {
+        choices,
+        best,
+        lp_solves: quick.lp_solves + d.lp_solves,
+    })
+}

@@ -1,0 +1,479 @@
+//! The placement module's engine: per object-frame motion, which finger sets make every instant
+//! admissible, found lazily by a branch-and-bound over the sets with sound cheap rejections first.
+
+use std::collections::HashMap;
+use std::rc::Rc;
+use std::time::Instant as Clock;
+
+use super::bound::{BoundOutcome, Cut, InstantBound};
+use super::certify::{Certificate, certify};
+use super::finger_set::FingerSet;
+use super::motion_key::MotionKey;
+use crate::error::Result;
+use crate::geometry::RigidObject;
+use crate::mechanics::{FingerColumns, Statics};
+use crate::states::{ContactParams, FingerPlacement, Instant};
+
+/// Index of an object-frame motion known to a [`Placer`].
+pub type MotionId = usize;
+
+/// How a finger set was rejected for a motion (cheapest test first).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum SetRejection {
+    /// A finger sits on a face touching the table, or at or below the table, at some instant.
+    FingerRule,
+    /// A cut left by an earlier all-position check.
+    Cut,
+    /// The all-position check (a Farkas certificate) at some instant.
+    Bound,
+    /// The mode engine: no mode vector reaches the required stability at some instant.
+    ModeEngine,
+}
+
+/// Counters of the placement module.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct PlacementStats {
+    /// Distinct object-frame motions.
+    pub motions: usize,
+    /// (motion, finger set) pairs decided.
+    pub sets_decided: usize,
+    /// Rejections by kind.
+    pub rejected_by_rule: usize,
+    /// Rejections by a cut.
+    pub rejected_by_cut: usize,
+    /// Rejections by the all-position check.
+    pub rejected_by_bound: usize,
+    /// Rejections by the mode engine.
+    pub rejected_by_engine: usize,
+    /// Sets the mode engine certified.
+    pub admitted: usize,
+    /// Cuts kept.
+    pub cuts: usize,
+    /// LPs solved by the mode engine.
+    pub lp_solves: usize,
+}
+
+/// The best finger set the mode engine evaluated for a motion: what a "no plan" report names.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BestSet {
+    /// The set.
+    pub set: FingerSet,
+    /// The smallest over the instants of the best admissible-or-not stability (`None`: some
+    /// instant has no equilibrium).
+    pub stability: Option<f64>,
+    /// The instant with that smallest value.
+    pub instant: usize,
+}
+
+/// What is known about one object-frame motion.
+struct MotionModel {
+    instants: Vec<Instant>,
+    /// Candidates that pass the finger rules at every instant.
+    allowed: Vec<bool>,
+    /// The all-position check per instant, built on first use.
+    bounds: Option<Vec<InstantBound>>,
+    cuts: Vec<Cut>,
+    verdicts: HashMap<FingerSet, Option<Rc<Vec<Certificate>>>>,
+    best: Option<BestSet>,
+    rejections: [usize; 4],
+}
+
+/// Proposes and certifies finger sets for object-frame motions (see the module docs).
+pub struct Placer<'a> {
+    object: &'a RigidObject,
+    params: ContactParams,
+    candidates: &'a [FingerPlacement],
+    columns: Vec<FingerColumns>,
+    fingers: usize,
+    min_stability: f64,
+    threads: usize,
+    motions: Vec<MotionModel>,
+    index: HashMap<MotionKey, MotionId>,
+    witnesses: HashMap<Vec<MotionId>, Option<FingerSet>>,
+    stats: PlacementStats,
+    work_left: u64,
+    deadline: Option<Clock>,
+    limit: Option<String>,
+}
+
+/// Limits of a placer's work.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PlacementLimits {
+    /// At most this many (motion, finger set) pairs are decided.
+    pub max_set_checks: u64,
+    /// Stop when this moment has passed.
+    pub deadline: Option<Clock>,
+}
+
+impl<'a> Placer<'a> {
+    /// A placer for `fingers` fingers on `candidates` (object frame) of `object`, requiring
+    /// stability `min_stability` at every instant.
+    pub fn new(
+        object: &'a RigidObject,
+        params: ContactParams,
+        candidates: &'a [FingerPlacement],
+        fingers: usize,
+        min_stability: f64,
+        limits: PlacementLimits,
+    ) -> Placer<'a> {
+        let m = &object.mass;
+        let u = crate::mechanics::scaling(m.mass, &m.inertia).unwrap_or_else(nalgebra::Matrix6::identity);
+        let columns = candidates
+            .iter()
+            .map(|c| {
+                FingerColumns::new(
+                    &u,
+                    &c.point,
+                    &c.normal,
+                    params.finger_friction,
+                    params.cone_edges,
+                    params.max_normal_force,
+                )
+            })
+            .collect();
+        Placer {
+            object,
+            params,
+            candidates,
+            columns,
+            fingers,
+            min_stability,
+            threads: crate::parallel::available_threads(),
+            motions: Vec::new(),
+            index: HashMap::new(),
+            witnesses: HashMap::new(),
+            stats: PlacementStats::default(),
+            work_left: limits.max_set_checks,
+            deadline: limits.deadline,
+            limit: None,
+        }
+    }
+
+    /// Use `threads` worker threads for the mode engine (the results do not depend on it).
+    pub fn with_threads(mut self, threads: usize) -> Placer<'a> {
+        self.threads = threads.max(1);
+        self
+    }
+
+    /// Counters.
+    pub fn stats(&self) -> &PlacementStats {
+        &self.stats
+    }
+
+    /// Why the placer stopped working (a work or time limit), if it did.
+    pub fn limit_reached(&self) -> Option<&str> {
+        self.limit.as_deref()
+    }
+
+    /// Register the motion with these instants (object frame decides; see [`MotionKey`]).
+    pub fn motion(&mut self, instants: &[Instant]) -> MotionId {
+        let key = MotionKey::of(instants);
+        if let Some(&id) = self.index.get(&key) {
+            return id;
+        }
+        let allowed = self
+            .candidates
+            .iter()
+            .map(|c| {
+                instants
+                    .iter()
+                    .all(|i| i.check_fingers(self.object, std::slice::from_ref(c)).is_ok())
+            })
+            .collect();
+        self.motions.push(MotionModel {
+            instants: instants.to_vec(),
+            allowed,
+            bounds: None,
+            cuts: Vec::new(),
+            verdicts: HashMap::new(),
+            best: None,
+            rejections: [0; 4],
+        });
+        self.stats.motions += 1;
+        let id = self.motions.len() - 1;
+        self.index.insert(key, id);
+        id
+    }
+
+    /// The representative instants of a motion.
+    pub fn instants(&self, m: MotionId) -> &[Instant] {
+        &self.motions[m].instants
+    }
+
+    /// Whether no candidate at all passes the finger rules of motion `m` with `fingers` fingers.
+    pub fn too_few_candidates(&self, m: MotionId) -> bool {
+        self.motions[m].allowed.iter().filter(|a| **a).count() < self.fingers
+    }
+
+    /// The best set the mode engine has seen for motion `m`.
+    pub fn best_set(&self, m: MotionId) -> Option<&BestSet> {
+        self.motions[m].best.as_ref()
+    }
+
+    /// Rejection counts of motion `m` by kind.
+    pub fn rejections(&self, m: MotionId) -> [(SetRejection, usize); 4] {
+        let r = self.motions[m].rejections;
+        [
+            (SetRejection::FingerRule, r[0]),
+            (SetRejection::Cut, r[1]),
+            (SetRejection::Bound, r[2]),
+            (SetRejection::ModeEngine, r[3]),
+        ]
+    }
+
+    /// The per-instant certificates of an admitted set (after [`Placer::admits`] said yes).
+    pub fn certificates(&self, m: MotionId, set: &FingerSet) -> Option<Rc<Vec<Certificate>>> {
+        self.motions[m].verdicts.get(set).cloned().flatten()
+    }
+
+    fn placements(&self, set: &FingerSet) -> Vec<FingerPlacement> {
+        set.indices().map(|i| self.candidates[i].clone()).collect()
+    }
+
+    fn bounds(&mut self, m: MotionId) -> Result<()> {
+        if self.motions[m].bounds.is_some() {
+            return Ok(());
+        }
+        // The environment part of a scene does not depend on the fingers; any one candidate
+        // completes the scene.
+        let dummy = self.candidates[..1].to_vec();
+        let z = (self.min_stability - 1e-6 * self.min_stability.max(1.0)).max(0.0);
+        let bounds = self.motions[m]
+            .instants
+            .iter()
+            .map(|i| {
+                let scene = i.scene(self.object, &dummy, &self.params)?;
+                Ok(InstantBound::new(&Statics::new(&scene), z))
+            })
+            .collect::<Result<Vec<_>>>()?;
+        self.motions[m].bounds = Some(bounds);
+        Ok(())
+    }
+
+    fn reject(&mut self, m: MotionId, set: &FingerSet, why: SetRejection) -> Result<bool> {
+        self.motions[m].verdicts.insert(set.clone(), None);
+        self.motions[m].rejections[why as usize] += 1;
+        match why {
+            SetRejection::FingerRule => self.stats.rejected_by_rule += 1,
+            SetRejection::Cut => self.stats.rejected_by_cut += 1,
+            SetRejection::Bound => self.stats.rejected_by_bound += 1,
+            SetRejection::ModeEngine => self.stats.rejected_by_engine += 1,
+        }
+        Ok(false)
+    }
+
+    fn out_of_work(&mut self) -> bool {
+        if self.limit.is_some() {
+            return true;
+        }
+        if self.work_left == 0 {
+            self.limit = Some("the work limit (planner.max_set_checks) was reached".into());
+        } else if self.deadline.is_some_and(|d| Clock::now() >= d) {
+            self.limit = Some("the time limit (planner.time_limit_s) was reached".into());
+        }
+        self.limit.is_some()
+    }
+
+    /// Does `set` make every instant of motion `m` admissible? Decided once per pair, by the finger
+    /// rules, the cuts, the all-position check and finally the mode engine (only a set the engine
+    /// certifies is admitted). `false` without a verdict once a limit is reached.
+    pub fn admits(&mut self, m: MotionId, set: &FingerSet) -> Result<bool> {
+        if let Some(v) = self.motions[m].verdicts.get(set) {
+            return Ok(v.is_some());
+        }
+        if self.out_of_work() {
+            return Ok(false);
+        }
+        self.work_left -= 1;
+        self.stats.sets_decided += 1;
+        if !set.indices().all(|i| self.motions[m].allowed[i]) {
+            return self.reject(m, set, SetRejection::FingerRule);
+        }
+        let k = set.0.len();
+        let cut_rejects = self.motions[m].cuts.iter().any(|c| {
+            let s: f64 = set.indices().map(|i| c.gains[i]).sum();
+            !c.may_pass(s, 0)
+        });
+        if cut_rejects || k == 0 {
+            return self.reject(m, set, SetRejection::Cut);
+        }
+        self.bounds(m)?;
+        let cols: Vec<&FingerColumns> = set.indices().map(|i| &self.columns[i]).collect();
+        let model = &mut self.motions[m];
+        let failed = model
+            .bounds
+            .iter_mut()
+            .flatten()
+            .find_map(|b| match b.check(&cols, &self.columns) {
+                BoundOutcome::Fails(cut) => Some(cut),
+                _ => None,
+            });
+        if let Some(cut) = failed {
+            model.cuts.push(cut);
+            self.stats.cuts += 1;
+            return self.reject(m, set, SetRejection::Bound);
+        }
+        let certs = self.engine(m, set)?;
+        if certs.iter().any(|c| c.choices.is_empty()) {
+            return self.reject(m, set, SetRejection::ModeEngine);
+        }
+        self.stats.admitted += 1;
+        self.motions[m].verdicts.insert(set.clone(), Some(Rc::new(certs)));
+        Ok(true)
+    }
+
+    /// Raise the work and time limits (for a diagnosis after the search stopped).
+    pub fn extend_limits(&mut self, set_checks: u64, seconds: f64) {
+        self.work_left = self.work_left.saturating_add(set_checks);
+        self.deadline = Clock::now().checked_add(std::time::Duration::from_secs_f64(seconds));
+        self.limit = None;
+    }
+
+    /// Run the mode engine on up to `n` finger sets of motion `m` that pass the finger rules (in
+    /// lexicographic order, ignoring cuts), to know its best set when the cheap tests rejected all
+    /// of them.
+    pub fn sample_best(&mut self, m: MotionId, n: usize) -> Result<()> {
+        let allowed: Vec<u16> = (0..self.candidates.len())
+            .filter(|&c| self.motions[m].allowed[c])
+            .map(|c| c as u16)
+            .collect();
+        let k = self.fingers;
+        if allowed.len() < k || k == 0 {
+            return Ok(());
+        }
+        let mut idx: Vec<usize> = (0..k).collect();
+        for _ in 0..n {
+            let set = FingerSet(idx.iter().map(|&i| allowed[i]).collect());
+            self.engine(m, &set)?;
+            // Next combination.
+            let mut d = k;
+            while d > 0 && idx[d - 1] == allowed.len() - k + d - 1 {
+                d -= 1;
+            }
+            if d == 0 {
+                break;
+            }
+            idx[d - 1] += 1;
+            for j in d..k {
+                idx[j] = idx[j - 1] + 1;
+            }
+        }
+        Ok(())
+    }
+
+    /// The mode engine on every instant of `m` with `set`; records the motion's best set.
+    fn engine(&mut self, m: MotionId, set: &FingerSet) -> Result<Vec<Certificate>> {
+        let fingers = self.placements(set);
+        let (object, params, min) = (self.object, self.params, self.min_stability);
+        let certs = crate::parallel::map_in_order(&self.motions[m].instants, self.threads, |i| {
+            certify(i.scene(object, &fingers, &params)?, min)
+        })
+        .into_iter()
+        .collect::<Result<Vec<_>>>()?;
+        self.stats.lp_solves += certs.iter().map(|c| c.lp_solves).sum::<usize>();
+        let (instant, worst) = certs
+            .iter()
+            .enumerate()
+            .map(|(i, c)| (i, c.best))
+            .min_by(|a, b| {
+                a.1.unwrap_or(f64::NEG_INFINITY)
+                    .total_cmp(&b.1.unwrap_or(f64::NEG_INFINITY))
+            })
+            .unwrap_or((0, None));
+        let model = &mut self.motions[m];
+        if model.best.as_ref().is_none_or(|b| {
+            worst.unwrap_or(f64::NEG_INFINITY) > b.stability.unwrap_or(f64::NEG_INFINITY)
+        }) {
+            model.best = Some(BestSet {
+                set: set.clone(),
+                stability: worst,
+                instant,
+            });
+        }
+        Ok(certs)
+    }
+
+    /// The first finger set (in lexicographic order) admitted by every motion of `constraints`,
+    /// cached per constraint list.
+    pub fn witness(&mut self, constraints: &[MotionId]) -> Result<Option<FingerSet>> {
+        if let Some(w) = self.witnesses.get(constraints) {
+            return Ok(w.clone());
+        }
+        let found = self.search(constraints, 1)?.pop();
+        if self.limit.is_none() {
+            self.witnesses.insert(constraints.to_vec(), found.clone());
+        }
+        Ok(found)
+    }
+
+    /// Up to `limit` finger sets admitted by every motion of `constraints`, in lexicographic order:
+    /// a depth-first enumeration of the candidate subsets that prunes a partial set as soon as a cut
+    /// of any of the motions shows that no completion can pass it. Sets are never materialised
+    /// beyond the current one.
+    pub fn search(&mut self, constraints: &[MotionId], limit: usize) -> Result<Vec<FingerSet>> {
+        let k = self.fingers;
+        let allowed: Vec<u16> = (0..self.candidates.len())
+            .filter(|&c| constraints.iter().all(|&m| self.motions[m].allowed[c]))
+            .map(|c| c as u16)
+            .collect();
+        let mut found = Vec::new();
+        if allowed.len() < k || k == 0 || limit == 0 {
+            return Ok(found);
+        }
+        let mut idx = vec![0usize; k];
+        let mut d = 0;
+        loop {
+            if idx[d] + (k - d) > allowed.len() {
+                if d == 0 {
+                    break;
+                }
+                d -= 1;
+                idx[d] += 1;
+                continue;
+            }
+            if !self.may_complete(constraints, &allowed, &idx[..=d], k - d - 1) {
+                idx[d] += 1;
+                continue;
+            }
+            if d + 1 < k {
+                d += 1;
+                idx[d] = idx[d - 1] + 1;
+                continue;
+            }
+            let set = FingerSet(idx.iter().map(|&i| allowed[i]).collect());
+            let mut ok = true;
+            for &m in constraints.iter().rev() {
+                if !self.admits(m, &set)? {
+                    ok = false;
+                    break;
+                }
+            }
+            if ok {
+                found.push(set);
+                if found.len() >= limit {
+                    break;
+                }
+            }
+            if self.limit.is_some() {
+                break;
+            }
+            idx[d] += 1;
+        }
+        Ok(found)
+    }
+
+    fn may_complete(
+        &self,
+        constraints: &[MotionId],
+        allowed: &[u16],
+        partial: &[usize],
+        remaining: usize,
+    ) -> bool {
+        constraints.iter().all(|&m| {
+            self.motions[m].cuts.iter().all(|c| {
+                let s: f64 = partial.iter().map(|&i| c.gains[usize::from(allowed[i])]).sum();
+                c.may_pass(s, remaining)
+            })
+        })
+    }
+}

@@ -1,0 +1,160 @@
+//! What blocked a search that found no plan: the first motion that no finger set could do, the best
+//! set the mode engine saw for it, and what limited that set, with what to change.
+
+use super::lattice::ObjectState;
+use super::search::EdgeRecord;
+use super::task::Task;
+use crate::error::Result;
+use crate::placement::{FingerSet, Placer, certify};
+use crate::states::ContactParams;
+
+/// Finger sets the diagnosis evaluates with the mode engine when the cheap tests rejected them all.
+const SAMPLE_SETS: usize = 64;
+
+/// What limits the best finger set of a blocked motion.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Limitation {
+    /// Fewer candidates than fingers stay off the table through the motion.
+    FingerRules,
+    /// Ten times the force limit would make the set admissible.
+    ForceLimit,
+    /// Twice the friction (fingers and table) would make the set admissible.
+    Friction,
+    /// No equilibrium at an instant even so: the support and fingers cannot hold the object there.
+    Support,
+    /// The best stability is positive but below `min_stability`, and neither change reaches it.
+    Stability,
+}
+
+/// The report of a blocked search.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Diagnosis {
+    /// The motion, in words.
+    pub motion: String,
+    /// Where it starts.
+    pub from: ObjectState,
+    /// Instants of the motion.
+    pub instants: usize,
+    /// The best finger set seen (candidate indices) and its object-frame points.
+    pub best_set: Option<(FingerSet, Vec<[f64; 3]>)>,
+    /// Its smallest best stability over the instants (`None`: no equilibrium at some instant).
+    pub best_stability: Option<f64>,
+    /// The instant with that value.
+    pub instant: usize,
+    /// The required stability.
+    pub min_stability: f64,
+    /// What limited it.
+    pub limitation: Limitation,
+}
+
+impl Diagnosis {
+    /// One paragraph for the user: the motion, the best set, what limited it and what to change.
+    pub fn message(&self) -> String {
+        let s = &self.from;
+        let mut out = format!(
+            "the first motion no finger set could do: {} from face {} at ({:.3}, {:.3}) m, yaw {:.1} deg",
+            self.motion,
+            s.face,
+            s.pos[0],
+            s.pos[1],
+            s.yaw.to_degrees()
+        );
+        if let Some((_, points)) = &self.best_set {
+            let pts: Vec<String> = points
+                .iter()
+                .map(|p| format!("({:.3}, {:.3}, {:.3})", p[0], p[1], p[2]))
+                .collect();
+            let z = self
+                .best_stability
+                .map_or("no equilibrium".to_string(), |z| format!("stability {z:.3}"));
+            out += &format!(
+                "; best finger set {} reaches {z} at instant {} of {} (min_stability {})",
+                pts.join(" "),
+                self.instant,
+                self.instants.saturating_sub(1),
+                self.min_stability
+            );
+        }
+        out += match self.limitation {
+            Limitation::FingerRules => "; limited by the finger rules: too few candidate points stay off the table through the motion (add candidates on other faces, a finer fingers.grid, or use fewer fingers)",
+            Limitation::ForceLimit => "; limited by the force limit: a larger fingers.max_normal_force makes it admissible",
+            Limitation::Friction => "; limited by friction: more friction (fingers.friction or environment.friction) makes it admissible",
+            Limitation::Support => "; limited by the support: at that instant the object has no equilibrium with any of these fingers even with 10x force and 2x friction (the contacts would separate; try other candidates or another motion)",
+            Limitation::Stability => "; the stability stays below min_stability even with 10x force and 2x friction (lower planner.min_stability or add candidates)",
+        };
+        out
+    }
+}
+
+/// Diagnose the blocked motion `edge` out of `from`.
+pub fn diagnose(
+    task: &Task,
+    placer: &mut Placer,
+    from: &ObjectState,
+    edge: &EdgeRecord,
+) -> Result<Diagnosis> {
+    let m = edge.motion;
+    placer.extend_limits(SAMPLE_SETS as u64, 30.0);
+    let mut report = Diagnosis {
+        motion: edge.transition.describe(&task.object),
+        from: from.clone(),
+        instants: edge.instants.len(),
+        best_set: None,
+        best_stability: None,
+        instant: 0,
+        min_stability: task.min_stability,
+        limitation: Limitation::FingerRules,
+    };
+    if placer.too_few_candidates(m) {
+        return Ok(report);
+    }
+    if placer.best_set(m).is_none() {
+        placer.sample_best(m, SAMPLE_SETS)?;
+    }
+    let Some(best) = placer.best_set(m).cloned() else {
+        return Ok(report);
+    };
+    let points = best
+        .set
+        .indices()
+        .map(|i| {
+            let p = task.candidates[i].point + task.object.mass.center_of_mass;
+            [p.x, p.y, p.z]
+        })
+        .collect();
+    report.best_set = Some((best.set.clone(), points));
+    report.best_stability = best.stability;
+    report.instant = best.instant;
+    let fingers: Vec<_> = best
+        .set
+        .indices()
+        .map(|i| task.candidates[i].clone())
+        .collect();
+    let admissible = |params: ContactParams| -> Result<bool> {
+        for i in &edge.instants {
+            let c = certify(i.scene(&task.object, &fingers, &params)?, task.min_stability)?;
+            if c.choices.is_empty() {
+                return Ok(false);
+            }
+        }
+        Ok(true)
+    };
+    let p = task.params;
+    report.limitation = if admissible(ContactParams {
+        max_normal_force: p.max_normal_force * 10.0,
+        ..p
+    })? {
+        Limitation::ForceLimit
+    } else if admissible(ContactParams {
+        finger_friction: p.finger_friction * 2.0,
+        table_friction: p.table_friction * 2.0,
+        ..p
+    })? {
+        Limitation::Friction
+    } else if best.stability.is_none() {
+        Limitation::Support
+    } else {
+        Limitation::Stability
+    };
+    Ok(report)
+}
