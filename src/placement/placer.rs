@@ -329,25 +329,41 @@ impl<'a> Placer<'a> {
         self.limit = None;
     }
 
-    /// Run the mode engine on up to `n` finger sets of motion `m` that pass the finger rules (in
-    /// lexicographic order, ignoring cuts), to know its best set when the cheap tests rejected all
-    /// of them.
-    pub fn sample_best(&mut self, m: MotionId, n: usize) -> Result<()> {
-        let allowed: Vec<u16> = (0..self.candidates.len())
-            .filter(|&c| self.motions[m].allowed[c])
-            .map(|c| c as u16)
+    /// Up to `n` finger sets of motion `m` that pass the finger rules, the most promising first:
+    /// candidates are ranked by their summed gains over the motion's cuts (relative to each cut's
+    /// requirement; candidate order when there are no cuts) and the subsets of the best-ranked ones
+    /// are taken. Used to explain a motion that no set can do.
+    pub fn promising_sets(&self, m: MotionId, n: usize) -> Vec<FingerSet> {
+        let model = &self.motions[m];
+        let mut ranked: Vec<(f64, usize)> = (0..self.candidates.len())
+            .filter(|&c| model.allowed[c])
+            .map(|c| {
+                let score: f64 = model
+                    .cuts
+                    .iter()
+                    .map(|cut| cut.gains[c] / (cut.rhs.abs() + cut.tol))
+                    .sum();
+                (score, c)
+            })
             .collect();
+        ranked.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
         let k = self.fingers;
-        if allowed.len() < k || k == 0 {
-            return Ok(());
+        let mut top = k;
+        while top < ranked.len() && super::set_count(top, k) < n as u64 {
+            top += 1;
+        }
+        let pool: Vec<u16> = ranked.iter().take(top).map(|r| r.1 as u16).collect();
+        let mut out = Vec::new();
+        if pool.len() < k || k == 0 {
+            return out;
         }
         let mut idx: Vec<usize> = (0..k).collect();
-        for _ in 0..n {
-            let set = FingerSet(idx.iter().map(|&i| allowed[i]).collect());
-            self.engine(m, &set)?;
-            // Next combination.
+        while out.len() < n {
+            let mut set: Vec<u16> = idx.iter().map(|&i| pool[i]).collect();
+            set.sort_unstable();
+            out.push(FingerSet(set));
             let mut d = k;
-            while d > 0 && idx[d - 1] == allowed.len() - k + d - 1 {
+            while d > 0 && idx[d - 1] == pool.len() - k + d - 1 {
                 d -= 1;
             }
             if d == 0 {
@@ -358,7 +374,25 @@ impl<'a> Placer<'a> {
                 idx[j] = idx[j - 1] + 1;
             }
         }
-        Ok(())
+        out
+    }
+
+    /// Run the mode engine on motion `m` with `set` (recording the motion's best set) and say
+    /// whether every instant has an admissible vector; with `params`, for other contact
+    /// parameters (what-if questions; not recorded).
+    pub fn evaluate(&mut self, m: MotionId, set: &FingerSet, params: Option<ContactParams>) -> Result<bool> {
+        let certs = match params {
+            None => self.engine(m, set)?,
+            Some(p) => {
+                let fingers = self.placements(set);
+                let mut out = Vec::new();
+                for i in &self.motions[m].instants {
+                    out.push(certify(i.scene(self.object, &fingers, &p)?, self.min_stability)?);
+                }
+                out
+            }
+        };
+        Ok(certs.iter().all(|c| !c.choices.is_empty()))
     }
 
     /// The mode engine on every instant of `m` with `set`; records the motion's best set.

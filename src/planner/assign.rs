@@ -1,7 +1,7 @@
 //! Fingers and modes along a found path of object motions: a dynamic programme over the instants
 //! that picks, per segment between relocations, one finger set among the admitted ones and, per
-//! instant, one admissible mode vector, with the fewest mode switches (ties: the largest sum of
-//! stability values).
+//! instant, one admissible mode vector, with the least mode-switch cost (ties, and every choice when
+//! switches are free: the largest sum of stability values).
 
 use super::lattice::Transition;
 use crate::modes::Mode;
@@ -92,7 +92,12 @@ pub fn assign(segments: &[Segment], switch_cost: f64) -> Option<PlannedPath> {
     if layers.is_empty() || layers.iter().any(|l| l.options.is_empty()) {
         return None;
     }
-    // value[l][o] = (switches, -sum of stability), parent option.
+    // value[l][o] = (switches, -sum of stability), parent option; compared by switch cost first.
+    let better = |a: &(usize, f64, usize), b: &(usize, f64, usize)| {
+        (switch_cost * a.0 as f64)
+            .total_cmp(&(switch_cost * b.0 as f64))
+            .then(a.1.total_cmp(&b.1))
+    };
     let mut value: Vec<Vec<Option<(usize, f64, usize)>>> = Vec::with_capacity(layers.len());
     value.push(
         layers[0]
@@ -120,7 +125,7 @@ pub fn assign(segments: &[Segment], switch_cost: f64) -> Option<PlannedPath> {
                             pi,
                         ))
                     })
-                    .min_by(|a, b| a.0.cmp(&b.0).then(a.1.total_cmp(&b.1)))
+                    .min_by(&better)
             })
             .collect();
         value.push(row);
@@ -130,7 +135,7 @@ pub fn assign(segments: &[Segment], switch_cost: f64) -> Option<PlannedPath> {
         .iter()
         .enumerate()
         .filter_map(|(i, v)| v.as_ref().map(|v| (i, v)))
-        .min_by(|a, b| a.1.0.cmp(&b.1.0).then(a.1.1.total_cmp(&b.1.1)))?;
+        .min_by(|a, b| better(a.1, b.1))?;
     let mut picked = vec![0usize; layers.len()];
     for l in (0..layers.len()).rev() {
         picked[l] = at;

@@ -5,7 +5,7 @@ use super::lattice::ObjectState;
 use super::search::EdgeRecord;
 use super::task::Task;
 use crate::error::Result;
-use crate::placement::{FingerSet, Placer, certify};
+use crate::placement::{FingerSet, PlacementLimits, Placer};
 use crate::states::ContactParams;
 
 /// Finger sets the diagnosis evaluates with the mode engine when the cheap tests rejected them all.
@@ -45,6 +45,8 @@ pub struct Diagnosis {
     pub min_stability: f64,
     /// What limited it.
     pub limitation: Limitation,
+    /// The what-if that worked: the changed parameter and a finger set it makes admissible.
+    pub remedy: Option<(String, Vec<[f64; 3]>)>,
 }
 
 impl Diagnosis {
@@ -75,6 +77,13 @@ impl Diagnosis {
                 self.min_stability
             );
         }
+        let remedy = self.remedy.as_ref().map_or(String::new(), |(change, pts)| {
+            let pts: Vec<String> = pts
+                .iter()
+                .map(|p| format!("({:.3}, {:.3}, {:.3})", p[0], p[1], p[2]))
+                .collect();
+            format!(" (with {change}, fingers at {} do it)", pts.join(" "))
+        });
         out += match self.limitation {
             Limitation::FingerRules => "; limited by the finger rules: too few candidate points stay off the table through the motion (add candidates on other faces, a finer fingers.grid, or use fewer fingers)",
             Limitation::ForceLimit => "; limited by the force limit: a larger fingers.max_normal_force makes it admissible",
@@ -82,7 +91,7 @@ impl Diagnosis {
             Limitation::Support => "; limited by the support: at that instant the object has no equilibrium with any of these fingers even with 10x force and 2x friction (the contacts would separate; try other candidates or another motion)",
             Limitation::Stability => "; the stability stays below min_stability even with 10x force and 2x friction (lower planner.min_stability or add candidates)",
         };
-        out
+        out + &remedy
     }
 }
 
@@ -104,54 +113,84 @@ pub fn diagnose(
         instant: 0,
         min_stability: task.min_stability,
         limitation: Limitation::FingerRules,
+        remedy: None,
     };
     if placer.too_few_candidates(m) {
         return Ok(report);
     }
-    if placer.best_set(m).is_none() {
-        placer.sample_best(m, SAMPLE_SETS)?;
+    let sample = placer.promising_sets(m, SAMPLE_SETS);
+    for set in &sample {
+        placer.evaluate(m, set, None)?;
     }
-    let Some(best) = placer.best_set(m).cloned() else {
-        return Ok(report);
+    let points = |set: &FingerSet| -> Vec<[f64; 3]> {
+        set.indices()
+            .map(|i| {
+                let p = task.candidates[i].point + task.object.mass.center_of_mass;
+                [p.x, p.y, p.z]
+            })
+            .collect()
     };
-    let points = best
-        .set
-        .indices()
-        .map(|i| {
-            let p = task.candidates[i].point + task.object.mass.center_of_mass;
-            [p.x, p.y, p.z]
-        })
-        .collect();
-    report.best_set = Some((best.set.clone(), points));
-    report.best_stability = best.stability;
-    report.instant = best.instant;
-    let fingers: Vec<_> = best
-        .set
-        .indices()
-        .map(|i| task.candidates[i].clone())
-        .collect();
-    let admissible = |params: ContactParams| -> Result<bool> {
-        for i in &edge.instants {
-            let c = certify(i.scene(&task.object, &fingers, &params)?, task.min_stability)?;
-            if c.choices.is_empty() {
-                return Ok(false);
-            }
-        }
-        Ok(true)
-    };
+    if let Some(best) = placer.best_set(m).cloned() {
+        report.best_set = Some((best.set.clone(), points(&best.set)));
+        report.best_stability = best.stability;
+        report.instant = best.instant;
+    }
+    // What-if: a placement search of its own with more force, then with more friction.
     let p = task.params;
-    report.limitation = if admissible(ContactParams {
+    let stronger = ContactParams {
         max_normal_force: p.max_normal_force * 10.0,
         ..p
-    })? {
-        Limitation::ForceLimit
-    } else if admissible(ContactParams {
+    };
+    let grippier = ContactParams {
         finger_friction: p.finger_friction * 2.0,
         table_friction: p.table_friction * 2.0,
         ..p
-    })? {
-        Limitation::Friction
-    } else if best.stability.is_none() {
+    };
+    let changes = [
+        (
+            stronger,
+            Limitation::ForceLimit,
+            format!("fingers.max_normal_force = {} N", stronger.max_normal_force),
+        ),
+        (
+            grippier,
+            Limitation::Friction,
+            format!(
+                "fingers.friction = {} and environment.friction = {}",
+                grippier.finger_friction, grippier.table_friction
+            ),
+        ),
+    ];
+    for (params, limitation, change) in changes {
+        let mut what_if = Placer::new(
+            &task.object,
+            params,
+            &task.candidates,
+            task.finger_count,
+            task.min_stability,
+            PlacementLimits {
+                max_set_checks: 20_000,
+                deadline: std::time::Instant::now()
+                    .checked_add(std::time::Duration::from_secs(20)),
+            },
+        );
+        let wm = what_if.motion(&edge.instants);
+        if let Some(set) = what_if.witness(&[wm])? {
+            report.limitation = limitation;
+            report.remedy = Some((change, points(&set)));
+            placer.evaluate(m, &set, None)?;
+            if let Some(best) = placer.best_set(m).cloned() {
+                report.best_set = Some((best.set.clone(), points(&best.set)));
+                report.best_stability = best.stability;
+                report.instant = best.instant;
+            }
+            if report.best_stability.is_none() {
+                report.best_set = Some((set.clone(), points(&set)));
+            }
+            return Ok(report);
+        }
+    }
+    report.limitation = if report.best_stability.is_none() {
         Limitation::Support
     } else {
         Limitation::Stability

@@ -232,15 +232,45 @@ impl<'a> Search<'a> {
             run.0.push(i);
             run.1 = i;
         }
+        // First with each segment's witness alone: if that needs no mode switch, no other set
+        // can do better. Otherwise offer the assignment the first ASSIGN_SETS admitted sets.
+        let witnesses: Vec<Vec<FingerSet>> = runs
+            .iter()
+            .map(|(_, last)| nodes[*last].witness.iter().cloned().collect())
+            .collect();
+        let quick = self.assign_runs(nodes, &runs, witnesses)?;
+        if quick
+            .as_ref()
+            .is_some_and(|p| p.switches == 0 || self.task.mode_switch_cost == 0.0)
+        {
+            return Ok(quick);
+        }
         let mut sets_per_run = Vec::with_capacity(runs.len());
         for (_, last) in &runs {
             let sets = self.placer.search(&nodes[*last].constraints, ASSIGN_SETS)?;
             if sets.is_empty() {
-                return Ok(None);
+                return Ok(quick);
             }
             sets_per_run.push(sets);
         }
-        let certs: Vec<Vec<Vec<_>>> = runs
+        let full = self.assign_runs(nodes, &runs, sets_per_run)?;
+        Ok(match (quick, full) {
+            (Some(q), Some(f)) => Some(if f.cost < q.cost - 1e-12 { f } else { q }),
+            (q, f) => f.or(q),
+        })
+    }
+
+    /// The assignment over `runs` (segments of path node indices) with these sets per segment.
+    fn assign_runs(
+        &self,
+        nodes: &[Node],
+        runs: &[(Vec<usize>, usize)],
+        sets_per_run: Vec<Vec<FingerSet>>,
+    ) -> Result<Option<PlannedPath>> {
+        if sets_per_run.iter().any(|s| s.is_empty()) {
+            return Ok(None);
+        }
+        let Some(certs) = runs
             .iter()
             .zip(&sets_per_run)
             .map(|((members, _), sets)| {
@@ -249,12 +279,15 @@ impl<'a> Search<'a> {
                     .map(|&i| {
                         let m = nodes[i].edge.as_ref().expect("edge").motion;
                         sets.iter()
-                            .map(|s| self.placer.certificates(m, s).expect("admitted set"))
-                            .collect()
+                            .map(|s| self.placer.certificates(m, s))
+                            .collect::<Option<Vec<_>>>()
                     })
-                    .collect()
+                    .collect::<Option<Vec<_>>>()
             })
-            .collect();
+            .collect::<Option<Vec<Vec<Vec<_>>>>>()
+        else {
+            return Ok(None);
+        };
         let segments: Vec<Segment> = runs
             .iter()
             .zip(sets_per_run)
@@ -299,6 +332,21 @@ impl<'a> Search<'a> {
         let mut rejected: Vec<usize> = Vec::new();
         let start = self.lattice.start();
         let h0 = self.lattice.heuristic(&start);
+        if start.face != task.goal.face && !task.primitives.tumble {
+            return Ok(SearchResult {
+                nodes: Vec::new(),
+                goal: None,
+                path: None,
+                lower_bound: None,
+                stats,
+                gave_up: Some(format!(
+                    "the goal face {} differs from the start face {} and only tumbles change the \
+                     face, but planner.primitives has no `tumble`",
+                    task.goal.face, start.face
+                )),
+                diagnosis: None,
+            });
+        }
         nodes.push(Node {
             state: start,
             g: 0.0,
