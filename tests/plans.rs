@@ -40,17 +40,19 @@ fn compare(name: &str, got: &Plan, want: &Plan) -> Vec<String> {
                 g.primitive, g.support.vertices, g.modes, w.primitive, w.support.vertices, w.modes
             ));
         }
-        for (a, b) in g.fingers.iter().zip(&w.fingers) {
-            if a.point
-                .iter()
-                .zip(&b.point)
-                .any(|(x, y)| !close(*x, *y, 1e-6))
-            {
-                d.push(format!(
-                    "step {i}: finger at {:?} vs {:?}",
-                    a.point, b.point
-                ));
-            }
+        if g.fingers.len() != w.fingers.len() {
+            d.push(format!("step {i}: {} fingers vs {}", g.fingers.len(), w.fingers.len()));
+        }
+        let q = |a: &[f64; 4], b: &[f64; 4]| {
+            let same = a.iter().zip(b).all(|(x, y)| close(*x, *y, 1e-6));
+            let negated = a.iter().zip(b).all(|(x, y)| close(*x, -*y, 1e-6));
+            same || negated
+        };
+        if !q(&g.pose.quaternion, &w.pose.quaternion) {
+            d.push(format!(
+                "step {i}: orientation {:?} vs {:?}",
+                g.pose.quaternion, w.pose.quaternion
+            ));
         }
         if g.pose
             .position
@@ -72,6 +74,21 @@ fn compare(name: &str, got: &Plan, want: &Plan) -> Vec<String> {
             g.commanded_normal_forces.clone().unwrap_or_default(),
             w.commanded_normal_forces.clone().unwrap_or_default(),
         );
+        if fa.len() != fb.len() {
+            d.push(format!("step {i}: {} forces vs {}", fa.len(), fb.len()));
+        }
+        for (a, b) in g.fingers.iter().zip(&w.fingers) {
+            if a.point
+                .iter()
+                .zip(&b.point)
+                .any(|(x, y)| !close(*x, *y, 1e-6))
+            {
+                d.push(format!(
+                    "step {i}: finger at {:?} vs {:?}",
+                    a.point, b.point
+                ));
+            }
+        }
         for (a, b) in fa.iter().zip(&fb) {
             match (a, b) {
                 (Some(a), Some(b)) if close(*a, *b, 1e-3) => {}
@@ -91,6 +108,37 @@ fn compare(name: &str, got: &Plan, want: &Plan) -> Vec<String> {
     d.into_iter().map(|m| format!("{name}: {m}")).collect()
 }
 
+/// Independent of the golden file: a found plan ends at rest on the goal face, within the position
+/// and yaw tolerances.
+fn reaches_goal(task: &Task, p: &Plan) -> Result<(), String> {
+    let last = p.steps.last().ok_or("no steps")?;
+    let g = &task.goal;
+    let mut want = task.object.hull.faces[g.face].vertices.clone();
+    let mut got = last.support.vertices.clone();
+    want.sort();
+    got.sort();
+    if got != want || last.primitive != graspless::states::Primitive::Rest {
+        return Err(format!("ends on support {got:?} ({:?}), goal face {:?}", last.primitive, want));
+    }
+    let [x, y, _] = last.pose.position;
+    let d = ((x - g.position[0]).powi(2) + (y - g.position[1]).powi(2)).sqrt();
+    if d > g.tolerance + 1e-9 {
+        return Err(format!("ends {d:.4} m from the goal"));
+    }
+    if let Some((yaw, tol)) = g.yaw {
+        let [w, qx, qy, qz] = last.pose.quaternion;
+        let r = nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(w, qx, qy, qz));
+        let rz = r * graspless::states::face_down_rotation(&task.object.hull.faces[g.face].normal)
+            .inverse();
+        let xa = rz * nalgebra::Vector3::x();
+        let err = graspless::planner::wrap(xa.y.atan2(xa.x) - yaw).abs();
+        if err > tol + 1e-9 {
+            return Err(format!("ends {:.3} deg off the goal yaw", err.to_degrees()));
+        }
+    }
+    Ok(())
+}
+
 #[test]
 fn every_task_matches_its_expected_plan() {
     let bless = std::env::var_os("GRASPLESS_BLESS").is_some();
@@ -104,6 +152,9 @@ fn every_task_matches_its_expected_plan() {
             found += 1;
             let problems = verify_plan(&got);
             assert!(problems.is_empty(), "{name}: verify: {problems:?}");
+            if let Err(e) = reaches_goal(&task, &got) {
+                panic!("{name}: the plan misses the goal: {e}");
+            }
         }
         let expected = path.with_extension("plan.json");
         if bless {
@@ -121,6 +172,11 @@ fn every_task_matches_its_expected_plan() {
             )
         });
         let want: Plan = serde_json::from_str(&text).unwrap();
+        if want.status == PlanStatus::Found
+            && let Err(e) = reaches_goal(&task, &want)
+        {
+            panic!("{name}: the expected plan misses the goal: {e}");
+        }
         assert!(
             verify_plan(&want).is_empty() || want.status == PlanStatus::NoPlan,
             "{name}: the expected plan does not verify"
@@ -128,7 +184,7 @@ fn every_task_matches_its_expected_plan() {
         failures.extend(compare(&name, &got, &want));
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
-    assert!(found >= 7, "only {found} tasks found a plan");
+    assert!(found >= 18, "only {found} tasks found a plan");
 }
 
 #[test]
@@ -161,8 +217,7 @@ fn impossible_task_reports_why() {
     let (p, result) = plan(&task, &mut |_| {}).unwrap();
     assert_eq!(p.status, PlanStatus::NoPlan);
     assert!(p.steps.is_empty());
-    assert!(result.gave_up.is_some());
-    assert!(result.stats.expanded > 0);
+    assert!(result.gave_up.unwrap().contains("tumble"));
 }
 
 #[test]
@@ -183,25 +238,4 @@ fn verify_catches_tampering() {
     let mut below = good;
     below.steps[2].pose.position[2] -= 0.2;
     assert!(!verify_plan(&below).is_empty(), "below the table");
-}
-
-/// The plan does not depend on the number of threads checking edges.
-#[test]
-fn plans_do_not_depend_on_the_thread_count() {
-    use graspless::planner::{Search, build_plan};
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("plans");
-    let task = Task::load(&dir.join("pivot_walk.toml")).unwrap();
-    let one = Search::new(&task).with_threads(1).run(&mut |_| {}).unwrap();
-    let four = Search::new(&task).with_threads(4).run(&mut |_| {}).unwrap();
-    let (mut a, mut b) = (
-        build_plan(&task, &one, 0.0).unwrap(),
-        build_plan(&task, &four, 0.0).unwrap(),
-    );
-    assert_eq!(one.stats, four.stats);
-    a.summary.seconds = 0.0;
-    b.summary.seconds = 0.0;
-    assert_eq!(
-        serde_json::to_string(&a).unwrap(),
-        serde_json::to_string(&b).unwrap()
-    );
 }

@@ -113,7 +113,12 @@ fn best_per_final(
 }
 
 /// Plan `task` by the reference search (see the module docs).
-pub fn plan_exhaustive(task: &Task, max_expansions: usize) -> Result<ExhaustiveResult> {
+pub fn plan_exhaustive(
+    task: &Task,
+    max_expansions: usize,
+    max_seconds: f64,
+) -> Result<ExhaustiveResult> {
+    let clock = std::time::Instant::now();
     let lattice = Lattice::new(task);
     let sets = combinations(task.candidates.len(), task.finger_count);
     let mut cache: HashMap<(MotionKey, FingerSet), Option<Vec<Vec<Choice>>>> = HashMap::new();
@@ -187,11 +192,13 @@ pub fn plan_exhaustive(task: &Task, max_expansions: usize) -> Result<ExhaustiveR
         if !closed.insert(key) {
             continue;
         }
-        if stats.expanded >= max_expansions {
+        if stats.expanded >= max_expansions || clock.elapsed().as_secs_f64() > max_seconds {
             return Ok(ExhaustiveResult {
                 path: None,
                 stats,
-                gave_up: Some(format!("expansion limit of {max_expansions} states reached")),
+                gave_up: Some(format!(
+                    "limit reached ({max_expansions} states or {max_seconds} s)"
+                )),
             });
         }
         stats.expanded += 1;

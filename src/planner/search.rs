@@ -120,6 +120,7 @@ pub struct Search<'a> {
     task: &'a Task,
     lattice: Lattice<'a>,
     placer: Placer<'a>,
+    heuristic: bool,
 }
 
 fn with(constraints: &[MotionId], m: MotionId) -> Vec<MotionId> {
@@ -152,6 +153,7 @@ impl<'a> Search<'a> {
             task,
             lattice: Lattice::new(task),
             placer,
+            heuristic: true,
         }
     }
 
@@ -160,6 +162,20 @@ impl<'a> Search<'a> {
     pub fn with_threads(mut self, threads: usize) -> Search<'a> {
         self.placer = self.placer.with_threads(threads);
         self
+    }
+
+    /// Search without the heuristic (Dijkstra's algorithm on the same graph; for tests).
+    pub fn without_heuristic(mut self) -> Search<'a> {
+        self.heuristic = false;
+        self
+    }
+
+    fn h(&self, s: &ObjectState) -> f64 {
+        if self.heuristic {
+            self.lattice.heuristic(s)
+        } else {
+            0.0
+        }
     }
 
     /// Check a popped tentative edge: the constraints and a witness of the child, or `None`.
@@ -331,7 +347,7 @@ impl<'a> Search<'a> {
         let mut gave_up = None;
         let mut rejected: Vec<usize> = Vec::new();
         let start = self.lattice.start();
-        let h0 = self.lattice.heuristic(&start);
+        let h0 = self.h(&start);
         if start.face != task.goal.face && !task.primitives.tumble {
             return Ok(SearchResult {
                 nodes: Vec::new(),
@@ -388,7 +404,7 @@ impl<'a> Search<'a> {
                     continue;
                 }
                 best_g.insert(key, g);
-                let h = if terminal { 0.0 } else { self.lattice.heuristic(&end) };
+                let h = if terminal { 0.0 } else { self.h(&end) };
                 nodes.push(Node {
                     state: end,
                     g,
@@ -434,7 +450,7 @@ impl<'a> Search<'a> {
             let g = nodes[index].g;
             for e in self.lattice.successors(&nodes[index].state, placed, &mut stats) {
                 let motion = self.placer.motion(&e.instants);
-                let f = g + e.motion_cost + e.extra_cost + self.lattice.heuristic(&e.end);
+                let f = g + e.motion_cost + e.extra_cost + self.h(&e.end);
                 tentatives.push(Tentative {
                     parent: index,
                     end: e.end,

@@ -1,0 +1,159 @@
+//! The placement module against brute force: on small candidate sets every finger set is decided by
+//! the mode engine alone, and the placement module (finger rules, cuts, all-position bound, engine)
+//! must admit exactly the same sets, whatever order they are asked in (cuts from earlier sets must
+//! never reject a set the engine admits).
+
+mod common;
+
+use std::path::Path;
+
+use graspless::io::{TaskSpec, parse, read_text};
+use graspless::placement::{FingerSet, PlacementLimits, Placer, certify};
+use graspless::planner::{Lattice, SearchStats, Task};
+use graspless::states::Instant;
+
+fn task(name: &str, edit: impl Fn(&mut TaskSpec)) -> Task {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("plans");
+    let path = dir.join(format!("{name}.toml"));
+    let mut spec: TaskSpec = parse(&path, &read_text(&path).unwrap()).unwrap();
+    edit(&mut spec);
+    Task::from_spec(&spec, &dir).unwrap()
+}
+
+fn all_sets(n: usize, k: usize) -> Vec<FingerSet> {
+    let mut out = Vec::new();
+    let mut idx: Vec<usize> = (0..k).collect();
+    loop {
+        out.push(FingerSet(idx.iter().map(|&i| i as u16).collect()));
+        let mut d = k;
+        while d > 0 && idx[d - 1] == n - k + d - 1 {
+            d -= 1;
+        }
+        if d == 0 {
+            return out;
+        }
+        idx[d - 1] += 1;
+        for j in d..k {
+            idx[j] = idx[j - 1] + 1;
+        }
+    }
+}
+
+/// The engine's verdict alone: finger rules, then every instant has an admissible mode vector.
+fn brute_force(task: &Task, instants: &[Instant], set: &FingerSet) -> bool {
+    let fingers: Vec<_> = set.indices().map(|i| task.candidates[i].clone()).collect();
+    instants.iter().all(|i| {
+        i.check_fingers(&task.object, &fingers).is_ok()
+            && !certify(
+                i.scene(&task.object, &fingers, &task.params).unwrap(),
+                task.min_stability,
+            )
+            .unwrap()
+            .choices
+            .is_empty()
+    })
+}
+
+fn limits() -> PlacementLimits {
+    PlacementLimits {
+        max_set_checks: u64::MAX,
+        deadline: None,
+    }
+}
+
+/// Every motion out of the start state of `task`: placement verdicts equal brute force, in a
+/// shuffled order and through `search`.
+fn check_task(task: &Task, seed: u64) -> (usize, usize) {
+    let lattice = Lattice::new(task);
+    let edges = lattice.successors(&lattice.start(), false, &mut SearchStats::default());
+    let sets = all_sets(task.candidates.len(), task.finger_count);
+    let mut rng = common::Rng(seed);
+    let (mut admitted, mut rejected) = (0, 0);
+    for e in &edges {
+        let truth: Vec<bool> = sets
+            .iter()
+            .map(|s| brute_force(task, &e.instants, s))
+            .collect();
+        // Asked one by one in a random order.
+        let mut p = Placer::new(&task.object, task.params, &task.candidates, task.finger_count, task.min_stability, limits());
+        let m = p.motion(&e.instants);
+        let mut order: Vec<usize> = (0..sets.len()).collect();
+        for i in (1..order.len()).rev() {
+            order.swap(i, rng.below(i + 1));
+        }
+        for &i in &order {
+            assert_eq!(
+                p.admits(m, &sets[i]).unwrap(),
+                truth[i],
+                "{}: {} with set {:?}",
+                task.name,
+                e.transition.name(),
+                sets[i]
+            );
+        }
+        // Through the enumeration with its partial-set pruning, from a fresh placer.
+        let mut p = Placer::new(&task.object, task.params, &task.candidates, task.finger_count, task.min_stability, limits());
+        let m = p.motion(&e.instants);
+        let found = p.search(&[m], usize::MAX).unwrap();
+        let want: Vec<FingerSet> = sets
+            .iter()
+            .zip(&truth)
+            .filter(|(_, t)| **t)
+            .map(|(s, _)| s.clone())
+            .collect();
+        assert_eq!(found, want, "{}: {}", task.name, e.transition.name());
+        admitted += want.len();
+        rejected += sets.len() - want.len();
+    }
+    (admitted, rejected)
+}
+
+#[test]
+fn placement_equals_brute_force_on_tumbles_and_slides() {
+    let mut totals = (0, 0);
+    let cases: Vec<Task> = vec![
+        // 2 fingers, grid 1 on the flat box: slides and tumbles from rest.
+        task("flat_box_slide_tumble", |s| s.fingers.grid = 1),
+        // The tall box with weak fingers: most sets fail, cuts do most of the work.
+        task("too_weak", |s| {
+            s.fingers.grid = 1;
+            s.fingers.max_normal_force = 12.0;
+        }),
+        // 3 fingers on the wedge (not symmetric), grid 1.
+        task("wedge_flip", |s| s.fingers.grid = 1),
+        // The prism roll, grid 1, demanding stability.
+        task("prism_roll", |s| {
+            s.fingers.grid = 1;
+            s.planner.min_stability = 0.5;
+        }),
+    ];
+    for (i, t) in cases.iter().enumerate() {
+        let (a, r) = check_task(t, 7 + i as u64);
+        totals.0 += a;
+        totals.1 += r;
+    }
+    // The comparison means something only if both verdicts occur often.
+    assert!(totals.0 > 20 && totals.1 > 20, "admitted/rejected {totals:?}");
+}
+
+#[test]
+fn witness_is_the_first_admitted_set_and_respects_every_constraint() {
+    let t = task("tall_box_end_over_end", |s| s.fingers.grid = 1);
+    let lattice = Lattice::new(&t);
+    let mut stats = SearchStats::default();
+    let edges = lattice.successors(&lattice.start(), false, &mut stats);
+    let mut p = Placer::new(&t.object, t.params, &t.candidates, t.finger_count, t.min_stability, limits());
+    let ids: Vec<usize> = edges.iter().take(3).map(|e| p.motion(&e.instants)).collect();
+    let mut sorted = ids.clone();
+    sorted.sort();
+    sorted.dedup();
+    let w = p.witness(&sorted).unwrap();
+    let sets = all_sets(t.candidates.len(), t.finger_count);
+    let first = sets.iter().find(|s| {
+        edges
+            .iter()
+            .take(3)
+            .all(|e| brute_force(&t, &e.instants, s))
+    });
+    assert_eq!(w.as_ref(), first);
+}

@@ -1,0 +1,178 @@
+//! The search itself: the stated guarantee against the exhaustive reference planner, completeness,
+//! A* against Dijkstra on the same graph, determinism across thread counts, and limits.
+
+use std::path::Path;
+
+use graspless::io::{TaskSpec, parse, read_text};
+use graspless::plan::PlanStatus;
+use graspless::planner::{Search, Task, build_plan, plan, plan_exhaustive, plan_switches};
+
+fn task(name: &str, edit: impl Fn(&mut TaskSpec)) -> Task {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("plans");
+    let path = dir.join(format!("{name}.toml"));
+    let mut spec: TaskSpec = parse(&path, &read_text(&path).unwrap()).unwrap();
+    edit(&mut spec);
+    Task::from_spec(&spec, &dir).unwrap()
+}
+
+/// Small instances: the regression tasks with hand-picked candidates and generated-grid variants
+/// small enough for the reference planner.
+fn small_tasks() -> Vec<Task> {
+    let keep = |_: &mut TaskSpec| {};
+    vec![
+        task("slide", keep),
+        task("tumble", keep),
+        task("yaw_change", keep),
+        task("switches_costly", keep),
+        task("switches_free", keep),
+        task("relocate", keep),
+        task("tumble_then_slide", keep),
+        task("tumble", |s| {
+            s.fingers.candidates = None;
+            s.fingers.grid = 1;
+            s.fingers.max_normal_force = 25.0;
+            s.planner.min_stability = 0.05;
+        }),
+        task("tumble", |s| {
+            s.fingers.candidates = None;
+            s.fingers.grid = 1;
+            s.fingers.count = 3;
+            s.fingers.max_normal_force = 25.0;
+            s.planner.mode_switch_cost = 5.0;
+        }),
+        task("flat_box_slide_tumble", |s| {
+            s.fingers.grid = 1;
+            s.fingers.max_normal_force = 25.0;
+            s.goal.position = [0.25, -0.075];
+        }),
+        task("wedge_flip", |s| {
+            s.fingers.grid = 1;
+            s.fingers.max_normal_force = 25.0;
+        }),
+        task("tall_box_end_over_end", |s| {
+            s.fingers.grid = 1;
+            s.fingers.max_normal_force = 60.0;
+        }),
+        task("pivot_walk", |s| s.planner.mode_switch_cost = 0.3),
+        task("switches_free", |s| s.planner.mode_switch_cost = 0.2),
+        task("hex_prism_rotate", |s| {
+            s.fingers.grid = 1;
+            s.planner.slide_step = 0.15;
+            s.goal.position = [0.15, 0.0];
+        }),
+    ]
+}
+
+/// The optimal cost lies in `[lower_bound, cost]`, the gap is at most the plan's switch cost, and a
+/// plan is found whenever the exhaustive planner finds one.
+#[test]
+fn cost_within_the_stated_bound_of_the_exhaustive_optimum() {
+    let (mut equal, mut compared) = (0, 0);
+    let tasks = small_tasks();
+    for t in &tasks {
+        let exact = plan_exhaustive(t, 50_000, 120.0).unwrap();
+        let (p, r) = plan(t, &mut |_| {}).unwrap();
+        let Some(best) = exact.path else {
+            eprintln!("{}: exhaustive gave up: {:?} {:?} {:?}", t.name, exact.gave_up, exact.stats.expanded, p.summary);
+            assert!(exact.gave_up.is_some());
+            continue;
+        };
+        assert_eq!(p.status, PlanStatus::Found, "{}: exhaustive found a plan", t.name);
+        compared += 1;
+        let path = r.path.as_ref().unwrap();
+        let lb = r.lower_bound.unwrap();
+        let opt = best.cost;
+        assert!(lb <= opt + 1e-9, "{}: lower bound {lb} above the optimum {opt}", t.name);
+        assert!(opt <= path.cost + 1e-9, "{}: cost {} below the optimum {opt}", t.name, path.cost);
+        assert!(
+            path.cost - opt <= t.mode_switch_cost * path.switches as f64 + 1e-9,
+            "{}: gap {} beyond the switch cost",
+            t.name,
+            path.cost - opt
+        );
+        // The plan's own books: cost = motion + relocation + switches, switches recounted.
+        assert_eq!(plan_switches(&path.motions), path.switches, "{}", t.name);
+        let motion: f64 = path.motions.iter().map(|m| m.motion_cost + m.extra_cost).sum();
+        assert!((motion + t.mode_switch_cost * path.switches as f64 - path.cost).abs() < 1e-9);
+        assert!((best.cost - p.summary.cost).abs() < 1e-6 || path.switches > 0, "{}", t.name);
+        eprintln!("{}: exhaustive {opt} [{}] new {} (lb {lb}, switches {}) expanded {} vs {}", t.name, best.switches, path.cost, path.switches, r.stats.expanded, exact.stats.expanded);
+        if (path.cost - opt).abs() < 1e-9 {
+            equal += 1;
+        }
+    }
+    // On these instances the plans are in fact optimal (the DP finds switch-free assignments).
+    assert!(compared >= 10 && equal == compared, "{equal} of {compared} optimal");
+}
+
+/// A* and Dijkstra (no heuristic) on the same graph reach the same least motion + relocation cost.
+#[test]
+fn astar_equals_dijkstra() {
+    for t in small_tasks().iter().take(8) {
+        let a = Search::new(t).run(&mut |_| {}).unwrap();
+        let d = Search::new(t).without_heuristic().run(&mut |_| {}).unwrap();
+        match (a.lower_bound, d.lower_bound) {
+            (Some(x), Some(y)) => assert!((x - y).abs() < 1e-9, "{}: {x} vs {y}", t.name),
+            (x, y) => assert_eq!(x.is_some(), y.is_some(), "{}", t.name),
+        }
+        assert!(a.stats.expanded <= d.stats.expanded, "{}: A* expanded more", t.name);
+    }
+}
+
+/// The plan does not depend on the number of threads checking finger sets.
+#[test]
+fn plans_do_not_depend_on_the_thread_count() {
+    for t in [task("pivot_walk", |_| {}), task("wedge_flip", |_| {})] {
+        let one = Search::new(&t).with_threads(1).run(&mut |_| {}).unwrap();
+        let four = Search::new(&t).with_threads(4).run(&mut |_| {}).unwrap();
+        let (mut a, mut b) = (
+            build_plan(&t, &one, 0.0).unwrap(),
+            build_plan(&t, &four, 0.0).unwrap(),
+        );
+        assert_eq!(one.stats, four.stats);
+        a.summary.seconds = 0.0;
+        b.summary.seconds = 0.0;
+        assert_eq!(
+            serde_json::to_string(&a).unwrap(),
+            serde_json::to_string(&b).unwrap()
+        );
+    }
+}
+
+/// The work limit stops the search with a message naming the field.
+#[test]
+fn work_limit_is_reported() {
+    let t = task("flat_box_slide_tumble", |s| s.planner.max_set_checks = 5);
+    let (p, r) = plan(&t, &mut |_| {}).unwrap();
+    assert_eq!(p.status, PlanStatus::NoPlan);
+    assert!(r.gave_up.unwrap().contains("planner.max_set_checks"));
+}
+
+/// A task that no finger set can do names the motion and what limits it.
+#[test]
+fn no_plan_names_the_blocking_motion_and_the_limit() {
+    let t = task("too_weak", |_| {});
+    let (p, r) = plan(&t, &mut |_| {}).unwrap();
+    assert_eq!(p.status, PlanStatus::NoPlan);
+    let d = r.diagnosis.expect("a diagnosis");
+    let m = d.message();
+    assert!(m.contains("tumble about edge"), "{m}");
+    assert!(m.contains("force limit"), "{m}");
+    assert!(m.contains("30 N"), "{m}");
+}
+
+/// Counts and grids beyond the limits are refused at validation, naming the number of finger sets.
+#[test]
+fn oversized_finger_sets_are_refused() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("plans");
+    let path = dir.join("tumble.toml");
+    let mut spec: TaskSpec = parse(&path, &read_text(&path).unwrap()).unwrap();
+    spec.fingers.candidates = None;
+    spec.fingers.grid = 6;
+    spec.fingers.count = 4;
+    let e = Task::from_spec(&spec, &dir).unwrap_err().to_string();
+    assert!(e.contains("fingers.grid") && e.contains("finger sets"), "{e}");
+    spec.fingers.grid = 2;
+    spec.planner.max_expansions = 10_000_000;
+    let e = Task::from_spec(&spec, &dir).unwrap_err().to_string();
+    assert!(e.contains("planner.max_expansions"), "{e}");
+}
