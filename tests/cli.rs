@@ -441,9 +441,22 @@ fn plan_and_verify_exit_codes() {
     assert_eq!(o.status.code(), Some(1));
     let err = stderr(&o);
     assert!(
-        err.contains("no plan")
-            && err.contains("states explored")
-            && err.contains("most common rejection"),
+        err.contains("no plan") && err.contains("only tumbles change the face"),
+        "{err}"
+    );
+    // No finger set can do the motion: the report names it and what limits it.
+    let o = run(&[
+        "plan",
+        &example("plans/too_weak.toml"),
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(1));
+    let err = stderr(&o);
+    assert!(
+        err.contains("the first motion no finger set could do: tumble")
+            && err.contains("limited by the force limit")
+            && err.contains("states expanded"),
         "{err}"
     );
 }

@@ -75,7 +75,14 @@ fn check_task(task: &Task, seed: u64) -> (usize, usize) {
             .map(|s| brute_force(task, &e.instants, s))
             .collect();
         // Asked one by one in a random order.
-        let mut p = Placer::new(&task.object, task.params, &task.candidates, task.finger_count, task.min_stability, limits());
+        let mut p = Placer::new(
+            &task.object,
+            task.params,
+            &task.candidates,
+            task.finger_count,
+            task.min_stability,
+            limits(),
+        );
         let m = p.motion(&e.instants);
         let mut order: Vec<usize> = (0..sets.len()).collect();
         for i in (1..order.len()).rev() {
@@ -92,7 +99,14 @@ fn check_task(task: &Task, seed: u64) -> (usize, usize) {
             );
         }
         // Through the enumeration with its partial-set pruning, from a fresh placer.
-        let mut p = Placer::new(&task.object, task.params, &task.candidates, task.finger_count, task.min_stability, limits());
+        let mut p = Placer::new(
+            &task.object,
+            task.params,
+            &task.candidates,
+            task.finger_count,
+            task.min_stability,
+            limits(),
+        );
         let m = p.motion(&e.instants);
         let found = p.search(&[m], usize::MAX).unwrap();
         let want: Vec<FingerSet> = sets
@@ -133,7 +147,10 @@ fn placement_equals_brute_force_on_tumbles_and_slides() {
         totals.1 += r;
     }
     // The comparison means something only if both verdicts occur often.
-    assert!(totals.0 > 20 && totals.1 > 20, "admitted/rejected {totals:?}");
+    assert!(
+        totals.0 > 20 && totals.1 > 20,
+        "admitted/rejected {totals:?}"
+    );
 }
 
 #[test]
@@ -142,8 +159,19 @@ fn witness_is_the_first_admitted_set_and_respects_every_constraint() {
     let lattice = Lattice::new(&t);
     let mut stats = SearchStats::default();
     let edges = lattice.successors(&lattice.start(), false, &mut stats);
-    let mut p = Placer::new(&t.object, t.params, &t.candidates, t.finger_count, t.min_stability, limits());
-    let ids: Vec<usize> = edges.iter().take(3).map(|e| p.motion(&e.instants)).collect();
+    let mut p = Placer::new(
+        &t.object,
+        t.params,
+        &t.candidates,
+        t.finger_count,
+        t.min_stability,
+        limits(),
+    );
+    let ids: Vec<usize> = edges
+        .iter()
+        .take(3)
+        .map(|e| p.motion(&e.instants))
+        .collect();
     let mut sorted = ids.clone();
     sorted.sort();
     sorted.dedup();

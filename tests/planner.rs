@@ -73,17 +73,34 @@ fn cost_within_the_stated_bound_of_the_exhaustive_optimum() {
         let exact = plan_exhaustive(t, 50_000, 120.0).unwrap();
         let (p, r) = plan(t, &mut |_| {}).unwrap();
         let Some(best) = exact.path else {
-            eprintln!("{}: exhaustive gave up: {:?} {:?} {:?}", t.name, exact.gave_up, exact.stats.expanded, p.summary);
+            eprintln!(
+                "{}: exhaustive gave up: {:?} {:?} {:?}",
+                t.name, exact.gave_up, exact.stats.expanded, p.summary
+            );
             assert!(exact.gave_up.is_some());
             continue;
         };
-        assert_eq!(p.status, PlanStatus::Found, "{}: exhaustive found a plan", t.name);
+        assert_eq!(
+            p.status,
+            PlanStatus::Found,
+            "{}: exhaustive found a plan",
+            t.name
+        );
         compared += 1;
         let path = r.path.as_ref().unwrap();
         let lb = r.lower_bound.unwrap();
         let opt = best.cost;
-        assert!(lb <= opt + 1e-9, "{}: lower bound {lb} above the optimum {opt}", t.name);
-        assert!(opt <= path.cost + 1e-9, "{}: cost {} below the optimum {opt}", t.name, path.cost);
+        assert!(
+            lb <= opt + 1e-9,
+            "{}: lower bound {lb} above the optimum {opt}",
+            t.name
+        );
+        assert!(
+            opt <= path.cost + 1e-9,
+            "{}: cost {} below the optimum {opt}",
+            t.name,
+            path.cost
+        );
         assert!(
             path.cost - opt <= t.mode_switch_cost * path.switches as f64 + 1e-9,
             "{}: gap {} beyond the switch cost",
@@ -92,16 +109,30 @@ fn cost_within_the_stated_bound_of_the_exhaustive_optimum() {
         );
         // The plan's own books: cost = motion + relocation + switches, switches recounted.
         assert_eq!(plan_switches(&path.motions), path.switches, "{}", t.name);
-        let motion: f64 = path.motions.iter().map(|m| m.motion_cost + m.extra_cost).sum();
+        let motion: f64 = path
+            .motions
+            .iter()
+            .map(|m| m.motion_cost + m.extra_cost)
+            .sum();
         assert!((motion + t.mode_switch_cost * path.switches as f64 - path.cost).abs() < 1e-9);
-        assert!((best.cost - p.summary.cost).abs() < 1e-6 || path.switches > 0, "{}", t.name);
-        eprintln!("{}: exhaustive {opt} [{}] new {} (lb {lb}, switches {}) expanded {} vs {}", t.name, best.switches, path.cost, path.switches, r.stats.expanded, exact.stats.expanded);
+        assert!(
+            (best.cost - p.summary.cost).abs() < 1e-6 || path.switches > 0,
+            "{}",
+            t.name
+        );
+        eprintln!(
+            "{}: exhaustive {opt} [{}] new {} (lb {lb}, switches {}) expanded {} vs {}",
+            t.name, best.switches, path.cost, path.switches, r.stats.expanded, exact.stats.expanded
+        );
         if (path.cost - opt).abs() < 1e-9 {
             equal += 1;
         }
     }
     // On these instances the plans are in fact optimal (the DP finds switch-free assignments).
-    assert!(compared >= 10 && equal == compared, "{equal} of {compared} optimal");
+    assert!(
+        compared >= 10 && equal == compared,
+        "{equal} of {compared} optimal"
+    );
 }
 
 /// A* and Dijkstra (no heuristic) on the same graph reach the same least motion + relocation cost.
@@ -114,7 +145,11 @@ fn astar_equals_dijkstra() {
             (Some(x), Some(y)) => assert!((x - y).abs() < 1e-9, "{}: {x} vs {y}", t.name),
             (x, y) => assert_eq!(x.is_some(), y.is_some(), "{}", t.name),
         }
-        assert!(a.stats.expanded <= d.stats.expanded, "{}: A* expanded more", t.name);
+        assert!(
+            a.stats.expanded <= d.stats.expanded,
+            "{}: A* expanded more",
+            t.name
+        );
     }
 }
 
@@ -170,7 +205,10 @@ fn oversized_finger_sets_are_refused() {
     spec.fingers.grid = 6;
     spec.fingers.count = 4;
     let e = Task::from_spec(&spec, &dir).unwrap_err().to_string();
-    assert!(e.contains("fingers.grid") && e.contains("finger sets"), "{e}");
+    assert!(
+        e.contains("fingers.grid") && e.contains("finger sets"),
+        "{e}"
+    );
     spec.fingers.grid = 2;
     spec.planner.max_expansions = 10_000_000;
     let e = Task::from_spec(&spec, &dir).unwrap_err().to_string();

@@ -41,7 +41,11 @@ fn compare(name: &str, got: &Plan, want: &Plan) -> Vec<String> {
             ));
         }
         if g.fingers.len() != w.fingers.len() {
-            d.push(format!("step {i}: {} fingers vs {}", g.fingers.len(), w.fingers.len()));
+            d.push(format!(
+                "step {i}: {} fingers vs {}",
+                g.fingers.len(),
+                w.fingers.len()
+            ));
         }
         let q = |a: &[f64; 4], b: &[f64; 4]| {
             let same = a.iter().zip(b).all(|(x, y)| close(*x, *y, 1e-6));
@@ -118,7 +122,10 @@ fn reaches_goal(task: &Task, p: &Plan) -> Result<(), String> {
     want.sort();
     got.sort();
     if got != want || last.primitive != graspless::states::Primitive::Rest {
-        return Err(format!("ends on support {got:?} ({:?}), goal face {:?}", last.primitive, want));
+        return Err(format!(
+            "ends on support {got:?} ({:?}), goal face {:?}",
+            last.primitive, want
+        ));
     }
     let [x, y, _] = last.pose.position;
     let d = ((x - g.position[0]).powi(2) + (y - g.position[1]).powi(2)).sqrt();

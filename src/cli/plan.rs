@@ -93,7 +93,10 @@ pub(crate) fn run(args: &PlanArgs) -> Result<Outcome> {
             )?;
         }
         if let Some(why) = &result.gave_up {
-            writeln!(table, "  search stopped early: {why}; the plan may not be the best")?;
+            writeln!(
+                table,
+                "  search stopped early: {why}; the plan may not be the best"
+            )?;
         }
         writeln!(table, "  {counts}")?;
         Ok(Outcome::Success)
@@ -103,7 +106,10 @@ pub(crate) fn run(args: &PlanArgs) -> Result<Outcome> {
         if let Some(d) = &result.diagnosis {
             eprintln!("  {}", d.message());
         } else if let Some(((name, r), n)) = st.most_common_rejection() {
-            eprintln!("  most common rejection: {name}: {} ({n} times)", r.describe());
+            eprintln!(
+                "  most common rejection: {name}: {} ({n} times)",
+                r.describe()
+            );
         }
         eprintln!("  {counts}");
         Ok(Outcome::Negative)

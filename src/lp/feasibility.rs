@@ -244,12 +244,16 @@ impl DenseSystem {
             return false;
         }
         let rows = || self.a_eq.iter().chain(&self.a_le);
-        let yb: f64 = y.iter().zip(b_eq.iter().chain(b_le)).map(|(a, b)| a * b).sum();
+        let yb: f64 = y
+            .iter()
+            .zip(b_eq.iter().chain(b_le))
+            .map(|(a, b)| a * b)
+            .sum();
         let bnorm = b_eq.iter().chain(b_le).map(|v| v.abs()).fold(0.0, f64::max);
         let columns_ok = (0..self.n).all(|j| {
-            let (dot, size) = rows()
-                .zip(y)
-                .fold((0.0, 0.0), |(d, s), (r, yi)| (d + r[j] * yi, s + (r[j] * yi).abs()));
+            let (dot, size) = rows().zip(y).fold((0.0, 0.0), |(d, s), (r, yi)| {
+                (d + r[j] * yi, s + (r[j] * yi).abs())
+            });
             dot <= 1e-12 * size.max(ynorm)
         });
         columns_ok && yb > 1e-9 * ynorm * bnorm.max(1e-300)
@@ -522,7 +526,10 @@ mod tests {
         assert!(s.is_farkas(&y, &[3.0], &[1.0, 1.0]));
         // A negative equality right-hand side (row sign flip) and x0 - x1 = -1 with x1 <= 0.5.
         let s = sys(2, vec![vec![1.0, -1.0]], vec![vec![0.0, 1.0]]);
-        let y = s.decide(&[-1.0], &[0.5]).expect_err("infeasible").expect("certificate");
+        let y = s
+            .decide(&[-1.0], &[0.5])
+            .expect_err("infeasible")
+            .expect("certificate");
         assert!(s.is_farkas(&y, &[-1.0], &[0.5]));
         // A wrong vector is refused.
         assert!(!s.is_farkas(&[1.0, 0.0], &[-1.0], &[0.5]));

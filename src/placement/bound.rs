@@ -108,7 +108,11 @@ impl InstantBound {
     /// columns for the cut.
     pub fn check(&mut self, set: &[&FingerColumns], candidates: &[FingerColumns]) -> BoundOutcome {
         let mut a_eq = vec![Vec::new(); 6];
-        for col in self.environment.iter().chain(set.iter().flat_map(|f| &f.columns)) {
+        for col in self
+            .environment
+            .iter()
+            .chain(set.iter().flat_map(|f| &f.columns))
+        {
             for (r, row) in a_eq.iter_mut().enumerate() {
                 row.push(col[r]);
             }

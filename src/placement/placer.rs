@@ -117,7 +117,8 @@ impl<'a> Placer<'a> {
         limits: PlacementLimits,
     ) -> Placer<'a> {
         let m = &object.mass;
-        let u = crate::mechanics::scaling(m.mass, &m.inertia).unwrap_or_else(nalgebra::Matrix6::identity);
+        let u = crate::mechanics::scaling(m.mass, &m.inertia)
+            .unwrap_or_else(nalgebra::Matrix6::identity);
         let columns = candidates
             .iter()
             .map(|c| {
@@ -175,9 +176,10 @@ impl<'a> Placer<'a> {
             .candidates
             .iter()
             .map(|c| {
-                instants
-                    .iter()
-                    .all(|i| i.check_fingers(self.object, std::slice::from_ref(c)).is_ok())
+                instants.iter().all(|i| {
+                    i.check_fingers(self.object, std::slice::from_ref(c))
+                        .is_ok()
+                })
             })
             .collect();
         self.motions.push(MotionModel {
@@ -300,14 +302,15 @@ impl<'a> Placer<'a> {
         self.bounds(m)?;
         let cols: Vec<&FingerColumns> = set.indices().map(|i| &self.columns[i]).collect();
         let model = &mut self.motions[m];
-        let failed = model
-            .bounds
-            .iter_mut()
-            .flatten()
-            .find_map(|b| match b.check(&cols, &self.columns) {
-                BoundOutcome::Fails(cut) => Some(cut),
-                _ => None,
-            });
+        let failed =
+            model
+                .bounds
+                .iter_mut()
+                .flatten()
+                .find_map(|b| match b.check(&cols, &self.columns) {
+                    BoundOutcome::Fails(cut) => Some(cut),
+                    _ => None,
+                });
         if let Some(cut) = failed {
             model.cuts.push(cut);
             self.stats.cuts += 1;
@@ -318,7 +321,9 @@ impl<'a> Placer<'a> {
             return self.reject(m, set, SetRejection::ModeEngine);
         }
         self.stats.admitted += 1;
-        self.motions[m].verdicts.insert(set.clone(), Some(Rc::new(certs)));
+        self.motions[m]
+            .verdicts
+            .insert(set.clone(), Some(Rc::new(certs)));
         Ok(true)
     }
 
@@ -380,14 +385,22 @@ impl<'a> Placer<'a> {
     /// Run the mode engine on motion `m` with `set` (recording the motion's best set) and say
     /// whether every instant has an admissible vector; with `params`, for other contact
     /// parameters (what-if questions; not recorded).
-    pub fn evaluate(&mut self, m: MotionId, set: &FingerSet, params: Option<ContactParams>) -> Result<bool> {
+    pub fn evaluate(
+        &mut self,
+        m: MotionId,
+        set: &FingerSet,
+        params: Option<ContactParams>,
+    ) -> Result<bool> {
         let certs = match params {
             None => self.engine(m, set)?,
             Some(p) => {
                 let fingers = self.placements(set);
                 let mut out = Vec::new();
                 for i in &self.motions[m].instants {
-                    out.push(certify(i.scene(self.object, &fingers, &p)?, self.min_stability)?);
+                    out.push(certify(
+                        i.scene(self.object, &fingers, &p)?,
+                        self.min_stability,
+                    )?);
                 }
                 out
             }
@@ -505,7 +518,10 @@ impl<'a> Placer<'a> {
     ) -> bool {
         constraints.iter().all(|&m| {
             self.motions[m].cuts.iter().all(|c| {
-                let s: f64 = partial.iter().map(|&i| c.gains[usize::from(allowed[i])]).sum();
+                let s: f64 = partial
+                    .iter()
+                    .map(|&i| c.gains[usize::from(allowed[i])])
+                    .sum();
                 c.may_pass(s, remaining)
             })
         })

@@ -68,7 +68,9 @@ impl Diagnosis {
                 .collect();
             let z = self
                 .best_stability
-                .map_or("no equilibrium".to_string(), |z| format!("stability {z:.3}"));
+                .map_or("no equilibrium".to_string(), |z| {
+                    format!("stability {z:.3}")
+                });
             out += &format!(
                 "; best finger set {} reaches {z} at instant {} of {} (min_stability {})",
                 pts.join(" "),
@@ -85,11 +87,21 @@ impl Diagnosis {
             format!(" (with {change}, fingers at {} do it)", pts.join(" "))
         });
         out += match self.limitation {
-            Limitation::FingerRules => "; limited by the finger rules: too few candidate points stay off the table through the motion (add candidates on other faces, a finer fingers.grid, or use fewer fingers)",
-            Limitation::ForceLimit => "; limited by the force limit: a larger fingers.max_normal_force makes it admissible",
-            Limitation::Friction => "; limited by friction: more friction (fingers.friction or environment.friction) makes it admissible",
-            Limitation::Support => "; limited by the support: at that instant the object has no equilibrium with any of these fingers even with 10x force and 2x friction (the contacts would separate; try other candidates or another motion)",
-            Limitation::Stability => "; the stability stays below min_stability even with 10x force and 2x friction (lower planner.min_stability or add candidates)",
+            Limitation::FingerRules => {
+                "; limited by the finger rules: too few candidate points stay off the table through the motion (add candidates on other faces, a finer fingers.grid, or use fewer fingers)"
+            }
+            Limitation::ForceLimit => {
+                "; limited by the force limit: a larger fingers.max_normal_force makes it admissible"
+            }
+            Limitation::Friction => {
+                "; limited by friction: more friction (fingers.friction or environment.friction) makes it admissible"
+            }
+            Limitation::Support => {
+                "; limited by the support: at that instant the object has no equilibrium with any of these fingers even with 10x force and 2x friction (the contacts would separate; try other candidates or another motion)"
+            }
+            Limitation::Stability => {
+                "; the stability stays below min_stability even with 10x force and 2x friction (lower planner.min_stability or add candidates)"
+            }
         };
         out + &remedy
     }
@@ -170,8 +182,7 @@ pub fn diagnose(
             task.min_stability,
             PlacementLimits {
                 max_set_checks: 20_000,
-                deadline: std::time::Instant::now()
-                    .checked_add(std::time::Duration::from_secs(20)),
+                deadline: std::time::Instant::now().checked_add(std::time::Duration::from_secs(20)),
             },
         );
         let wm = what_if.motion(&edge.instants);

@@ -73,10 +73,7 @@ fn combinations(n: usize, k: usize) -> Vec<FingerSet> {
 }
 
 /// Per final mode vector of a motion with `set`, the fewest switches from `start` and the choices.
-fn best_per_final(
-    layers: &[Vec<Choice>],
-    start: &Option<Vec<Mode>>,
-) -> Vec<(usize, Vec<Choice>)> {
+fn best_per_final(layers: &[Vec<Choice>], start: &Option<Vec<Mode>>) -> Vec<(usize, Vec<Choice>)> {
     let mut best: Vec<(usize, f64, Vec<usize>)> = layers[0]
         .iter()
         .enumerate()
@@ -106,7 +103,11 @@ fn best_per_final(
     }
     best.into_iter()
         .map(|(sw, _, path)| {
-            let choices = path.iter().zip(layers).map(|(&i, l)| l[i].clone()).collect();
+            let choices = path
+                .iter()
+                .zip(layers)
+                .map(|(&i, l)| l[i].clone())
+                .collect();
             (sw, choices)
         })
         .collect()
@@ -130,7 +131,8 @@ pub fn plan_exhaustive(
     let mut tick = 0u64;
     let start = lattice.start();
     let h0 = lattice.heuristic(&start);
-    let on_face = |set: &FingerSet, face: usize| set.indices().any(|i| task.candidates[i].face == face);
+    let on_face =
+        |set: &FingerSet, face: usize| set.indices().any(|i| task.candidates[i].face == face);
     for set in sets.iter().filter(|s| !on_face(s, start.face)) {
         nodes.push(Node {
             state: start.clone(),
@@ -144,17 +146,26 @@ pub fn plan_exhaustive(
         heap.push(Entry(h0, tick, nodes.len() - 1));
         tick += 1;
     }
-    let mut choices_of = |instants: &[Instant], set: &FingerSet, stats: &mut SearchStats| -> Result<Option<Vec<Vec<Choice>>>> {
+    let mut choices_of = |instants: &[Instant],
+                          set: &FingerSet,
+                          stats: &mut SearchStats|
+     -> Result<Option<Vec<Vec<Choice>>>> {
         let key = (MotionKey::of(instants), set.clone());
         if let Some(c) = cache.get(&key) {
             return Ok(c.clone());
         }
-        let fingers: Vec<FingerPlacement> = set.indices().map(|i| task.candidates[i].clone()).collect();
+        let fingers: Vec<FingerPlacement> =
+            set.indices().map(|i| task.candidates[i].clone()).collect();
         let mut layers = Vec::new();
-        let ok = instants.iter().all(|i| i.check_fingers(&task.object, &fingers).is_ok());
+        let ok = instants
+            .iter()
+            .all(|i| i.check_fingers(&task.object, &fingers).is_ok());
         if ok {
             for i in instants {
-                let c = certify(i.scene(&task.object, &fingers, &task.params)?, task.min_stability)?;
+                let c = certify(
+                    i.scene(&task.object, &fingers, &task.params)?,
+                    task.min_stability,
+                )?;
                 stats.lp_solves += c.lp_solves;
                 if c.choices.is_empty() {
                     layers.clear();
@@ -188,7 +199,12 @@ pub fn plan_exhaustive(
                 gave_up: None,
             });
         }
-        let key = (node.state.key(), node.fingers.clone(), node.modes.clone(), false);
+        let key = (
+            node.state.key(),
+            node.fingers.clone(),
+            node.modes.clone(),
+            false,
+        );
         if !closed.insert(key) {
             continue;
         }
@@ -218,14 +234,19 @@ pub fn plan_exhaustive(
                 };
                 for (sw, choices) in best_per_final(&layers, &node.modes) {
                     let terminal = e.transition == Transition::Finish;
-                    let g = node.g + e.motion_cost + e.extra_cost + task.mode_switch_cost * sw as f64;
+                    let g =
+                        node.g + e.motion_cost + e.extra_cost + task.mode_switch_cost * sw as f64;
                     let modes = choices.last().map(|c| c.modes.clone());
                     let key = (e.end.key(), set.clone(), modes.clone(), terminal);
                     if best_g.get(&key).is_some_and(|&b| b <= g + 1e-12) {
                         continue;
                     }
                     best_g.insert(key, g);
-                    let h = if terminal { 0.0 } else { lattice.heuristic(&e.end) };
+                    let h = if terminal {
+                        0.0
+                    } else {
+                        lattice.heuristic(&e.end)
+                    };
                     nodes.push(Node {
                         state: e.end.clone(),
                         fingers: set.clone(),

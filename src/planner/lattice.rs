@@ -271,26 +271,28 @@ impl<'a> Lattice<'a> {
         let obj = &task.object;
         let mut out = Vec::new();
         let from = self.placement(s);
-        let mut push =
-            |transition: Transition, r: Result<(Vec<Instant>, Placement)>, motion: f64, extra: f64| {
-                match r {
-                    Ok((instants, p)) => {
-                        let end = self.end_state(s, &p);
-                        if end.pos.iter().any(|c| c.abs() > task.workspace) {
-                            stats.reject(transition.name(), Rejection::LeavesWorkspace);
-                            return;
-                        }
-                        out.push(MotionEdge {
-                            transition,
-                            instants,
-                            end,
-                            motion_cost: motion,
-                            extra_cost: extra,
-                        });
+        let mut push = |transition: Transition,
+                        r: Result<(Vec<Instant>, Placement)>,
+                        motion: f64,
+                        extra: f64| {
+            match r {
+                Ok((instants, p)) => {
+                    let end = self.end_state(s, &p);
+                    if end.pos.iter().any(|c| c.abs() > task.workspace) {
+                        stats.reject(transition.name(), Rejection::LeavesWorkspace);
+                        return;
                     }
-                    Err(_) => stats.reject(transition.name(), Rejection::Geometry),
+                    out.push(MotionEdge {
+                        transition,
+                        instants,
+                        end,
+                        motion_cost: motion,
+                        extra_cost: extra,
+                    });
                 }
-            };
+                Err(_) => stats.reject(transition.name(), Rejection::Geometry),
+            }
+        };
         let rest = |primitive| {
             from.at_rest(obj, primitive)
                 .map(|i| (vec![i], from.clone()))
@@ -370,7 +372,16 @@ impl<'a> Lattice<'a> {
                             task.substeps,
                         );
                         let motion = 2.0 * task.pivot_tilt + angle.abs();
-                        push(Transition::Pivot { edge: e, about, angle }, r, motion, 0.0);
+                        push(
+                            Transition::Pivot {
+                                edge: e,
+                                about,
+                                angle,
+                            },
+                            r,
+                            motion,
+                            0.0,
+                        );
                     }
                 }
             }

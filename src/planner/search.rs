@@ -179,7 +179,12 @@ impl<'a> Search<'a> {
     }
 
     /// Check a popped tentative edge: the constraints and a witness of the child, or `None`.
-    fn check(&mut self, parent: &Node, edge: &EdgeRecord, stats: &mut SearchStats) -> Result<Option<(Vec<MotionId>, FingerSet)>> {
+    fn check(
+        &mut self,
+        parent: &Node,
+        edge: &EdgeRecord,
+        stats: &mut SearchStats,
+    ) -> Result<Option<(Vec<MotionId>, FingerSet)>> {
         stats.checked += 1;
         let m = edge.motion;
         let name = edge.transition.name();
@@ -433,7 +438,11 @@ impl<'a> Search<'a> {
                 }
                 continue;
             }
-            let key = (nodes[index].state.key(), nodes[index].constraints.clone(), false);
+            let key = (
+                nodes[index].state.key(),
+                nodes[index].constraints.clone(),
+                false,
+            );
             if !closed.insert(key) {
                 continue;
             }
@@ -448,7 +457,10 @@ impl<'a> Search<'a> {
             progress(stats.expanded);
             let placed = nodes[index].witness.is_some();
             let g = nodes[index].g;
-            for e in self.lattice.successors(&nodes[index].state, placed, &mut stats) {
+            for e in self
+                .lattice
+                .successors(&nodes[index].state, placed, &mut stats)
+            {
                 let motion = self.placer.motion(&e.instants);
                 let f = g + e.motion_cost + e.extra_cost + self.h(&e.end);
                 tentatives.push(Tentative {

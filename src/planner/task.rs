@@ -97,9 +97,16 @@ pub struct Task {
     pub warnings: Vec<String>,
 }
 
-fn limit<T: PartialOrd + Default + std::fmt::Display + Copy>(field: &str, v: T, max: T) -> Result<T> {
+fn limit<T: PartialOrd + Default + std::fmt::Display + Copy>(
+    field: &str,
+    v: T,
+    max: T,
+) -> Result<T> {
     if v <= T::default() {
-        return Err(Error::invalid(field, format!("must be at least 1 (got {v})")));
+        return Err(Error::invalid(
+            field,
+            format!("must be at least 1 (got {v})"),
+        ));
     }
     if v > max {
         return Err(Error::invalid(
@@ -179,7 +186,11 @@ impl Task {
         let sets = crate::placement::set_count(candidates.len(), f.count);
         if sets > MAX_FINGER_SETS {
             return Err(Error::invalid(
-                if f.candidates.is_some() { "fingers.candidates" } else { "fingers.grid" },
+                if f.candidates.is_some() {
+                    "fingers.candidates"
+                } else {
+                    "fingers.grid"
+                },
                 format!(
                     "{} candidate points for {} fingers give {sets} finger sets; at most \
                      {MAX_FINGER_SETS} are supported (use a coarser grid or fewer fingers)",

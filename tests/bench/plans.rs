@@ -1,81 +1,139 @@
 //! Benchmark of the planner: `cargo bench --bench plans`.
 //!
-//! Plans every task in `plans/` (wall time, states expanded, LP solves), then the `tumble` task with
-//! generated candidate grids 1-4 and with 3 fingers instead of 2 (grid 1; grid 2 took 228 s and is
-//! left out), to show how the search grows.
+//! Plans every task in `plans/`, each in a child process of its own so that its peak memory (VmHWM)
+//! is its own, and prints seconds, peak memory, states expanded, LP solves and the plan cost; beside
+//! it, in the same run, the exhaustive reference planner (every finger set a start state) on the
+//! same task, where it has at most `EXHAUSTIVE_MAX_SETS` finger sets and finishes within its limits.
 
 #[path = "../common/mod.rs"]
 mod common;
 
-use std::path::Path;
+use std::process::Command;
 use std::time::Instant;
 
-use graspless::io::{TaskSpec, parse, read_text};
-use graspless::planner::{Task, plan};
+use graspless::placement::set_count;
+use graspless::planner::{Task, plan, plan_exhaustive};
 
-fn run(task: &Task) -> (f64, usize, usize, bool, usize) {
+/// The reference planner is run only on tasks with at most this many finger sets.
+const EXHAUSTIVE_MAX_SETS: u64 = 3000;
+/// Its limits.
+const EXHAUSTIVE_MAX_EXPANSIONS: usize = 50_000;
+const EXHAUSTIVE_MAX_SECONDS: f64 = 60.0;
+
+fn peak_kib() -> u64 {
+    std::fs::read_to_string("/proc/self/status")
+        .ok()
+        .and_then(|s| {
+            s.lines()
+                .find(|l| l.starts_with("VmHWM:"))
+                .and_then(|l| l.split_whitespace().nth(1).and_then(|v| v.parse().ok()))
+        })
+        .unwrap_or(0)
+}
+
+/// In the child: plan one task and print `seconds peak_kib expanded lp_solves cost|-`.
+fn child(path: &str, exhaustive: bool) {
+    let task = Task::load(path.as_ref()).unwrap();
     let t = Instant::now();
-    let (p, r) = plan(task, &mut |_| {}).unwrap();
-    (
+    let (expanded, lps, cost) = if exhaustive {
+        let r = plan_exhaustive(&task, EXHAUSTIVE_MAX_EXPANSIONS, EXHAUSTIVE_MAX_SECONDS).unwrap();
+        (
+            r.stats.expanded,
+            r.stats.lp_solves,
+            r.path.map(|p| format!("{:.4}", p.cost)),
+        )
+    } else {
+        let (p, r) = plan(&task, &mut |_| {}).unwrap();
+        (
+            r.stats.expanded,
+            r.stats.lp_solves,
+            (p.status == graspless::plan::PlanStatus::Found)
+                .then(|| format!("{:.4}", p.summary.cost)),
+        )
+    };
+    println!(
+        "{:.3} {} {} {} {}",
         t.elapsed().as_secs_f64(),
-        r.stats.expanded,
-        r.stats.lp_solves,
-        p.status == graspless::plan::PlanStatus::Found,
-        task.candidates.len(),
-    )
+        peak_kib(),
+        expanded,
+        lps,
+        cost.unwrap_or_else(|| "-".into())
+    );
+}
+
+fn spawn(path: &std::path::Path, exhaustive: bool) -> Vec<String> {
+    let out = Command::new(std::env::current_exe().unwrap())
+        .env("GRASPLESS_BENCH_TASK", path)
+        .env(
+            "GRASPLESS_BENCH_EXHAUSTIVE",
+            if exhaustive { "1" } else { "0" },
+        )
+        .output()
+        .unwrap();
+    String::from_utf8_lossy(&out.stdout)
+        .split_whitespace()
+        .map(String::from)
+        .collect()
 }
 
 fn main() {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("plans");
-    let tasks = common::project_files("plans", Some("toml"));
-    println!("planning every task in plans/ (one run each, release)");
-    println!(
-        "{:<22} {:>9} {:>9} {:>9} {:>7}",
-        "task", "seconds", "expanded", "LPs", "found"
-    );
-    for p in &tasks {
-        let task = Task::load(p).unwrap();
-        let (s, e, l, f, _) = run(&task);
-        println!(
-            "{:<22} {:>9.3} {:>9} {:>9} {:>7}",
-            p.file_stem().unwrap().to_string_lossy(),
-            s,
-            e,
-            l,
-            f
+    if let Ok(path) = std::env::var("GRASPLESS_BENCH_TASK") {
+        child(
+            &path,
+            std::env::var("GRASPLESS_BENCH_EXHAUSTIVE").as_deref() == Ok("1"),
         );
+        return;
     }
-    // Growth with the candidate grid and the number of fingers, on the tumble task.
-    let quick = !std::env::args().any(|a| a == "--bench");
-    let path = dir.join("tumble.toml");
-    let spec: TaskSpec = parse(&path, &read_text(&path).unwrap()).unwrap();
-    println!("\ntumble task with generated candidates");
+    println!("planning every task in plans/ (one child process per run, release build)");
     println!(
-        "{:<22} {:>10} {:>9} {:>9} {:>9} {:>7}",
-        "variant", "candidates", "seconds", "expanded", "LPs", "found"
+        "{:<24} {:>5} {:>8} | {:>8} {:>8} {:>8} {:>7} {:>8} | {:>9} {:>8} {:>8}",
+        "task",
+        "cands",
+        "sets",
+        "seconds",
+        "peak MB",
+        "expanded",
+        "LPs",
+        "cost",
+        "exh. sec",
+        "exh. MB",
+        "exh.cost"
     );
-    let grids: &[usize] = if quick { &[1, 2] } else { &[1, 2, 3, 4] };
-    for &fingers in &[2usize, 3] {
-        for &grid in grids {
-            if fingers == 3 && grid > 1 {
-                continue;
-            }
-            let mut s = spec.clone();
-            s.fingers.candidates = None;
-            s.fingers.grid = grid;
-            s.fingers.count = fingers;
-            s.planner.max_expansions = 20_000;
-            let task = Task::from_spec(&s, &dir).unwrap();
-            let (sec, e, l, f, c) = run(&task);
+    for p in common::project_files("plans", Some("toml")) {
+        let task = Task::load(&p).unwrap();
+        let sets = set_count(task.candidates.len(), task.finger_count);
+        let ours = spawn(&p, false);
+        let theirs = if sets <= EXHAUSTIVE_MAX_SETS {
+            spawn(&p, true)
+        } else {
+            Vec::new()
+        };
+        let mb = |v: &str| {
+            v.parse::<f64>()
+                .map_or("?".into(), |k| format!("{:.1}", k / 1024.0))
+        };
+        let (es, em, ec) = match theirs.as_slice() {
+            [s, m, _, _, c] => (s.clone(), mb(m), c.clone()),
+            _ => ("skipped".into(), "".into(), "".into()),
+        };
+        if let [s, m, e, l, c] = ours.as_slice() {
             println!(
-                "{:<22} {:>10} {:>9.3} {:>9} {:>9} {:>7}",
-                format!("{fingers} fingers, grid {grid}"),
-                c,
-                sec,
+                "{:<24} {:>5} {:>8} | {:>8} {:>8} {:>8} {:>7} {:>8} | {:>9} {:>8} {:>8}",
+                p.file_stem().unwrap().to_string_lossy(),
+                task.candidates.len(),
+                sets,
+                s,
+                mb(m),
                 e,
                 l,
-                f
+                c,
+                es,
+                em,
+                ec
             );
         }
     }
+    println!(
+        "(exh.: the exhaustive reference planner; skipped above {EXHAUSTIVE_MAX_SETS} finger sets; cost '-' = no plan within {EXHAUSTIVE_MAX_EXPANSIONS} states / {EXHAUSTIVE_MAX_SECONDS} s)"
+    );
 }
