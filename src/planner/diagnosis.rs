@@ -6,7 +6,7 @@ use super::search::EdgeRecord;
 use super::task::Task;
 use crate::error::Result;
 use crate::placement::{FingerSet, PlacementLimits, Placer};
-use crate::states::ContactParams;
+use crate::states::{ContactParams, Instant};
 
 /// Finger sets the diagnosis evaluates with the mode engine when the cheap tests rejected them all.
 const SAMPLE_SETS: usize = 64;
@@ -113,13 +113,14 @@ pub fn diagnose(
     placer: &mut Placer,
     from: &ObjectState,
     edge: &EdgeRecord,
+    instants: &[Instant],
 ) -> Result<Diagnosis> {
     let m = edge.motion;
     placer.extend_limits(SAMPLE_SETS as u64, 30.0);
     let mut report = Diagnosis {
         motion: edge.transition.describe(&task.object),
         from: from.clone(),
-        instants: edge.instants.len(),
+        instants: instants.len(),
         best_set: None,
         best_stability: None,
         instant: 0,
@@ -185,7 +186,7 @@ pub fn diagnose(
                 deadline: std::time::Instant::now().checked_add(std::time::Duration::from_secs(20)),
             },
         );
-        let wm = what_if.motion(&edge.instants);
+        let wm = what_if.motion(instants);
         if let Some(set) = what_if.witness(&[wm])? {
             report.limitation = limitation;
             report.remedy = Some((change, points(&set)));

@@ -398,6 +398,23 @@ impl<'a> Lattice<'a> {
     }
 }
 
+impl Lattice<'_> {
+    /// The instants of `transition` out of `s` (as [`Lattice::successors`] computes them).
+    pub fn instants(&self, s: &ObjectState, transition: &Transition) -> Result<Vec<Instant>> {
+        let mut stats = SearchStats::default();
+        self.successors(s, true, &mut stats)
+            .into_iter()
+            .find(|e| e.transition == *transition)
+            .map(|e| e.instants)
+            .ok_or_else(|| {
+                crate::error::Error::invalid(
+                    "planner",
+                    format!("{} is not a motion out of this state", transition.name()),
+                )
+            })
+    }
+}
+
 /// Tilt up on `edge`, pivot about `about` by `angle`, tilt down: the instants of the whole macro.
 fn pivot_macro(
     obj: &RigidObject,

@@ -35,13 +35,12 @@ use crate::states::Instant;
 /// Finger sets per segment offered to the assignment.
 pub const ASSIGN_SETS: usize = 24;
 
-/// A motion of the search with its object-frame identity.
+/// A motion of the search with its object-frame identity. Its instants are not kept (they are
+/// recomputed from the parent state when a plan is built), so that an edge costs a few dozen bytes.
 #[derive(Debug, Clone)]
 pub struct EdgeRecord {
     /// The motion.
     pub transition: Transition,
-    /// Its analysed instants.
-    pub instants: Vec<Instant>,
     /// Its object-frame motion in the placement module.
     pub motion: MotionId,
     /// Motion cost.
@@ -309,20 +308,31 @@ impl<'a> Search<'a> {
         else {
             return Ok(None);
         };
+        let instants: Vec<Vec<Vec<Instant>>> = runs
+            .iter()
+            .map(|(members, _)| {
+                members
+                    .iter()
+                    .map(|&i| self.instants_of(nodes, i))
+                    .collect::<Result<Vec<_>>>()
+            })
+            .collect::<Result<Vec<_>>>()?;
         let segments: Vec<Segment> = runs
             .iter()
             .zip(sets_per_run)
             .zip(&certs)
-            .map(|(((members, _), sets), certs)| Segment {
+            .zip(&instants)
+            .map(|((((members, _), sets), certs), instants)| Segment {
                 sets,
                 motions: members
                     .iter()
                     .zip(certs)
-                    .map(|(&i, per_set)| {
+                    .zip(instants)
+                    .map(|((&i, per_set), instants)| {
                         let e = nodes[i].edge.as_ref().expect("edge");
                         SegmentMotion {
                             transition: &e.transition,
-                            instants: &e.instants,
+                            instants,
                             motion_cost: e.motion_cost,
                             extra_cost: e.extra_cost,
                             choices: per_set
@@ -335,6 +345,14 @@ impl<'a> Search<'a> {
             })
             .collect();
         Ok(assign(&segments, self.task.mode_switch_cost))
+    }
+
+    /// The instants of node `i`'s edge, recomputed from its parent's state.
+    fn instants_of(&self, nodes: &[Node], i: usize) -> Result<Vec<Instant>> {
+        let (Some(p), Some(e)) = (nodes[i].parent, nodes[i].edge.as_ref()) else {
+            return Ok(Vec::new());
+        };
+        self.lattice.instants(&nodes[p].state, &e.transition)
     }
 
     /// Run the search. `progress` is called after every expansion with the expansion count.
@@ -468,7 +486,6 @@ impl<'a> Search<'a> {
                     end: e.end,
                     edge: Rc::new(EdgeRecord {
                         transition: e.transition,
-                        instants: e.instants,
                         motion,
                         motion_cost: e.motion_cost,
                         extra_cost: e.extra_cost,
@@ -490,7 +507,10 @@ impl<'a> Search<'a> {
         stats.lp_solves = stats.placement.lp_solves;
         let diagnosis = if best.is_none() {
             self.blocked_motion(&tentatives, &rejected)?
-                .map(|t| diagnose(task, &mut self.placer, &nodes[t.parent].state, &t.edge))
+                .map(|t| {
+                    let instants = self.lattice.instants(&nodes[t.parent].state, &t.edge.transition)?;
+                    diagnose(task, &mut self.placer, &nodes[t.parent].state, &t.edge, &instants)
+                })
                 .transpose()?
         } else {
             None
