@@ -72,15 +72,15 @@ pub(crate) fn run(args: &PlanArgs) -> Result<Outcome> {
     };
     let st = &result.stats;
     let counts = format!(
-        "{} states expanded, {} motions checked, {} finger sets decided ({} by the finger rules, {} by cuts, {} by the all-position bound, {} by the mode engine rejected; {} admitted), {} LPs",
+        "{} states expanded, {} motions checked, {} finger sets decided ({} admitted; rejected: {} by the finger rules, {} by cuts, {} by the all-position bound, {} by the mode engine), {} LPs",
         st.expanded,
         st.checked,
         st.placement.sets_decided,
+        st.placement.admitted,
         st.placement.rejected_by_rule,
         st.placement.rejected_by_cut,
         st.placement.rejected_by_bound,
         st.placement.rejected_by_engine,
-        st.placement.admitted,
         st.lp_solves
     );
     if plan_file.status == PlanStatus::Found {
