@@ -94,7 +94,7 @@ fn check_task(task: &Task, seed: u64) -> (usize, usize) {
                 truth[i],
                 "{}: {} with set {:?}",
                 task.name,
-                e.transition.name(),
+                e.motion.name(),
                 sets[i]
             );
         }
@@ -115,7 +115,7 @@ fn check_task(task: &Task, seed: u64) -> (usize, usize) {
             .filter(|(_, t)| **t)
             .map(|(s, _)| s.clone())
             .collect();
-        assert_eq!(found, want, "{}: {}", task.name, e.transition.name());
+        assert_eq!(found, want, "{}: {}", task.name, e.motion.name());
         admitted += want.len();
         rejected += sets.len() - want.len();
     }

@@ -10,7 +10,5 @@ pub use model::{
     FingerRecord, PLAN_FORMAT, Plan, PlanObject, PlanStatus, PoseRecord, Step, StepList, Summary,
     SupportRecord, clean_scene,
 };
-pub use script::{
-    EdgeTarget, ExpandedInstant, Expansion, Motion, Script, place_fingers, resolve_face,
-};
+pub use script::{ExpandedInstant, Expansion, Script, place_fingers, resolve_face};
 pub use sweep::{SweepRow, sweep};

@@ -7,68 +7,12 @@ use nalgebra::Vector3;
 use crate::error::{Error, Result};
 use crate::geometry::RigidObject;
 use crate::io::{MotionSpec, ScriptSpec, VertexRef, load_object, parse, read_text};
-use crate::states::{
-    ContactParams, FingerPlacement, Instant, Placement, Stance, pivot, rotate, slide, tilt_down,
-    tilt_up, tumble,
-};
+use crate::states::{ContactParams, EdgeRef, FingerPlacement, Instant, Motion, Placement, Stance};
 use crate::validate::{nonneg, positive};
 
 /// How far (m, relative to the object's size) a finger point may be from the hull before snapping is
 /// reported as an error.
 const SNAP_TOLERANCE: f64 = 1e-6;
-
-/// An edge named by the face on its other side or by index.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum EdgeTarget {
-    /// The edge between the current support face and this face.
-    Face(usize),
-    /// A hull edge index.
-    Edge(usize),
-}
-
-/// A resolved primitive.
-#[derive(Debug, Clone, PartialEq)]
-pub enum Motion {
-    /// Translate by `distance` (m) along `direction` (world, horizontal).
-    Slide {
-        /// Direction `[x, y]`.
-        direction: [f64; 2],
-        /// Distance (m).
-        distance: f64,
-    },
-    /// Rotate by `angle` (rad) about the vertical axis through `center` (default: the centre of mass).
-    Rotate {
-        /// Angle (rad).
-        angle: f64,
-        /// Axis position `[x, y]` (m).
-        center: Option<[f64; 2]>,
-    },
-    /// Tumble about an edge.
-    Tumble {
-        /// Which edge.
-        edge: EdgeTarget,
-        /// Sub-steps.
-        substeps: usize,
-    },
-    /// Pivot about `about` (hull vertex) by `angle` (rad) in a stance tilted by `tilt` (rad).
-    Pivot {
-        /// Support edge.
-        edge: EdgeTarget,
-        /// Sticking endpoint.
-        about: usize,
-        /// Rotation (rad).
-        angle: f64,
-        /// Stance tilt (rad).
-        tilt: f64,
-        /// Tilt sub-steps.
-        substeps: usize,
-    },
-    /// Move the fingers.
-    Relocate {
-        /// New placements.
-        fingers: Vec<FingerPlacement>,
-    },
-}
 
 /// A script resolved against its object.
 #[derive(Debug, Clone)]
@@ -178,7 +122,7 @@ fn resolve_edge(
     face: Option<usize>,
     down: Option<[f64; 3]>,
     edge: &Option<[VertexRef; 2]>,
-) -> Result<EdgeTarget> {
+) -> Result<EdgeRef> {
     match edge {
         Some([a, b]) => {
             if face.is_some() || down.is_some() {
@@ -194,7 +138,7 @@ fn resolve_edge(
             object
                 .hull
                 .edge_with_vertices(a, b)
-                .map(EdgeTarget::Edge)
+                .map(EdgeRef::Index)
                 .ok_or_else(|| {
                     Error::invalid(
                         format!("{field}.edge"),
@@ -202,7 +146,7 @@ fn resolve_edge(
                     )
                 })
         }
-        None => Ok(EdgeTarget::Face(resolve_face(object, field, face, down)?)),
+        None => Ok(EdgeRef::Towards(resolve_face(object, field, face, down)?)),
     }
 }
 
@@ -320,9 +264,10 @@ impl Script {
                         )?
                         .to_radians(),
                         substeps: substeps.unwrap_or(a.tumble_substeps).max(1),
+                        lower: false,
                     },
                     MotionSpec::Relocate { points } => Motion::Relocate {
-                        fingers: place_fingers(&object, &format!("{field}.points"), points)?,
+                        fingers: Some(place_fingers(&object, &format!("{field}.points"), points)?),
                     },
                 })
             })
@@ -344,28 +289,12 @@ impl Script {
         Ok((script, warnings))
     }
 
-    /// The hull edge meant by `target` from `placement`.
-    pub fn edge_index(
-        &self,
-        target: EdgeTarget,
-        placement: &Placement,
-        field: &str,
-    ) -> Result<usize> {
-        match target {
-            EdgeTarget::Edge(e) => Ok(e),
-            EdgeTarget::Face(f) => {
-                let from = match placement.stance {
-                    Stance::Resting { face } => face,
-                    Stance::Tilted { from, .. } => from,
-                };
-                self.object.hull.edge_between(from, f).ok_or_else(|| {
-                    Error::invalid(
-                        field,
-                        format!("face {f} does not share an edge with the support face {from}"),
-                    )
-                })
-            }
-        }
+    /// The hull edge meant by `edge` from `placement`, with errors naming `field`.
+    pub fn edge_index(&self, edge: EdgeRef, placement: &Placement, field: &str) -> Result<usize> {
+        edge.resolve(&self.object, placement).map_err(|e| match e {
+            Error::Invalid { message, .. } => Error::invalid(field, message),
+            e => e,
+        })
     }
 
     /// Expand the motions (the first `limit` of them, all when `None`) into instants. Returns the
@@ -389,15 +318,12 @@ impl Script {
         }
         if limit.is_none() {
             if matches!(out.placement.stance, Stance::Tilted { .. }) {
-                let (inst, p) = tilt_down(&self.object, &out.placement, self.tilt_substeps())?;
-                out.motion_cost += tilt_of(&out.placement);
-                out.push(inst, None, &self.object)?;
-                out.placement = p;
+                let lower = Motion::Lower {
+                    substeps: self.tilt_substeps(),
+                };
+                out.step(&lower, None, &self.object)?;
             }
-            let rest = out
-                .placement
-                .at_rest(&self.object, crate::states::Primitive::Rest)?;
-            out.push(vec![rest], None, &self.object)?;
+            out.step(&Motion::Rest, None, &self.object)?;
         }
         Ok(out)
     }
@@ -425,78 +351,22 @@ impl Script {
                 _ => false,
             };
             if !keep {
-                let (inst, p) = tilt_down(obj, &out.placement, self.tilt_substeps())?;
-                out.motion_cost += tilt_of(&out.placement);
-                out.push(inst, Some(i), obj)?;
-                out.placement = p;
+                let lower = Motion::Lower {
+                    substeps: self.tilt_substeps(),
+                };
+                out.step(&lower, Some(i), obj)?;
             }
         }
-        let (instants, next) = match m {
-            Motion::Slide {
-                direction,
-                distance,
-            } => {
-                out.motion_cost += distance;
-                slide(obj, &out.placement, *direction, *distance)?
-            }
-            Motion::Rotate { angle, center } => {
-                out.motion_cost += angle.abs();
-                let c = center.unwrap_or_else(|| {
-                    let t = out.placement.pose.translation.vector;
-                    [t.x, t.y]
-                });
-                rotate(obj, &out.placement, *angle, c)?
-            }
-            Motion::Tumble { edge, substeps } => {
-                let e = self.edge_index(*edge, &out.placement, &field)?;
-                out.motion_cost += obj.hull.edges[e].rolling_angle;
-                tumble(obj, &out.placement, e, *substeps)?
-            }
-            Motion::Pivot {
-                edge,
-                about,
-                angle,
-                tilt,
-                substeps,
-            } => {
-                let e = self.edge_index(*edge, &out.placement, &field)?;
-                if let Stance::Resting { .. } = out.placement.stance {
-                    let (inst, p) = tilt_up(obj, &out.placement, e, *tilt, *substeps)?;
-                    out.motion_cost += tilt;
-                    out.push(inst, Some(i), obj)?;
-                    out.placement = p;
-                }
-                out.motion_cost += angle.abs();
-                pivot(obj, &out.placement, *about, *angle)?
-            }
-            Motion::Relocate { fingers } => {
-                let face = out.placement.face("relocate")?;
-                if !obj.hull.faces[face].is_stable() {
-                    return Err(Error::invalid(
-                        &field,
-                        format!(
-                            "relocation needs a stable rest, but face {face} is not stable without fingers"
-                        ),
-                    ));
-                }
-                out.fingers = fingers.clone();
-                out.relocations += 1;
-                let inst = out
-                    .placement
-                    .at_rest(obj, crate::states::Primitive::Relocate)?;
-                (vec![inst], out.placement.clone())
-            }
-        };
-        out.push(instants, Some(i), obj)?;
-        out.placement = next;
-        Ok(())
-    }
-}
-
-fn tilt_of(p: &Placement) -> f64 {
-    match p.stance {
-        Stance::Tilted { tilt, .. } => tilt,
-        Stance::Resting { .. } => 0.0,
+        if let Motion::Relocate {
+            fingers: Some(fingers),
+        } = m
+        {
+            // The motion checks the rest is stable; the new fingers apply from its instant on.
+            m.apply(obj, &out.placement)?;
+            out.fingers = fingers.clone();
+            out.relocations += 1;
+        }
+        out.step(m, Some(i), obj)
     }
 }
 
@@ -516,6 +386,15 @@ pub struct Expansion {
 }
 
 impl Expansion {
+    /// Apply `motion` from the current placement: its instants, cost and the placement reached.
+    fn step(&mut self, motion: &Motion, index: Option<usize>, object: &RigidObject) -> Result<()> {
+        let o = motion.apply(object, &self.placement)?;
+        self.motion_cost += o.cost;
+        self.push(o.instants, index, object)?;
+        self.placement = o.to;
+        Ok(())
+    }
+
     fn push(
         &mut self,
         instants: Vec<Instant>,

@@ -1,11 +1,11 @@
 //! Modes along one tumble (or pivot tilt) at fine angular steps.
 
 use super::analyse::analyse_instant;
-use super::script::{Motion, Script};
+use super::script::Script;
 use crate::error::{Error, Result};
 use crate::modes::Mode;
 use crate::numeric::tidy;
-use crate::states::{Stance, tilt_up, tumble};
+use crate::states::{Motion, Stance, tilt_up, tumble};
 
 /// One angle of a sweep.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]

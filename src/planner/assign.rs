@@ -3,16 +3,16 @@
 //! instant, one admissible mode vector, with the least mode-switch cost (ties, and every choice when
 //! switches are free: the largest sum of stability values).
 
-use super::lattice::Transition;
 use crate::modes::Mode;
 use crate::placement::{Choice, FingerSet};
 use crate::states::Instant;
+use crate::states::Motion;
 
 /// One motion of a plan with its fingers and, per instant, its modes.
 #[derive(Debug, Clone)]
 pub struct PlannedMotion {
     /// The motion.
-    pub transition: Transition,
+    pub motion: Motion,
     /// Its analysed instants.
     pub instants: Vec<Instant>,
     /// The finger set in effect.
@@ -39,7 +39,7 @@ pub struct PlannedPath {
 /// One motion of a segment, for the programme: per candidate set, the choices at each instant.
 pub struct SegmentMotion<'a> {
     /// The motion.
-    pub transition: &'a Transition,
+    pub motion: &'a Motion,
     /// Its instants.
     pub instants: &'a [Instant],
     /// Motion cost.
@@ -153,7 +153,7 @@ pub fn assign(segments: &[Segment], switch_cost: f64) -> Option<PlannedPath> {
         if first {
             cost += m.motion_cost + m.extra_cost;
             motions.push(PlannedMotion {
-                transition: m.transition.clone(),
+                motion: m.motion.clone(),
                 instants: m.instants.to_vec(),
                 fingers: seg.sets[s].clone(),
                 choices: Vec::new(),

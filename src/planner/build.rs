@@ -110,7 +110,7 @@ pub fn to_dot(task: &Task, result: &SearchResult) -> String {
             let _ = writeln!(
                 out,
                 "  n{p} -> n{i} [label=\"{}\"{}];",
-                e.transition.name(),
+                e.motion.name(),
                 bold(on_path[p] && on_path[i])
             );
         }

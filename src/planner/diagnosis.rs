@@ -115,10 +115,11 @@ pub fn diagnose(
     edge: &EdgeRecord,
     instants: &[Instant],
 ) -> Result<Diagnosis> {
-    let m = edge.motion;
+    let m = edge.motion_id;
     placer.extend_limits(SAMPLE_SETS as u64, 30.0);
+    let placement = crate::states::Placement::resting(&task.object, from.face, from.yaw, from.pos);
     let mut report = Diagnosis {
-        motion: edge.transition.describe(&task.object),
+        motion: edge.motion.describe(&task.object, &placement),
         from: from.clone(),
         instants: instants.len(),
         best_set: None,

@@ -6,12 +6,13 @@
 use std::collections::{BinaryHeap, HashMap, HashSet};
 
 use super::assign::{PlannedMotion, PlannedPath, mode_switches};
-use super::lattice::{Lattice, ObjectState, StateKey, Transition};
+use super::lattice::{Lattice, ObjectState, StateKey};
 use super::rejection::SearchStats;
 use super::task::Task;
 use crate::error::Result;
 use crate::modes::Mode;
 use crate::placement::{Choice, FingerSet, MotionKey, certify};
+use crate::states::Motion;
 use crate::states::{FingerPlacement, Instant};
 
 /// The reference search's limit on states expanded.
@@ -219,7 +220,7 @@ pub fn plan_exhaustive(
         }
         stats.expanded += 1;
         for e in lattice.successors(&node.state, node.modes.is_some(), &mut stats) {
-            let targets: Vec<FingerSet> = if e.transition == Transition::Relocate {
+            let targets: Vec<FingerSet> = if e.motion.is_relocation() {
                 sets.iter()
                     .filter(|s| **s != node.fingers && !on_face(s, node.state.face))
                     .cloned()
@@ -233,7 +234,7 @@ pub fn plan_exhaustive(
                     continue;
                 };
                 for (sw, choices) in best_per_final(&layers, &node.modes) {
-                    let terminal = e.transition == Transition::Finish;
+                    let terminal = e.motion == Motion::Rest;
                     let g =
                         node.g + e.motion_cost + e.extra_cost + task.mode_switch_cost * sw as f64;
                     let modes = choices.last().map(|c| c.modes.clone());
@@ -254,7 +255,7 @@ pub fn plan_exhaustive(
                         g,
                         parent: Some(index),
                         motion: Some(PlannedMotion {
-                            transition: e.transition.clone(),
+                            motion: e.motion.clone(),
                             instants: e.instants.clone(),
                             fingers: set.clone(),
                             choices,

@@ -7,94 +7,10 @@ use nalgebra::Vector3;
 use super::rejection::{Rejection, SearchStats};
 use super::task::Task;
 use crate::error::Result;
-use crate::geometry::RigidObject;
-use crate::states::{
-    Instant, Placement, Primitive, face_down_rotation, pivot, rotate, slide, tilt_down, tilt_up,
-    tumble,
-};
+use crate::states::{EdgeRef, Instant, Motion, Placement, face_down_rotation};
 
 /// Positions and yaws are merged into one search state when they agree to this resolution (m, rad).
 pub const KEY_RESOLUTION: f64 = 1e-6;
-
-/// A motion between lattice states.
-#[derive(Debug, Clone, PartialEq)]
-pub enum Transition {
-    /// Slide.
-    Slide {
-        /// Horizontal unit direction (world).
-        dir: [f64; 2],
-        /// Distance (m).
-        dist: f64,
-    },
-    /// Rotate about the vertical axis through the centre of mass.
-    Rotate {
-        /// Angle (rad), counter-clockwise seen from above.
-        angle: f64,
-    },
-    /// Tumble about a support edge.
-    Tumble {
-        /// Hull edge index.
-        edge: usize,
-    },
-    /// Tilt up on `edge`, pivot about vertex `about` by `angle`, tilt down.
-    Pivot {
-        /// Hull edge index.
-        edge: usize,
-        /// Sticking endpoint (hull vertex).
-        about: usize,
-        /// Rotation (rad).
-        angle: f64,
-    },
-    /// Move the fingers to new points (chosen by the placement module) while resting on a face.
-    Relocate,
-    /// The final rest at the goal.
-    Finish,
-}
-
-impl Transition {
-    /// Short name for graphs and messages.
-    pub fn name(&self) -> &'static str {
-        match self {
-            Transition::Slide { .. } => "slide",
-            Transition::Rotate { .. } => "rotate",
-            Transition::Tumble { .. } => "tumble",
-            Transition::Pivot { .. } => "pivot",
-            Transition::Relocate => "relocate",
-            Transition::Finish => "rest",
-        }
-    }
-
-    /// A description for messages: the primitive and its parameters.
-    pub fn describe(&self, object: &RigidObject) -> String {
-        match self {
-            Transition::Slide { dir, dist } => format!(
-                "slide {dist:.3} m towards {:.0} deg",
-                dir[1].atan2(dir[0]).to_degrees()
-            ),
-            Transition::Rotate { angle } => format!("rotate {:.1} deg", angle.to_degrees()),
-            Transition::Tumble { edge } => {
-                let e = &object.hull.edges[*edge];
-                format!(
-                    "tumble about edge {}-{} by {:.1} deg",
-                    e.vertices[0],
-                    e.vertices[1],
-                    e.rolling_angle.to_degrees()
-                )
-            }
-            Transition::Pivot { edge, about, angle } => {
-                let e = &object.hull.edges[*edge];
-                format!(
-                    "pivot on edge {}-{} about vertex {about} by {:.1} deg",
-                    e.vertices[0],
-                    e.vertices[1],
-                    angle.to_degrees()
-                )
-            }
-            Transition::Relocate => "relocate the fingers".into(),
-            Transition::Finish => "rest at the goal".into(),
-        }
-    }
-}
 
 /// A contact state of the object on the table.
 #[derive(Debug, Clone, PartialEq)]
@@ -137,7 +53,7 @@ impl ObjectState {
 #[derive(Debug, Clone)]
 pub struct MotionEdge {
     /// The motion.
-    pub transition: Transition,
+    pub motion: Motion,
     /// Its analysed instants.
     pub instants: Vec<Instant>,
     /// The state reached.
@@ -269,63 +185,38 @@ impl<'a> Lattice<'a> {
     ) -> Vec<MotionEdge> {
         let task = self.task;
         let obj = &task.object;
-        let mut out = Vec::new();
         let from = self.placement(s);
-        let mut push = |transition: Transition,
-                        r: Result<(Vec<Instant>, Placement)>,
-                        motion: f64,
-                        extra: f64| {
-            match r {
-                Ok((instants, p)) => {
-                    let end = self.end_state(s, &p);
-                    if end.pos.iter().any(|c| c.abs() > task.workspace) {
-                        stats.reject(transition.name(), Rejection::LeavesWorkspace);
-                        return;
-                    }
-                    out.push(MotionEdge {
-                        transition,
-                        instants,
-                        end,
-                        motion_cost: motion,
-                        extra_cost: extra,
-                    });
-                }
-                Err(_) => stats.reject(transition.name(), Rejection::Geometry),
-            }
-        };
-        let rest = |primitive| {
-            from.at_rest(obj, primitive)
-                .map(|i| (vec![i], from.clone()))
-        };
+        let mut motions: Vec<(Motion, f64)> = Vec::new();
         if self.at_goal(s) {
-            push(Transition::Finish, rest(Primitive::Rest), 0.0, 0.0);
+            motions.push((Motion::Rest, 0.0));
         }
         let goal = &task.goal;
         if task.primitives.slide {
             // The 8 lattice directions, plus a straight approach when on the goal face.
-            let mut slides: Vec<([f64; 2], f64)> = (0..8)
-                .map(|k| {
-                    let a = std::f64::consts::FRAC_PI_4 * k as f64;
-                    ([a.cos(), a.sin()], task.slide_step)
-                })
-                .collect();
+            for k in 0..8 {
+                let a = std::f64::consts::FRAC_PI_4 * k as f64;
+                motions.push((
+                    Motion::Slide {
+                        direction: [a.cos(), a.sin()],
+                        distance: task.slide_step,
+                    },
+                    0.0,
+                ));
+            }
             let d = [goal.position[0] - s.pos[0], goal.position[1] - s.pos[1]];
             let dist = (d[0] * d[0] + d[1] * d[1]).sqrt();
             if s.face == goal.face && dist > goal.tolerance && dist > 1e-9 {
-                slides.push(([d[0] / dist, d[1] / dist], dist));
-            }
-            for (dir, dist) in slides {
-                push(
-                    Transition::Slide { dir, dist },
-                    slide(obj, &from, dir, dist),
-                    dist,
+                motions.push((
+                    Motion::Slide {
+                        direction: [d[0] / dist, d[1] / dist],
+                        distance: dist,
+                    },
                     0.0,
-                );
+                ));
             }
         }
         if task.primitives.rotate {
             // Both yaw steps, plus a rotation straight to the goal yaw when on the goal face.
-            let c = [s.pos[0], s.pos[1]];
             let mut angles = vec![task.yaw_step, -task.yaw_step];
             if let Some((y, tol)) = goal.yaw {
                 let angle = wrap(y - s.yaw);
@@ -334,12 +225,13 @@ impl<'a> Lattice<'a> {
                 }
             }
             for angle in angles {
-                push(
-                    Transition::Rotate { angle },
-                    rotate(obj, &from, angle, c),
-                    angle.abs(),
+                motions.push((
+                    Motion::Rotate {
+                        angle,
+                        center: None,
+                    },
                     0.0,
-                );
+                ));
             }
         }
         let face_edges: Vec<usize> = (0..obj.hull.edges.len())
@@ -347,12 +239,13 @@ impl<'a> Lattice<'a> {
             .collect();
         if task.primitives.tumble {
             for &e in &face_edges {
-                push(
-                    Transition::Tumble { edge: e },
-                    tumble(obj, &from, e, task.substeps),
-                    obj.hull.edges[e].rolling_angle,
+                motions.push((
+                    Motion::Tumble {
+                        edge: EdgeRef::Index(e),
+                        substeps: task.substeps,
+                    },
                     0.0,
-                );
+                ));
             }
         }
         if task.primitives.pivot {
@@ -362,73 +255,58 @@ impl<'a> Lattice<'a> {
                 }
                 for &about in &obj.hull.edges[e].vertices {
                     for angle in [task.pivot_angle, -task.pivot_angle] {
-                        let r = pivot_macro(
-                            obj,
-                            &from,
-                            e,
-                            about,
-                            angle,
-                            task.pivot_tilt,
-                            task.substeps,
-                        );
-                        let motion = 2.0 * task.pivot_tilt + angle.abs();
-                        push(
-                            Transition::Pivot {
-                                edge: e,
+                        motions.push((
+                            Motion::Pivot {
+                                edge: EdgeRef::Index(e),
                                 about,
                                 angle,
+                                tilt: task.pivot_tilt,
+                                substeps: task.substeps,
+                                lower: true,
                             },
-                            r,
-                            motion,
                             0.0,
-                        );
+                        ));
                     }
                 }
             }
         }
         if fingers_placed && obj.hull.faces[s.face].is_stable() {
-            push(
-                Transition::Relocate,
-                rest(Primitive::Relocate),
-                0.0,
-                task.relocation_cost,
-            );
+            motions.push((Motion::Relocate { fingers: None }, task.relocation_cost));
+        }
+        let mut out = Vec::with_capacity(motions.len());
+        for (motion, extra) in motions {
+            match motion.apply(obj, &from) {
+                Ok(o) => {
+                    let end = self.end_state(s, &o.to);
+                    if end.pos.iter().any(|c| c.abs() > task.workspace) {
+                        stats.reject(motion.name(), Rejection::LeavesWorkspace);
+                        continue;
+                    }
+                    out.push(MotionEdge {
+                        motion,
+                        instants: o.instants,
+                        end,
+                        motion_cost: o.cost,
+                        extra_cost: extra,
+                    });
+                }
+                Err(_) => stats.reject(motion.name(), Rejection::Geometry),
+            }
         }
         out
+    }
+
+    /// The placement of a lattice state.
+    pub fn placement_of(&self, s: &ObjectState) -> Placement {
+        self.placement(s)
     }
 }
 
 impl Lattice<'_> {
-    /// The instants of `transition` out of `s` (as [`Lattice::successors`] computes them).
-    pub fn instants(&self, s: &ObjectState, transition: &Transition) -> Result<Vec<Instant>> {
-        let mut stats = SearchStats::default();
-        self.successors(s, true, &mut stats)
-            .into_iter()
-            .find(|e| e.transition == *transition)
-            .map(|e| e.instants)
-            .ok_or_else(|| {
-                crate::error::Error::invalid(
-                    "planner",
-                    format!("{} is not a motion out of this state", transition.name()),
-                )
-            })
+    /// The instants of `motion` out of `s` (as [`Lattice::successors`] computes them).
+    pub fn instants(&self, s: &ObjectState, motion: &Motion) -> Result<Vec<Instant>> {
+        Ok(motion
+            .apply(&self.task.object, &self.placement(s))?
+            .instants)
     }
-}
-
-/// Tilt up on `edge`, pivot about `about` by `angle`, tilt down: the instants of the whole macro.
-fn pivot_macro(
-    obj: &RigidObject,
-    from: &Placement,
-    edge: usize,
-    about: usize,
-    angle: f64,
-    tilt: f64,
-    substeps: usize,
-) -> Result<(Vec<Instant>, Placement)> {
-    let (mut instants, p) = tilt_up(obj, from, edge, tilt, substeps)?;
-    let (pi, p) = pivot(obj, &p, about, angle)?;
-    instants.extend(pi);
-    let (down, p) = tilt_down(obj, &p, substeps)?;
-    instants.extend(down);
-    Ok((instants, p))
 }

@@ -15,7 +15,7 @@ pub use assign::{PlannedMotion, PlannedPath, mode_switches};
 pub use build::{build_plan, plan_of, to_dot};
 pub use diagnosis::{Diagnosis, Limitation};
 pub use exhaustive::{EXHAUSTIVE_MAX_EXPANSIONS, ExhaustiveResult, plan_exhaustive, plan_switches};
-pub use lattice::{KEY_RESOLUTION, Lattice, MotionEdge, ObjectState, Transition, wrap};
+pub use lattice::{KEY_RESOLUTION, Lattice, MotionEdge, ObjectState, wrap};
 pub use rejection::{Rejection, SearchStats};
 pub use search::{ASSIGN_SETS, EdgeRecord, Node, Search, SearchResult};
 pub use task::{DEFAULT_WORKSPACE, Goal, Primitives, Task};

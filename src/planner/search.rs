@@ -25,12 +25,13 @@ use std::rc::Rc;
 
 use super::assign::{PlannedPath, Segment, SegmentMotion, assign};
 use super::diagnosis::{Diagnosis, diagnose};
-use super::lattice::{Lattice, ObjectState, StateKey, Transition};
+use super::lattice::{Lattice, ObjectState, StateKey};
 use super::rejection::{Rejection, SearchStats};
 use super::task::Task;
 use crate::error::Result;
 use crate::placement::{FingerSet, MotionId, PlacementLimits, Placer};
 use crate::states::Instant;
+use crate::states::Motion;
 
 /// Finger sets per segment offered to the assignment.
 pub const ASSIGN_SETS: usize = 24;
@@ -40,9 +41,9 @@ pub const ASSIGN_SETS: usize = 24;
 #[derive(Debug, Clone)]
 pub struct EdgeRecord {
     /// The motion.
-    pub transition: Transition,
+    pub motion: Motion,
     /// Its object-frame motion in the placement module.
-    pub motion: MotionId,
+    pub motion_id: MotionId,
     /// Motion cost.
     pub motion_cost: f64,
     /// Other cost (relocation).
@@ -185,18 +186,18 @@ impl<'a> Search<'a> {
         stats: &mut SearchStats,
     ) -> Result<Option<(Vec<MotionId>, FingerSet)>> {
         stats.checked += 1;
-        let m = edge.motion;
-        let name = edge.transition.name();
+        let m = edge.motion_id;
+        let name = edge.motion.name();
         if self.placer.too_few_candidates(m) {
             stats.reject(name, Rejection::FingerRule);
             return Ok(None);
         }
-        let constraints = if edge.transition == Transition::Relocate {
+        let constraints = if edge.motion.is_relocation() {
             vec![m]
         } else {
             with(&parent.constraints, m)
         };
-        if edge.transition != Transition::Relocate
+        if edge.motion.is_relocation()
             && let Some(w) = &parent.witness
             && self.placer.admits(m, w)?
         {
@@ -221,10 +222,10 @@ impl<'a> Search<'a> {
         let mut seen = HashSet::new();
         for &i in rejected {
             let t = &tentatives[i];
-            if !seen.insert(t.edge.motion) || seen.len() > 64 {
+            if !seen.insert(t.edge.motion_id) || seen.len() > 64 {
                 continue;
             }
-            if self.placer.witness(&[t.edge.motion])?.is_none() {
+            if self.placer.witness(&[t.edge.motion_id])?.is_none() {
                 return Ok(Some(t));
             }
         }
@@ -245,7 +246,7 @@ impl<'a> Search<'a> {
         let mut runs: Vec<(Vec<usize>, usize)> = Vec::new();
         for &i in &path[1..] {
             let edge = nodes[i].edge.as_ref().expect("non-root node has an edge");
-            if runs.is_empty() || edge.transition == Transition::Relocate {
+            if runs.is_empty() || edge.motion.is_relocation() {
                 runs.push((Vec::new(), i));
             }
             let run = runs.last_mut().expect("a run");
@@ -297,7 +298,7 @@ impl<'a> Search<'a> {
                 members
                     .iter()
                     .map(|&i| {
-                        let m = nodes[i].edge.as_ref().expect("edge").motion;
+                        let m = nodes[i].edge.as_ref().expect("edge").motion_id;
                         sets.iter()
                             .map(|s| self.placer.certificates(m, s))
                             .collect::<Option<Vec<_>>>()
@@ -331,7 +332,7 @@ impl<'a> Search<'a> {
                     .map(|((&i, per_set), instants)| {
                         let e = nodes[i].edge.as_ref().expect("edge");
                         SegmentMotion {
-                            transition: &e.transition,
+                            motion: &e.motion,
                             instants,
                             motion_cost: e.motion_cost,
                             extra_cost: e.extra_cost,
@@ -352,7 +353,7 @@ impl<'a> Search<'a> {
         let (Some(p), Some(e)) = (nodes[i].parent, nodes[i].edge.as_ref()) else {
             return Ok(Vec::new());
         };
-        self.lattice.instants(&nodes[p].state, &e.transition)
+        self.lattice.instants(&nodes[p].state, &e.motion)
     }
 
     /// Run the search. `progress` is called after every expansion with the expansion count.
@@ -419,7 +420,7 @@ impl<'a> Search<'a> {
                     rejected.push(entry.index);
                     continue;
                 };
-                let terminal = edge.transition == Transition::Finish;
+                let terminal = edge.motion == Motion::Rest;
                 let g = nodes[parent].g + edge.motion_cost + edge.extra_cost;
                 let constraints = Rc::new(constraints);
                 let key = (end.key(), constraints.clone(), terminal);
@@ -479,14 +480,14 @@ impl<'a> Search<'a> {
                 .lattice
                 .successors(&nodes[index].state, placed, &mut stats)
             {
-                let motion = self.placer.motion(&e.instants);
+                let motion_id = self.placer.motion(&e.instants);
                 let f = g + e.motion_cost + e.extra_cost + self.h(&e.end);
                 tentatives.push(Tentative {
                     parent: index,
                     end: e.end,
                     edge: Rc::new(EdgeRecord {
-                        transition: e.transition,
-                        motion,
+                        motion: e.motion,
+                        motion_id,
                         motion_cost: e.motion_cost,
                         extra_cost: e.extra_cost,
                     }),
@@ -508,8 +509,16 @@ impl<'a> Search<'a> {
         let diagnosis = if best.is_none() {
             self.blocked_motion(&tentatives, &rejected)?
                 .map(|t| {
-                    let instants = self.lattice.instants(&nodes[t.parent].state, &t.edge.transition)?;
-                    diagnose(task, &mut self.placer, &nodes[t.parent].state, &t.edge, &instants)
+                    let instants = self
+                        .lattice
+                        .instants(&nodes[t.parent].state, &t.edge.motion)?;
+                    diagnose(
+                        task,
+                        &mut self.placer,
+                        &nodes[t.parent].state,
+                        &t.edge,
+                        &instants,
+                    )
                 })
                 .transpose()?
         } else {

@@ -9,10 +9,12 @@ mod candidates;
 mod instant;
 mod motion;
 mod pose;
+mod primitives;
 
 pub use candidates::finger_candidates;
 pub use instant::{
     ContactParams, FingerPlacement, Instant, Primitive, SupportKind, TABLE_CLEARANCE,
 };
-pub use motion::{Placement, Stance, pivot, rotate, slide, tilt_down, tilt_up, tumble};
+pub use motion::{EdgeRef, Motion, MotionOutcome};
 pub use pose::{face_down_rotation, face_rest_pose, rotate_about, to_world};
+pub use primitives::{Placement, Stance, pivot, rotate, slide, tilt_down, tilt_up, tumble};

@@ -1,340 +1,268 @@
-//! Contact states and the primitives between them (DESIGN section 5). Every function returns the
-//! analysed instants of the motion (each at the start of its sub-motion) and the placement reached.
+//! The one motion vocabulary of scripts and the planner: what the object does next, with the
+//! instants it is analysed at, the placement it reaches and its cost.
 
-use nalgebra::{Isometry3, Unit, Vector3};
-
-use super::instant::{Instant, Primitive, SupportKind};
-use super::pose::{face_rest_pose, rotate_about, to_world};
+use super::instant::{FingerPlacement, Instant, Primitive};
+use super::primitives::{Placement, Stance, pivot, rotate, slide, tilt_down, tilt_up, tumble};
 use crate::error::{Error, Result};
 use crate::geometry::RigidObject;
 
-/// How the object stands on the table.
+/// A hull edge named by index, or as the edge between the support face and another face.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Stance {
-    /// Resting on a face.
-    Resting {
-        /// Hull face index.
-        face: usize,
-    },
-    /// Tilted by `tilt` (rad) about a support edge of face `from`, ready to pivot.
-    Tilted {
-        /// Hull edge index.
-        edge: usize,
-        /// The face it was tilted up from.
-        from: usize,
-        /// Tilt angle (rad).
-        tilt: f64,
-    },
+pub enum EdgeRef {
+    /// A hull edge index.
+    Index(usize),
+    /// The edge between the current support face (or the face a pivot stance was tilted up from)
+    /// and this face.
+    Towards(usize),
 }
 
-/// Pose plus stance.
+impl EdgeRef {
+    /// The hull edge meant from `placement`.
+    pub fn resolve(self, object: &RigidObject, placement: &Placement) -> Result<usize> {
+        match self {
+            EdgeRef::Index(e) if e < object.hull.edges.len() => Ok(e),
+            EdgeRef::Index(e) => Err(Error::invalid("motion", format!("edge {e} does not exist"))),
+            EdgeRef::Towards(f) => {
+                let from = match placement.stance {
+                    Stance::Resting { face } => face,
+                    Stance::Tilted { from, .. } => from,
+                };
+                object.hull.edge_between(from, f).ok_or_else(|| {
+                    Error::invalid(
+                        "motion",
+                        format!("face {f} does not share an edge with the support face {from}"),
+                    )
+                })
+            }
+        }
+    }
+}
+
+/// One motion of the object on the table.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Placement {
-    /// Object frame to world.
-    pub pose: Isometry3<f64>,
-    /// Contact state.
-    pub stance: Stance,
+pub enum Motion {
+    /// Translate by `distance` (m) along the horizontal world `direction`.
+    Slide {
+        /// Direction `[x, y]` (world; normalised when applied).
+        direction: [f64; 2],
+        /// Distance (m).
+        distance: f64,
+    },
+    /// Rotate by `angle` (rad, counter-clockwise seen from above) about the vertical axis through
+    /// `center` (world `[x, y]`, m; `None`: through the centre of mass).
+    Rotate {
+        /// Angle (rad).
+        angle: f64,
+        /// Axis position.
+        center: Option<[f64; 2]>,
+    },
+    /// Tumble about a support edge onto the adjacent face, analysed at `substeps + 1` angles.
+    Tumble {
+        /// The edge.
+        edge: EdgeRef,
+        /// Sub-steps.
+        substeps: usize,
+    },
+    /// Pivot by `angle` (rad) about the support-edge endpoint `about` (a hull vertex) in a stance
+    /// tilted by `tilt` (rad): tilting up first when resting, and lowering back onto the face after
+    /// when `lower`.
+    Pivot {
+        /// The support edge.
+        edge: EdgeRef,
+        /// The sticking endpoint.
+        about: usize,
+        /// Rotation (rad).
+        angle: f64,
+        /// Stance tilt (rad).
+        tilt: f64,
+        /// Sub-steps of each tilt.
+        substeps: usize,
+        /// Lower back onto the face after the pivot.
+        lower: bool,
+    },
+    /// Lower a pivot stance back onto its face.
+    Lower {
+        /// Sub-steps.
+        substeps: usize,
+    },
+    /// Move the fingers while resting stably on a face (`None`: the planner chooses them).
+    Relocate {
+        /// The new finger placements.
+        fingers: Option<Vec<FingerPlacement>>,
+    },
+    /// The final rest.
+    Rest,
 }
 
-fn err(message: impl Into<String>) -> Error {
-    Error::invalid("motion", message)
+/// What a motion does from a placement.
+#[derive(Debug, Clone)]
+pub struct MotionOutcome {
+    /// The analysed instants, in order.
+    pub instants: Vec<Instant>,
+    /// The placement reached.
+    pub to: Placement,
+    /// Motion cost: metres slid plus radians turned, rolled and tilted.
+    pub cost: f64,
 }
 
-impl Placement {
-    /// Resting on `face`, yaw `yaw` (rad), centre of mass above `xy` (m).
-    pub fn resting(object: &RigidObject, face: usize, yaw: f64, xy: [f64; 2]) -> Placement {
-        Placement {
-            pose: face_rest_pose(&object.hull, face, yaw, xy),
-            stance: Stance::Resting { face },
+impl Motion {
+    /// Short name for tables, graphs and messages.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Motion::Slide { .. } => "slide",
+            Motion::Rotate { .. } => "rotate",
+            Motion::Tumble { .. } => "tumble",
+            Motion::Pivot { .. } => "pivot",
+            Motion::Lower { .. } => "lower",
+            Motion::Relocate { .. } => "relocate",
+            Motion::Rest => "rest",
         }
     }
 
-    /// The resting face, or an error naming what the primitive needs.
-    pub fn face(&self, what: &str) -> Result<usize> {
-        match self.stance {
-            Stance::Resting { face } => Ok(face),
-            Stance::Tilted { .. } => Err(err(format!("{what} needs the object resting on a face"))),
+    /// Whether this is a relocation of the fingers.
+    pub fn is_relocation(&self) -> bool {
+        matches!(self, Motion::Relocate { .. })
+    }
+
+    /// A description in words: the primitive and its parameters.
+    pub fn describe(&self, object: &RigidObject, from: &Placement) -> String {
+        let edge = |e: &EdgeRef| match e.resolve(object, from) {
+            Ok(i) => {
+                let e = &object.hull.edges[i];
+                format!("edge {}-{}", e.vertices[0], e.vertices[1])
+            }
+            Err(_) => "an edge".into(),
+        };
+        match self {
+            Motion::Slide {
+                direction,
+                distance,
+            } => format!(
+                "slide {distance:.3} m towards {:.0} deg",
+                direction[1].atan2(direction[0]).to_degrees()
+            ),
+            Motion::Rotate { angle, .. } => format!("rotate {:.1} deg", angle.to_degrees()),
+            Motion::Tumble { edge: e, .. } => {
+                let roll = e
+                    .resolve(object, from)
+                    .map_or(0.0, |i| object.hull.edges[i].rolling_angle);
+                format!("tumble about {} by {:.1} deg", edge(e), roll.to_degrees())
+            }
+            Motion::Pivot {
+                edge: e,
+                about,
+                angle,
+                ..
+            } => format!(
+                "pivot on {} about vertex {about} by {:.1} deg",
+                edge(e),
+                angle.to_degrees()
+            ),
+            Motion::Lower { .. } => "lower the pivot stance".into(),
+            Motion::Relocate { .. } => "relocate the fingers".into(),
+            Motion::Rest => "rest".into(),
         }
     }
 
-    /// The instant "resting on the face, everything sticking".
-    pub fn at_rest(&self, object: &RigidObject, primitive: Primitive) -> Result<Instant> {
-        let face = self.face("a rest step")?;
-        let support = object.hull.faces[face].vertices.clone();
-        Ok(Instant {
-            primitive,
-            pose: self.pose,
-            support_kind: SupportKind::Face,
-            velocities: vec![Vector3::zeros(); support.len()],
-            support,
-            angle: 0.0,
-        })
-    }
-}
-
-/// World velocities of `vertices` for a unit-rate turn about the vertical axis through `center`, in
-/// the sense of `angle` (counter-clockwise seen from above when positive).
-fn turning_velocities(
-    object: &RigidObject,
-    pose: &Isometry3<f64>,
-    vertices: &[usize],
-    center: &Vector3<f64>,
-    angle: f64,
-) -> Vec<Vector3<f64>> {
-    let w = Vector3::z() * angle.signum();
-    vertices
-        .iter()
-        .map(|&v| {
-            let mut r = to_world(pose, &object.hull.vertices[v]) - center;
-            r.z = 0.0;
-            w.cross(&r)
-        })
-        .collect()
-}
-
-/// Slide `distance` (m) along the horizontal unit `direction`: one instant (the mechanics is the same
-/// all along a straight slide), every support vertex sliding with the object's velocity.
-pub fn slide(
-    object: &RigidObject,
-    from: &Placement,
-    direction: [f64; 2],
-    distance: f64,
-) -> Result<(Vec<Instant>, Placement)> {
-    let face = from.face("slide")?;
-    let d = Vector3::new(direction[0], direction[1], 0.0);
-    let d = d
-        .try_normalize(1e-12)
-        .ok_or_else(|| err("slide direction must be non-zero"))?;
-    let support = object.hull.faces[face].vertices.clone();
-    let instant = Instant {
-        primitive: Primitive::Slide,
-        pose: from.pose,
-        support_kind: SupportKind::Face,
-        velocities: vec![d; support.len()],
-        support,
-        angle: 0.0,
-    };
-    let mut to = from.clone();
-    to.pose.translation.vector += d * distance;
-    Ok((vec![instant], to))
-}
-
-/// Rotate by `angle` (rad, counter-clockwise seen from above) about the vertical axis through the
-/// table point `center` (m): one instant, each support vertex sliding with its own velocity.
-pub fn rotate(
-    object: &RigidObject,
-    from: &Placement,
-    angle: f64,
-    center: [f64; 2],
-) -> Result<(Vec<Instant>, Placement)> {
-    let face = from.face("rotate")?;
-    let c = Vector3::new(center[0], center[1], 0.0);
-    let support = object.hull.faces[face].vertices.clone();
-    let velocities = turning_velocities(object, &from.pose, &support, &c, angle);
-    let instant = Instant {
-        primitive: Primitive::Rotate,
-        pose: from.pose,
-        support_kind: SupportKind::Face,
-        velocities,
-        support,
-        angle: 0.0,
-    };
-    let to = Placement {
-        pose: rotate_about(&from.pose, &c, &Vector3::z_axis(), angle),
-        stance: from.stance,
-    };
-    Ok((vec![instant], to))
-}
-
-/// World axis (through endpoint `a`) and signed angle that roll the object about support edge `edge`
-/// away from face `from` towards the edge's other face.
-fn roll_axis(
-    object: &RigidObject,
-    pose: &Isometry3<f64>,
-    edge: usize,
-    from: usize,
-) -> Result<(Vector3<f64>, Unit<Vector3<f64>>, usize)> {
-    let e = &object.hull.edges[edge];
-    if !e.faces.contains(&from) {
-        return Err(err(format!(
-            "edge {} ({}-{}) is not an edge of the support face {from}",
-            edge, e.vertices[0], e.vertices[1]
-        )));
-    }
-    let to = if e.faces[0] == from {
-        e.faces[1]
-    } else {
-        e.faces[0]
-    };
-    let pa = to_world(pose, &object.hull.vertices[e.vertices[0]]);
-    let pb = to_world(pose, &object.hull.vertices[e.vertices[1]]);
-    let axis = Unit::new_normalize(pb - pa);
-    // Orient the axis so that a positive rotation brings face `to` down.
-    let n_to = pose.rotation * object.hull.faces[to].normal;
-    let test = nalgebra::UnitQuaternion::from_axis_angle(&axis, e.rolling_angle) * n_to;
-    let axis = if test.z < -0.999 { axis } else { -axis };
-    Ok((pa, axis, to))
-}
-
-fn edge_instants(
-    object: &RigidObject,
-    pose: &Isometry3<f64>,
-    edge: usize,
-    pivot_point: &Vector3<f64>,
-    axis: &Unit<Vector3<f64>>,
-    angles: &[f64],
-) -> Vec<Instant> {
-    let e = &object.hull.edges[edge];
-    angles
-        .iter()
-        .map(|&th| Instant {
-            primitive: Primitive::Tumble,
-            pose: rotate_about(pose, pivot_point, axis, th),
-            support_kind: SupportKind::Edge,
-            support: e.vertices.to_vec(),
-            velocities: vec![Vector3::zeros(); 2],
-            angle: th,
-        })
-        .collect()
-}
-
-/// Tumble about support edge `edge` from the resting face onto the adjacent face, analysed at
-/// `th_k = phi k / substeps`, `k = 0..substeps`, with only the two edge endpoints in contact, sticking.
-pub fn tumble(
-    object: &RigidObject,
-    from: &Placement,
-    edge: usize,
-    substeps: usize,
-) -> Result<(Vec<Instant>, Placement)> {
-    let face = from.face("tumble")?;
-    if substeps == 0 {
-        return Err(err("tumble needs at least 1 sub-step"));
-    }
-    let (pa, axis, to_face) = roll_axis(object, &from.pose, edge, face)?;
-    let phi = object.hull.edges[edge].rolling_angle;
-    let angles: Vec<f64> = (0..=substeps)
-        .map(|k| phi * k as f64 / substeps as f64)
-        .collect();
-    let instants = edge_instants(object, &from.pose, edge, &pa, &axis, &angles);
-    let mut pose = rotate_about(&from.pose, &pa, &axis, phi);
-    pose.translation.vector.z = object.hull.faces[to_face].height;
-    Ok((
-        instants,
-        Placement {
-            pose,
-            stance: Stance::Resting { face: to_face },
-        },
-    ))
-}
-
-/// Tilt up about support edge `edge` by `tilt` (rad) into the pivot stance, analysed at
-/// `tilt k / substeps`, `k = 0..substeps`.
-pub fn tilt_up(
-    object: &RigidObject,
-    from: &Placement,
-    edge: usize,
-    tilt: f64,
-    substeps: usize,
-) -> Result<(Vec<Instant>, Placement)> {
-    let face = from.face("a pivot")?;
-    let (pa, axis, _) = roll_axis(object, &from.pose, edge, face)?;
-    let phi = object.hull.edges[edge].rolling_angle;
-    if !(tilt > 0.0 && tilt < phi) {
-        return Err(err(format!(
-            "pivot tilt {:.3} deg must be between 0 and the edge's rolling angle {:.3} deg",
-            tilt.to_degrees(),
-            phi.to_degrees()
-        )));
-    }
-    let n = substeps.max(1);
-    let angles: Vec<f64> = (0..=n).map(|k| tilt * k as f64 / n as f64).collect();
-    let instants = edge_instants(object, &from.pose, edge, &pa, &axis, &angles);
-    let pose = rotate_about(&from.pose, &pa, &axis, tilt);
-    Ok((
-        instants,
-        Placement {
-            pose,
-            stance: Stance::Tilted {
+    /// The instants of this motion from `from`, the placement it reaches and its cost.
+    pub fn apply(&self, object: &RigidObject, from: &Placement) -> Result<MotionOutcome> {
+        let done = |(instants, to): (Vec<Instant>, Placement), cost: f64| MotionOutcome {
+            instants,
+            to,
+            cost,
+        };
+        Ok(match self {
+            Motion::Slide {
+                direction,
+                distance,
+            } => done(slide(object, from, *direction, *distance)?, *distance),
+            Motion::Rotate { angle, center } => {
+                let c = center.unwrap_or_else(|| {
+                    let t = from.pose.translation.vector;
+                    [t.x, t.y]
+                });
+                done(rotate(object, from, *angle, c)?, angle.abs())
+            }
+            Motion::Tumble { edge, substeps } => {
+                let e = edge.resolve(object, from)?;
+                done(
+                    tumble(object, from, e, *substeps)?,
+                    object.hull.edges[e].rolling_angle,
+                )
+            }
+            Motion::Pivot {
                 edge,
-                from: face,
+                about,
+                angle,
                 tilt,
-            },
-        },
-    ))
+                substeps,
+                lower,
+            } => {
+                let e = edge.resolve(object, from)?;
+                let mut instants = Vec::new();
+                let mut cost = angle.abs();
+                let mut at = from.clone();
+                match from.stance {
+                    Stance::Resting { .. } => {
+                        let (up, p) = tilt_up(object, from, e, *tilt, *substeps)?;
+                        instants.extend(up);
+                        cost += tilt;
+                        at = p;
+                    }
+                    Stance::Tilted { edge: current, .. } if current != e => {
+                        return Err(Error::invalid(
+                            "motion",
+                            "a pivot on another edge needs the stance lowered first",
+                        ));
+                    }
+                    Stance::Tilted { .. } => {}
+                }
+                let (pi, mut at) = pivot(object, &at, *about, *angle)?;
+                instants.extend(pi);
+                if *lower {
+                    let stance_tilt = tilt_of(&at);
+                    let (down, p) = tilt_down(object, &at, *substeps)?;
+                    instants.extend(down);
+                    cost += stance_tilt;
+                    at = p;
+                }
+                MotionOutcome {
+                    instants,
+                    to: at,
+                    cost,
+                }
+            }
+            Motion::Lower { substeps } => done(tilt_down(object, from, *substeps)?, tilt_of(from)),
+            Motion::Relocate { .. } => {
+                let face = from.face("relocate")?;
+                if !object.hull.faces[face].is_stable() {
+                    return Err(Error::invalid(
+                        "motion",
+                        format!(
+                            "relocation needs a stable rest, but face {face} is not stable without fingers"
+                        ),
+                    ));
+                }
+                done(
+                    (
+                        vec![from.at_rest(object, Primitive::Relocate)?],
+                        from.clone(),
+                    ),
+                    0.0,
+                )
+            }
+            Motion::Rest => done(
+                (vec![from.at_rest(object, Primitive::Rest)?], from.clone()),
+                0.0,
+            ),
+        })
+    }
 }
 
-/// Lower a pivot stance back onto its face, analysed at `tilt (1 - k / substeps)`, `k = 0..substeps`.
-pub fn tilt_down(
-    object: &RigidObject,
-    from: &Placement,
-    substeps: usize,
-) -> Result<(Vec<Instant>, Placement)> {
-    let Stance::Tilted {
-        edge,
-        from: face,
-        tilt,
-    } = from.stance
-    else {
-        return Err(err("not in a pivot stance"));
-    };
-    let e = &object.hull.edges[edge];
-    let pa = to_world(&from.pose, &object.hull.vertices[e.vertices[0]]);
-    let pb = to_world(&from.pose, &object.hull.vertices[e.vertices[1]]);
-    let axis = Unit::new_normalize(pb - pa);
-    // Rotating back: the axis sign that brings face `face` down.
-    let n_face = from.pose.rotation * object.hull.faces[face].normal;
-    let test = nalgebra::UnitQuaternion::from_axis_angle(&axis, tilt) * n_face;
-    let axis = if test.z < -0.999 { axis } else { -axis };
-    let n = substeps.max(1);
-    let angles: Vec<f64> = (0..=n).map(|k| tilt * k as f64 / n as f64).collect();
-    let mut instants = edge_instants(object, &from.pose, edge, &pa, &axis, &angles);
-    for (i, k) in instants.iter_mut().zip(0..) {
-        i.angle = tilt * (1.0 - k as f64 / n as f64);
+/// The tilt (rad) of a pivot stance, 0 when resting.
+fn tilt_of(p: &Placement) -> f64 {
+    match p.stance {
+        Stance::Tilted { tilt, .. } => tilt,
+        Stance::Resting { .. } => 0.0,
     }
-    let mut pose = rotate_about(&from.pose, &pa, &axis, tilt);
-    pose.translation.vector.z = object.hull.faces[face].height;
-    Ok((
-        instants,
-        Placement {
-            pose,
-            stance: Stance::Resting { face },
-        },
-    ))
-}
-
-/// In a pivot stance, rotate by `angle` (rad, counter-clockwise seen from above) about the vertical
-/// axis through the support-edge endpoint `about` (a hull vertex): it sticks, the other endpoint
-/// slides along its arc. One instant.
-pub fn pivot(
-    object: &RigidObject,
-    from: &Placement,
-    about: usize,
-    angle: f64,
-) -> Result<(Vec<Instant>, Placement)> {
-    let Stance::Tilted { edge, .. } = from.stance else {
-        return Err(err("pivot needs a pivot stance"));
-    };
-    let e = &object.hull.edges[edge];
-    if !e.vertices.contains(&about) {
-        return Err(err(format!(
-            "pivot vertex {about} is not an endpoint of the support edge {}-{}",
-            e.vertices[0], e.vertices[1]
-        )));
-    }
-    let c = to_world(&from.pose, &object.hull.vertices[about]);
-    let velocities = turning_velocities(object, &from.pose, &e.vertices, &c, angle);
-    let instant = Instant {
-        primitive: Primitive::Pivot,
-        pose: from.pose,
-        support_kind: SupportKind::Edge,
-        support: e.vertices.to_vec(),
-        velocities,
-        angle: 0.0,
-    };
-    let c0 = Vector3::new(c.x, c.y, 0.0);
-    let to = Placement {
-        pose: rotate_about(&from.pose, &c0, &Vector3::z_axis(), angle),
-        stance: from.stance,
-    };
-    Ok((vec![instant], to))
 }
