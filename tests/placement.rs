@@ -5,19 +5,14 @@
 
 mod common;
 
-use std::path::Path;
 
-use graspless::io::{TaskSpec, parse, read_text};
+use graspless::io::TaskSpec;
 use graspless::placement::{FingerSet, PlacementLimits, Placer, certify};
 use graspless::planner::{Lattice, SearchStats, Task};
 use graspless::states::Instant;
 
 fn task(name: &str, edit: impl Fn(&mut TaskSpec)) -> Task {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("plans");
-    let path = dir.join(format!("{name}.toml"));
-    let mut spec: TaskSpec = parse(&path, &read_text(&path).unwrap()).unwrap();
-    edit(&mut spec);
-    Task::from_spec(&spec, &dir).unwrap()
+    common::plans_task(name, edit)
 }
 
 fn all_sets(n: usize, k: usize) -> Vec<FingerSet> {
@@ -54,11 +49,20 @@ fn brute_force(task: &Task, instants: &[Instant], set: &FingerSet) -> bool {
     })
 }
 
-fn limits() -> PlacementLimits {
-    PlacementLimits {
+/// A placer for `task` without limits.
+fn placer(task: &Task) -> Placer<'_> {
+    let limits = PlacementLimits {
         max_set_checks: u64::MAX,
         deadline: None,
-    }
+    };
+    Placer::new(
+        &task.object,
+        task.params,
+        &task.candidates,
+        task.finger_count,
+        task.min_stability,
+        limits,
+    )
 }
 
 /// Every motion out of the start state of `task`: placement verdicts equal brute force, in a
@@ -75,14 +79,7 @@ fn check_task(task: &Task, seed: u64) -> (usize, usize) {
             .map(|s| brute_force(task, &e.instants, s))
             .collect();
         // Asked one by one in a random order.
-        let mut p = Placer::new(
-            &task.object,
-            task.params,
-            &task.candidates,
-            task.finger_count,
-            task.min_stability,
-            limits(),
-        );
+        let mut p = placer(task);
         let m = p.motion(&e.instants);
         let mut order: Vec<usize> = (0..sets.len()).collect();
         for i in (1..order.len()).rev() {
@@ -99,14 +96,7 @@ fn check_task(task: &Task, seed: u64) -> (usize, usize) {
             );
         }
         // Through the enumeration with its partial-set pruning, from a fresh placer.
-        let mut p = Placer::new(
-            &task.object,
-            task.params,
-            &task.candidates,
-            task.finger_count,
-            task.min_stability,
-            limits(),
-        );
+        let mut p = placer(task);
         let m = p.motion(&e.instants);
         let found = p.search(&[m], usize::MAX).unwrap();
         let want: Vec<FingerSet> = sets
@@ -159,14 +149,7 @@ fn witness_is_the_first_admitted_set_and_respects_every_constraint() {
     let lattice = Lattice::new(&t);
     let mut stats = SearchStats::default();
     let edges = lattice.successors(&lattice.start(), false, &mut stats);
-    let mut p = Placer::new(
-        &t.object,
-        t.params,
-        &t.candidates,
-        t.finger_count,
-        t.min_stability,
-        limits(),
-    );
+    let mut p = placer(&t);
     let ids: Vec<usize> = edges
         .iter()
         .take(3)

@@ -1,6 +1,8 @@
 //! The search itself: the stated guarantee against the exhaustive reference planner, completeness,
 //! A* against Dijkstra on the same graph, determinism across thread counts, and limits.
 
+mod common;
+
 use std::path::Path;
 
 use graspless::io::{TaskSpec, parse, read_text};
@@ -8,11 +10,7 @@ use graspless::plan::PlanStatus;
 use graspless::planner::{Search, Task, build_plan, plan, plan_exhaustive, plan_switches};
 
 fn task(name: &str, edit: impl Fn(&mut TaskSpec)) -> Task {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("plans");
-    let path = dir.join(format!("{name}.toml"));
-    let mut spec: TaskSpec = parse(&path, &read_text(&path).unwrap()).unwrap();
-    edit(&mut spec);
-    Task::from_spec(&spec, &dir).unwrap()
+    common::plans_task(name, edit)
 }
 
 /// Small instances: the regression tasks with hand-picked candidates and generated-grid variants

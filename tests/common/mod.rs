@@ -90,3 +90,16 @@ pub fn project_files(dir: &str, ext: Option<&str>) -> Vec<std::path::PathBuf> {
     v.sort();
     v
 }
+
+/// A task of `plans/` by name, edited before it is resolved.
+pub fn plans_task(
+    name: &str,
+    edit: impl Fn(&mut graspless::io::TaskSpec),
+) -> graspless::planner::Task {
+    use graspless::io::{parse, read_text};
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("plans");
+    let path = dir.join(format!("{name}.toml"));
+    let mut spec: graspless::io::TaskSpec = parse(&path, &read_text(&path).unwrap()).unwrap();
+    edit(&mut spec);
+    graspless::planner::Task::from_spec(&spec, &dir).unwrap()
+}
