@@ -5,7 +5,6 @@
 
 mod common;
 
-
 use graspless::io::TaskSpec;
 use graspless::placement::{FingerSet, PlacementLimits, Placer, certify};
 use graspless::planner::{Lattice, SearchStats, Task};
