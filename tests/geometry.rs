@@ -322,13 +322,25 @@ fn finger_candidates_lie_inside_faces() {
     }
 }
 
-/// Every scripted plan passes `verify` (geometry, consistency, modes, summary), stable or not.
+/// Every scripted plan that is stable passes `verify` (geometry, motions, modes, summary); one that
+/// is not is refused for exactly that reason.
 #[test]
 fn scripted_plans_verify() {
+    let mut failed = 0;
     for p in common::project_files("examples/scripts", Some("toml")) {
         let (s, _) = Script::load(&p).unwrap();
         let plan = analyse(&s, &s.expand(None).unwrap()).unwrap();
         let problems = graspless::planner::verify_plan(&plan);
-        assert!(problems.is_empty(), "{}: {problems:?}", p.display());
+        if plan.status == graspless::plan::PlanStatus::Found {
+            assert!(problems.is_empty(), "{}: {problems:?}", p.display());
+        } else {
+            failed += 1;
+            assert!(
+                problems.len() == 1 && problems[0].contains("status is no_plan"),
+                "{}: {problems:?}",
+                p.display()
+            );
+        }
     }
+    assert_eq!(failed, 1, "tumble_pinch is the one unstable example");
 }

@@ -9,7 +9,7 @@ mod common;
 use std::path::{Path, PathBuf};
 
 use graspless::plan::{Plan, PlanStatus};
-use graspless::planner::{Task, plan, verify_plan};
+use graspless::planner::{Task, plan, verify_plan, verify_with_task};
 
 fn tasks() -> Vec<PathBuf> {
     common::project_files("plans", Some("toml"))
@@ -157,8 +157,8 @@ fn every_task_matches_its_expected_plan() {
         let (got, _) = plan(&task, &mut |_| {}).unwrap();
         if got.status == PlanStatus::Found {
             found += 1;
-            let problems = verify_plan(&got);
-            assert!(problems.is_empty(), "{name}: verify: {problems:?}");
+            let problems = verify_with_task(&got, &task);
+            assert!(problems.is_empty(), "{name}: verify --task: {problems:?}");
             if let Err(e) = reaches_goal(&task, &got) {
                 panic!("{name}: the plan misses the goal: {e}");
             }
@@ -185,8 +185,8 @@ fn every_task_matches_its_expected_plan() {
             panic!("{name}: the expected plan misses the goal: {e}");
         }
         assert!(
-            verify_plan(&want).is_empty() || want.status == PlanStatus::NoPlan,
-            "{name}: the expected plan does not verify"
+            verify_with_task(&want, &task).is_empty() || want.status == PlanStatus::NoPlan,
+            "{name}: the expected plan does not verify with its task"
         );
         failures.extend(compare(&name, &got, &want));
     }

@@ -8,9 +8,8 @@ use anyhow::{Context, Result};
 use clap::Args;
 
 use super::Outcome;
-use graspless::io::{parse, read_text};
-use graspless::plan::{Plan, PlanStatus};
-use graspless::planner::{Task, plan, to_dot, verify_plan};
+use graspless::plan::PlanStatus;
+use graspless::planner::{Task, load_plan, plan, to_dot, verify_plan, verify_with_task};
 
 #[derive(Debug, Args)]
 pub(crate) struct PlanArgs {
@@ -29,6 +28,10 @@ pub(crate) struct PlanArgs {
 pub(crate) struct VerifyArgs {
     /// Plan file (JSON).
     plan: PathBuf,
+    /// Also check the plan's start and goal against this task file (face, position, yaw within
+    /// the goal's tolerances).
+    #[arg(long, value_name = "TASK")]
+    task: Option<PathBuf>,
 }
 
 pub(crate) fn run(args: &PlanArgs) -> Result<Outcome> {
@@ -117,8 +120,11 @@ pub(crate) fn run(args: &PlanArgs) -> Result<Outcome> {
 }
 
 pub(crate) fn verify(args: &VerifyArgs) -> Result<Outcome> {
-    let plan: Plan = parse(&args.plan, &read_text(&args.plan)?)?;
-    let problems = verify_plan(&plan);
+    let plan = load_plan(&args.plan)?;
+    let problems = match &args.task {
+        Some(t) => verify_with_task(&plan, &Task::load(t)?),
+        None => verify_plan(&plan),
+    };
     if problems.is_empty() {
         println!(
             "{}: {} steps verified",
@@ -130,7 +136,12 @@ pub(crate) fn verify(args: &VerifyArgs) -> Result<Outcome> {
         for p in &problems {
             eprintln!("{}: {p}", args.plan.display());
         }
-        eprintln!("{}: {} problems", args.plan.display(), problems.len());
+        let n = problems.len();
+        eprintln!(
+            "{}: {n} problem{}",
+            args.plan.display(),
+            if n == 1 { "" } else { "s" }
+        );
         Ok(Outcome::Negative)
     }
 }

@@ -63,24 +63,45 @@ pub(crate) fn write_steps(out: &mut dyn Write, plan: &Plan) -> std::io::Result<(
     writeln!(out, "{}: {} steps", plan.task, plan.steps.len())?;
     writeln!(
         out,
-        "  {:>4}  {:<9} {:<8} {:<11} {:>9}  {:>8}  forces (N)",
-        "step", "primitive", "support", "modes", "stability", "switches"
+        "  {:>4}  {:<9} {:<8} {:<11} {:>9}  {:>8}  {:<16} motion",
+        "step", "primitive", "support", "modes", "stability", "switches", "forces (N)"
     )?;
     for s in &plan.steps {
         let modes = s.modes.as_deref().map_or("none".to_string(), mode_string);
         let z = s.stability.map_or("-".to_string(), |z| format!("{z:.3}"));
         let kind = format!("{:?}", s.support.kind).to_lowercase();
         let prim = format!("{:?}", s.primitive).to_lowercase();
+        let m = &s.motion;
+        let name = serde_json::to_value(&m.params)
+            .ok()
+            .and_then(|v| {
+                v.get("primitive")
+                    .and_then(|p| p.as_str().map(String::from))
+            })
+            .unwrap_or_default();
+        let angle = if m.angle_deg != 0.0 {
+            format!(", at {:.1} deg", m.angle_deg)
+        } else {
+            String::new()
+        };
+        let motion = format!(
+            "{} {name} {}{angle} ({}/{})",
+            m.index,
+            m.params.summary(),
+            m.instant + 1,
+            m.instants
+        );
         writeln!(
             out,
-            "  {:>4}  {:<9} {:<8} {:<11} {:>9}  {:>8}  {}",
+            "  {:>4}  {:<9} {:<8} {:<11} {:>9}  {:>8}  {:<16} {}",
             s.index,
             prim,
             kind,
             modes,
             z,
             s.mode_switches,
-            forces_text(&s.commanded_normal_forces)
+            forces_text(&s.commanded_normal_forces),
+            motion.replace("  ", " ")
         )?;
     }
     let m = &plan.summary;

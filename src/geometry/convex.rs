@@ -92,27 +92,67 @@ impl ConvexObject {
             .iter()
             .map(|p| Vector3::new(p.x, p.y, p.z))
             .collect();
+        let polygons: Vec<Vec<usize>> = poly
+            .faces()
+            .iter()
+            .map(|f| {
+                let s = f.first_vertex_or_edge as usize;
+                let mut ids: Vec<usize> = poly.vertices_adj_to_face()
+                    [s..s + f.num_vertices_or_edges as usize]
+                    .iter()
+                    .map(|&i| i as usize)
+                    .collect();
+                // Newell's normal gives the winding; make it counter-clockwise about the outward
+                // normal.
+                let normal = Vector3::new(f.normal.x, f.normal.y, f.normal.z);
+                if polygon_area_vector(&ids, &vertices).dot(&normal) < 0.0 {
+                    ids.reverse();
+                }
+                ids
+            })
+            .collect();
+        ConvexObject::from_polygons(vertices, &polygons)
+    }
+
+    /// The hull given by its vertices (object frame, m) and its polygon faces (vertex indices,
+    /// counter-clockwise seen from outside), as written in a plan file. Checks that every index
+    /// exists, every face is a planar polygon of positive area, the faces close the surface (every
+    /// edge joins exactly two faces) and the volume is positive; normals, heights, rest margins,
+    /// edges and rolling angles are computed.
+    pub fn from_polygons(
+        vertices: Vec<Vector3<f64>>,
+        polygons: &[Vec<usize>],
+    ) -> Result<ConvexObject> {
+        let n = vertices.len();
+        if vertices.iter().any(|v| !v.iter().all(|c| c.is_finite())) {
+            return Err(Error::invalid("vertices", "must be finite"));
+        }
         let size = vertices.iter().map(|v| v.amax()).fold(0.0, f64::max);
-        let mut faces = Vec::new();
-        for f in poly.faces() {
-            let s = f.first_vertex_or_edge as usize;
-            let mut ids: Vec<usize> = poly.vertices_adj_to_face()
-                [s..s + f.num_vertices_or_edges as usize]
-                .iter()
-                .map(|&i| i as usize)
-                .collect();
-            let normal = Vector3::new(f.normal.x, f.normal.y, f.normal.z).normalize();
-            // Newell's normal gives the winding; make it counter-clockwise about the outward normal.
-            let newell = polygon_area_vector(&ids, &vertices);
-            if newell.dot(&normal) < 0.0 {
-                ids.reverse();
+        let mut faces = Vec::with_capacity(polygons.len());
+        for (fi, ids) in polygons.iter().enumerate() {
+            if ids.len() < 3 || ids.iter().any(|&i| i >= n) {
+                return Err(Error::invalid(
+                    format!("faces[{fi}]"),
+                    format!("needs 3 or more vertex indices below {n}"),
+                ));
             }
+            let newell = polygon_area_vector(ids, &vertices);
             let area = newell.norm();
+            if !(area > 1e-12 * size * size) {
+                return Err(Error::invalid(format!("faces[{fi}]"), "has no area"));
+            }
+            let normal = newell / area;
             let height = normal.dot(&vertices[ids[0]]);
-            let margin = rest_margin(&ids, &vertices, &normal, height);
+            if ids
+                .iter()
+                .any(|&i| (normal.dot(&vertices[i]) - height).abs() > 1e-6 * size.max(1e-9))
+            {
+                return Err(Error::invalid(format!("faces[{fi}]"), "is not planar"));
+            }
+            let margin = rest_margin(ids, &vertices, &normal, height);
             faces.push(Face {
                 normal,
-                vertices: ids,
+                vertices: ids.clone(),
                 area,
                 height,
                 margin,
@@ -133,9 +173,17 @@ impl ConvexObject {
                 edge_faces.entry((a.min(b), a.max(b))).or_default().push(fi);
             }
         }
+        if let Some(((a, b), fs)) = edge_faces.iter().find(|(_, fs)| fs.len() != 2) {
+            return Err(Error::invalid(
+                "faces",
+                format!(
+                    "edge {a}-{b} joins {} faces: the surface is not closed",
+                    fs.len()
+                ),
+            ));
+        }
         let edges = edge_faces
             .into_iter()
-            .filter(|(_, fs)| fs.len() == 2)
             .map(|((a, b), fs)| {
                 let c = faces[fs[0]]
                     .normal

@@ -2,7 +2,7 @@
 
 use std::time::Instant as Clock;
 
-use super::model::{Plan, PlanStatus, StepList, clean_scene};
+use super::model::{AnalysisRecord, Plan, PlanStatus, StepList, clean_scene};
 use super::script::{Expansion, Script};
 use crate::error::Result;
 use crate::geometry::RigidObject;
@@ -45,7 +45,7 @@ pub fn analyse(script: &Script, expansion: &Expansion) -> Result<Plan> {
         all_ok &= best
             .as_ref()
             .is_some_and(|b| crate::modes::meets_stability(b.2, script.min_stability));
-        steps.push(&e.instant, &e.fingers, scene, best);
+        steps.push(&e.instant, e.record.clone(), &e.fingers, scene, best);
     }
     let cost = expansion.motion_cost
         + script.mode_switch_cost * steps.mode_switches() as f64
@@ -59,6 +59,12 @@ pub fn analyse(script: &Script, expansion: &Expansion) -> Result<Plan> {
         &script.name,
         status,
         &script.object,
+        AnalysisRecord::new(
+            &script.params,
+            script.min_stability,
+            script.mode_switch_cost,
+            script.relocation_cost,
+        ),
         cost,
         0,
         lp_solves,

@@ -2,13 +2,15 @@
 
 mod analyse;
 mod model;
+mod motion_record;
 mod script;
 mod sweep;
 
 pub use analyse::{analyse, analyse_instant};
 pub use model::{
-    FingerRecord, PLAN_FORMAT, Plan, PlanObject, PlanStatus, PoseRecord, Step, StepList, Summary,
-    SupportRecord, clean_scene,
+    AnalysisRecord, FingerRecord, PLAN_FORMAT, Plan, PlanObject, PlanStatus, PoseRecord, Step,
+    StepList, Summary, SupportRecord, clean_scene,
 };
+pub use motion_record::{MotionParams, MotionRecord, motion_records};
 pub use script::{ExpandedInstant, Expansion, Script, place_fingers, resolve_face};
 pub use sweep::{SweepRow, sweep};

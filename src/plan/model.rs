@@ -1,15 +1,16 @@
-//! The plan file (`graspless-plan/1`, JSON), written by `graspless run` and the planner.
+//! The plan file (`graspless-plan/2`, JSON), written by `graspless run` and the planner.
 
 use serde::{Deserialize, Serialize};
 
+use super::motion_record::MotionRecord;
 use crate::geometry::RigidObject;
 use crate::io::SceneSpec;
 use crate::modes::Mode;
 use crate::numeric::{clean, clean3};
-use crate::states::{FingerPlacement, Instant, Primitive, SupportKind};
+use crate::states::{ContactParams, FingerPlacement, Instant, Primitive, SupportKind};
 
 /// Format tag of plan files.
-pub const PLAN_FORMAT: &str = "graspless-plan/1";
+pub const PLAN_FORMAT: &str = "graspless-plan/2";
 
 /// Whether a plan was found.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -77,6 +78,51 @@ pub struct FingerRecord {
     pub point: [f64; 3],
     /// Inward normal, object frame.
     pub normal: [f64; 3],
+    /// Contact point in the world at this instant (m).
+    pub world: [f64; 3],
+}
+
+/// The settings a plan was made with, so that it can be checked without its task or script.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AnalysisRecord {
+    /// Gravity (m/s^2), along world -z.
+    pub gravity: f64,
+    /// Object-table friction coefficient.
+    pub table_friction: f64,
+    /// Finger-object friction coefficient.
+    pub finger_friction: f64,
+    /// Normal-force limit of every finger (N).
+    pub max_normal_force: f64,
+    /// Friction-cone edges.
+    pub cone_edges: usize,
+    /// Required stability of every step.
+    pub min_stability: f64,
+    /// Cost per finger whose mode changes.
+    pub mode_switch_cost: f64,
+    /// Cost per relocation.
+    pub relocation_cost: f64,
+}
+
+impl AnalysisRecord {
+    /// From the contact parameters and the costs.
+    pub fn new(
+        p: &ContactParams,
+        min_stability: f64,
+        mode_switch_cost: f64,
+        relocation_cost: f64,
+    ) -> AnalysisRecord {
+        AnalysisRecord {
+            gravity: p.gravity,
+            table_friction: p.table_friction,
+            finger_friction: p.finger_friction,
+            max_normal_force: p.max_normal_force,
+            cone_edges: p.cone_edges,
+            min_stability,
+            mode_switch_cost,
+            relocation_cost,
+        }
+    }
 }
 
 /// One analysed instant of a plan.
@@ -85,8 +131,10 @@ pub struct FingerRecord {
 pub struct Step {
     /// Position in the plan, from 0.
     pub index: usize,
-    /// The motion that starts at this instant.
+    /// The kind of instant: the primitive whose contacts it has (a pivot's tilts are `tumble`).
     pub primitive: Primitive,
+    /// The motion this instant belongs to.
+    pub motion: MotionRecord,
     /// Pose before moving.
     pub pose: PoseRecord,
     /// Support.
@@ -143,6 +191,8 @@ pub struct Plan {
     pub status: PlanStatus,
     /// The object.
     pub object: PlanObject,
+    /// The settings the plan was made with.
+    pub analysis: AnalysisRecord,
     /// The analysed instants in order; the last is the `rest` step.
     pub steps: Vec<Step>,
     /// Totals.
@@ -167,6 +217,7 @@ impl Step {
     pub fn record(
         index: usize,
         instant: &Instant,
+        motion: MotionRecord,
         fingers: &[FingerPlacement],
         scene: SceneSpec,
         best: Option<(Vec<Mode>, Vec<Option<f64>>, f64)>,
@@ -179,6 +230,7 @@ impl Step {
         Step {
             index,
             primitive: instant.primitive,
+            motion,
             pose: PoseRecord::of(&instant.pose),
             support: SupportRecord {
                 kind: instant.support_kind,
@@ -189,6 +241,7 @@ impl Step {
                 .map(|f| FingerRecord {
                     point: clean3(&f.point),
                     normal: clean3(&f.normal),
+                    world: clean3(&crate::states::to_world(&instant.pose, &f.point)),
                 })
                 .collect(),
             modes,
@@ -219,6 +272,7 @@ impl StepList {
     pub fn push(
         &mut self,
         instant: &Instant,
+        motion: MotionRecord,
         fingers: &[FingerPlacement],
         scene: SceneSpec,
         best: Option<(Vec<Mode>, Vec<Option<f64>>, f64)>,
@@ -231,8 +285,9 @@ impl StepList {
         };
         self.previous = best.as_ref().map(|b| b.0.clone());
         let index = self.steps.len();
-        self.steps
-            .push(Step::record(index, instant, fingers, scene, best, switches));
+        self.steps.push(Step::record(
+            index, instant, motion, fingers, scene, best, switches,
+        ));
     }
 
     /// Mode switches so far.
@@ -247,6 +302,7 @@ impl StepList {
         task: &str,
         status: PlanStatus,
         object: &RigidObject,
+        analysis: AnalysisRecord,
         cost: f64,
         expanded: usize,
         lp_solves: usize,
@@ -263,6 +319,7 @@ impl StepList {
             task: task.to_string(),
             status,
             object: PlanObject::from(object),
+            analysis,
             summary: Summary {
                 cost: crate::numeric::tidy(cost),
                 steps: steps.len(),

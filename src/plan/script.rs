@@ -4,6 +4,7 @@ use std::path::Path;
 
 use nalgebra::Vector3;
 
+use super::motion_record::{MotionParams, MotionRecord, motion_records};
 use crate::error::{Error, Result};
 use crate::geometry::RigidObject;
 use crate::io::{MotionSpec, ScriptSpec, VertexRef, load_object, parse, read_text};
@@ -46,6 +47,8 @@ pub struct ExpandedInstant {
     pub fingers: Vec<FingerPlacement>,
     /// Index of the script motion it belongs to (`None` for the final rest).
     pub motion: Option<usize>,
+    /// The plan's record of the motion (one script motion may be preceded by lowering a stance).
+    pub record: MotionRecord,
 }
 
 /// Resolve a face by index or by outward normal (object frame = model axes).
@@ -306,6 +309,7 @@ impl Script {
             fingers: self.fingers.clone(),
             motion_cost: 0.0,
             relocations: 0,
+            motions: 0,
         };
         let n = limit.unwrap_or(self.motions.len()).min(self.motions.len());
         for (i, m) in self.motions[..n].iter().enumerate() {
@@ -357,15 +361,6 @@ impl Script {
                 out.step(&lower, Some(i), obj)?;
             }
         }
-        if let Motion::Relocate {
-            fingers: Some(fingers),
-        } = m
-        {
-            // The motion checks the rest is stable; the new fingers apply from its instant on.
-            m.apply(obj, &out.placement)?;
-            out.fingers = fingers.clone();
-            out.relocations += 1;
-        }
         out.step(m, Some(i), obj)
     }
 }
@@ -383,14 +378,28 @@ pub struct Expansion {
     pub motion_cost: f64,
     /// Relocations.
     pub relocations: usize,
+    /// Motions applied so far (the plan's motion count).
+    pub motions: usize,
 }
 
 impl Expansion {
-    /// Apply `motion` from the current placement: its instants, cost and the placement reached.
+    /// Apply `motion` from the current placement: its instants, cost and the placement reached
+    /// (a relocation's new fingers apply from its instant on).
     fn step(&mut self, motion: &Motion, index: Option<usize>, object: &RigidObject) -> Result<()> {
         let o = motion.apply(object, &self.placement)?;
+        let before = self.fingers.clone();
+        if let Motion::Relocate {
+            fingers: Some(fingers),
+        } = motion
+        {
+            self.fingers = fingers.clone();
+            self.relocations += 1;
+        }
+        let params = MotionParams::of(motion, object, &self.placement, &before, &self.fingers)?;
+        let records = motion_records(self.motions, &params, &o.instants);
+        self.motions += 1;
         self.motion_cost += o.cost;
-        self.push(o.instants, index, object)?;
+        self.push(o.instants, records, index, object)?;
         self.placement = o.to;
         Ok(())
     }
@@ -398,10 +407,11 @@ impl Expansion {
     fn push(
         &mut self,
         instants: Vec<Instant>,
+        records: Vec<MotionRecord>,
         motion: Option<usize>,
         object: &RigidObject,
     ) -> Result<()> {
-        for instant in instants {
+        for (instant, record) in instants.into_iter().zip(records) {
             instant.check_fingers(object, &self.fingers).map_err(|e| {
                 let where_ = match motion {
                     Some(i) => format!(
@@ -422,6 +432,7 @@ impl Expansion {
                 instant,
                 fingers: self.fingers.clone(),
                 motion,
+                record,
             });
         }
         Ok(())

@@ -5,14 +5,16 @@
 
 use crate::modes::Mode;
 use crate::placement::{Choice, FingerSet};
-use crate::states::Instant;
 use crate::states::Motion;
+use crate::states::{Instant, Placement};
 
 /// One motion of a plan with its fingers and, per instant, its modes.
 #[derive(Debug, Clone)]
 pub struct PlannedMotion {
     /// The motion.
     pub motion: Motion,
+    /// Where it starts.
+    pub from: Placement,
     /// Its analysed instants.
     pub instants: Vec<Instant>,
     /// The finger set in effect.
@@ -40,6 +42,8 @@ pub struct PlannedPath {
 pub struct SegmentMotion<'a> {
     /// The motion.
     pub motion: &'a Motion,
+    /// Where it starts.
+    pub from: Placement,
     /// Its instants.
     pub instants: &'a [Instant],
     /// Motion cost.
@@ -154,6 +158,7 @@ pub fn assign(segments: &[Segment], switch_cost: f64) -> Option<PlannedPath> {
             cost += m.motion_cost + m.extra_cost;
             motions.push(PlannedMotion {
                 motion: m.motion.clone(),
+                from: m.from.clone(),
                 instants: m.instants.to_vec(),
                 fingers: seg.sets[s].clone(),
                 choices: Vec::new(),

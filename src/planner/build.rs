@@ -6,7 +6,9 @@ use super::assign::PlannedPath;
 use super::search::SearchResult;
 use super::task::Task;
 use crate::io::SceneSpec;
-use crate::plan::{Plan, PlanStatus, StepList, clean_scene};
+use crate::plan::{
+    AnalysisRecord, MotionParams, Plan, PlanStatus, StepList, clean_scene, motion_records,
+};
 use crate::states::FingerPlacement;
 
 /// The plan of a planned path (`no_plan` with no steps when there is none).
@@ -18,13 +20,17 @@ pub fn plan_of(
     seconds: f64,
 ) -> crate::error::Result<Plan> {
     let mut steps = StepList::new();
-    for m in path.iter().flat_map(|p| &p.motions) {
+    let mut before: Vec<FingerPlacement> = Vec::new();
+    for (index, m) in path.iter().flat_map(|p| &p.motions).enumerate() {
         let fingers: Vec<FingerPlacement> = m
             .fingers
             .indices()
             .map(|i| task.candidates[i].clone())
             .collect();
-        for (inst, choice) in m.instants.iter().zip(&m.choices) {
+        let params = MotionParams::of(&m.motion, &task.object, &m.from, &before, &fingers)?;
+        let records = motion_records(index, &params, &m.instants);
+        before = fingers.clone();
+        for ((inst, choice), record) in m.instants.iter().zip(&m.choices).zip(records) {
             let scene = inst.scene(&task.object, &fingers, &task.params)?;
             let best = (
                 choice.modes.clone(),
@@ -33,6 +39,7 @@ pub fn plan_of(
             );
             steps.push(
                 inst,
+                record,
                 &fingers,
                 clean_scene(SceneSpec::from(&scene)),
                 Some(best),
@@ -47,6 +54,12 @@ pub fn plan_of(
         &task.name,
         status,
         &task.object,
+        AnalysisRecord::new(
+            &task.params,
+            task.min_stability,
+            task.mode_switch_cost,
+            task.relocation_cost,
+        ),
         cost,
         expanded,
         lp_solves,

@@ -256,6 +256,7 @@ pub fn plan_exhaustive(
                         parent: Some(index),
                         motion: Some(PlannedMotion {
                             motion: e.motion.clone(),
+                            from: lattice.placement_of(&node.state),
                             instants: e.instants.clone(),
                             fingers: set.clone(),
                             choices,

@@ -19,7 +19,7 @@ pub use lattice::{KEY_RESOLUTION, Lattice, MotionEdge, ObjectState, wrap};
 pub use rejection::{Rejection, SearchStats};
 pub use search::{ASSIGN_SETS, EdgeRecord, Node, Search, SearchResult};
 pub use task::{DEFAULT_WORKSPACE, Goal, Primitives, Task};
-pub use verify::verify_plan;
+pub use verify::{load_plan, plan_object, verify_plan, verify_with_task};
 
 /// Plan a task: returns the plan (status `no_plan` when the search gave up) and the search result.
 pub fn plan(

@@ -331,8 +331,10 @@ impl<'a> Search<'a> {
                     .zip(instants)
                     .map(|((&i, per_set), instants)| {
                         let e = nodes[i].edge.as_ref().expect("edge");
+                        let parent = nodes[i].parent.expect("non-root node has a parent");
                         SegmentMotion {
                             motion: &e.motion,
+                            from: self.lattice.placement_of(&nodes[parent].state),
                             instants,
                             motion_cost: e.motion_cost,
                             extra_cost: e.extra_cost,

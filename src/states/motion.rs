@@ -124,6 +124,20 @@ impl Motion {
         matches!(self, Motion::Relocate { .. })
     }
 
+    /// The hull edge the motion turns about from `from` (tumbles, pivots, lowering a stance).
+    pub fn edge(&self, object: &RigidObject, from: &Placement) -> Result<Option<usize>> {
+        Ok(match self {
+            Motion::Tumble { edge, .. } | Motion::Pivot { edge, .. } => {
+                Some(edge.resolve(object, from)?)
+            }
+            Motion::Lower { .. } => match from.stance {
+                Stance::Tilted { edge, .. } => Some(edge),
+                Stance::Resting { .. } => None,
+            },
+            _ => None,
+        })
+    }
+
     /// A description in words: the primitive and its parameters.
     pub fn describe(&self, object: &RigidObject, from: &Placement) -> String {
         let edge = |e: &EdgeRef| match e.resolve(object, from) {
