@@ -431,6 +431,42 @@ fn plan_and_verify_exit_codes() {
     let bad = temp_file("tampered.plan.json", &text);
     let o = run(&["verify", bad.to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(stderr(&o).contains("1 problem\n"), "{}", stderr(&o));
+    // With its task: start and goal checked too.
+    let o = run(&[
+        "verify",
+        out.to_str().unwrap(),
+        "--task",
+        &example("plans/slide.toml"),
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    // A malformed plan: exit 2, one line naming the file and the field, no panic.
+    let text = std::fs::read_to_string(&out).unwrap().replacen(
+        "\"modes\": [",
+        "\"modes\": 7, \"x\": [",
+        1,
+    );
+    let broken = temp_file("broken.plan.json", &text);
+    let o = run(&["verify", broken.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert_eq!(stderr(&o).lines().count(), 1, "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("broken.plan.json") && stderr(&o).contains("modes"),
+        "{}",
+        stderr(&o)
+    );
+    // The failed scripted run never verifies.
+    let failed = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("tumble_pinch.plan.json");
+    let o = run(&[
+        "run",
+        &example("examples/scripts/tumble_pinch.toml"),
+        "-o",
+        failed.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(1));
+    let o = run(&["verify", failed.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(stderr(&o).contains("status is no_plan"), "{}", stderr(&o));
     // No plan: exit 1 with the reason.
     let o = run(&[
         "plan",

@@ -138,7 +138,7 @@ impl ConvexObject {
             }
             let newell = polygon_area_vector(ids, &vertices);
             let area = newell.norm();
-            if !(area > 1e-12 * size * size) {
+            if area.is_nan() || area <= 1e-12 * size * size {
                 return Err(Error::invalid(format!("faces[{fi}]"), "has no area"));
             }
             let normal = newell / area;

@@ -191,29 +191,55 @@ pub fn parse<T: serde::de::DeserializeOwned>(path: &Path, text: &str) -> Result<
         path: path.to_path_buf(),
         message,
     };
+    // The field path of a type or value error (`steps[3].modes[0]`), when serde knows it.
+    let field = |p: &serde_path_to_error::Path| {
+        let p = p.to_string();
+        if p == "." || p.is_empty() {
+            String::new()
+        } else {
+            format!("field `{p}`: ")
+        }
+    };
     match Format::of(path)? {
-        Format::Toml => toml::from_str(text).map_err(|e| {
-            let msg = e.message().trim().replace('\n', " ");
-            match e.span() {
-                Some(span) => {
-                    let (line, col) = line_col(text, span.start);
-                    syntax(format!("line {line}, column {col}: {msg}"))
+        Format::Toml => {
+            let toml_error = |e: toml::de::Error, prefix: String| {
+                let msg = e.message().trim().replace('\n', " ");
+                match e.span() {
+                    Some(span) => {
+                        let (line, col) = line_col(text, span.start);
+                        syntax(format!("line {line}, column {col}: {prefix}{msg}"))
+                    }
+                    None => syntax(format!("{prefix}{msg}")),
                 }
-                None => syntax(msg),
-            }
-        }),
-        Format::Json => serde_json::from_str(text).map_err(|e| {
-            let msg = e.to_string();
-            // serde_json appends " at line L column C"; put the position first like TOML errors.
-            match msg.rfind(" at line ") {
-                Some(i) => syntax(format!(
-                    "{}: {}",
-                    msg[i + 4..].replacen(" column", ", column", 1),
-                    &msg[..i]
-                )),
-                None => syntax(msg),
-            }
-        }),
+            };
+            let de =
+                toml::de::Deserializer::parse(text).map_err(|e| toml_error(e, String::new()))?;
+            serde_path_to_error::deserialize(de).map_err(|e| {
+                let prefix = field(e.path());
+                toml_error(e.into_inner(), prefix)
+            })
+        }
+        Format::Json => {
+            let json_error = |e: serde_json::Error, prefix: String| {
+                let msg = e.to_string();
+                // serde_json appends " at line L column C"; put the position first like TOML errors.
+                match msg.rfind(" at line ") {
+                    Some(i) => syntax(format!(
+                        "{}: {prefix}{}",
+                        msg[i + 4..].replacen(" column", ", column", 1),
+                        &msg[..i]
+                    )),
+                    None => syntax(format!("{prefix}{msg}")),
+                }
+            };
+            let mut de = serde_json::Deserializer::from_str(text);
+            let value = serde_path_to_error::deserialize(&mut de).map_err(|e| {
+                let prefix = field(e.path());
+                json_error(e.into_inner(), prefix)
+            })?;
+            de.end().map_err(|e| json_error(e, String::new()))?;
+            Ok(value)
+        }
     }
 }
 

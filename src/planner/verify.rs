@@ -199,15 +199,21 @@ fn check_sequence(plan: &Plan, p: &mut Problems) -> bool {
             continue;
         };
         if m.index == prev.index {
-            if m.instant != prev.instant + 1 {
+            let j = m.index;
+            if m.instant == prev.instant {
+                p.step(i, format!("repeats instant {} of motion {j}", m.instant));
+            } else if m.instant < prev.instant {
                 p.step(
                     i,
                     format!(
-                        "motion.instant is {}, expected {}: the instants of motion {} must come in order, none missing or repeated",
-                        m.instant,
-                        prev.instant + 1,
-                        m.index
+                        "instant {} of motion {j} comes after instant {}: out of order",
+                        m.instant, prev.instant
                     ),
+                );
+            } else if m.instant > prev.instant + 1 {
+                p.step(
+                    i,
+                    format!("instant {} of motion {j} is missing", prev.instant + 1),
                 );
             }
             if m.instants != prev.instants || m.params != prev.params {
@@ -294,6 +300,9 @@ fn check_motions(plan: &Plan, object: &RigidObject, p: &mut Problems) -> Option<
             );
             return None;
         }
+        if let Some(next) = steps.get(i + n) {
+            check_extent(i, &steps[i], next, p);
+        }
         for (k, inst) in outcome.instants.iter().enumerate() {
             compare_instant(i + k, &steps[i + k], inst, p);
         }
@@ -324,6 +333,52 @@ fn check_motions(plan: &Plan, object: &RigidObject, p: &mut Problems) -> Option<
         p.plan("the last motion is not the rest");
     }
     Some(cost)
+}
+
+/// A slide's distance and direction, or a rotation's angle, against the poses before and after.
+fn check_extent(i: usize, first: &Step, next: &Step, p: &mut Problems) {
+    let (a, b) = (pose(first), pose(next));
+    match &first.motion.params {
+        MotionParams::Slide {
+            direction,
+            distance,
+        } => {
+            let moved = (b.translation.vector - a.translation.vector).xy();
+            let want = nalgebra::Vector2::from(*direction) * *distance;
+            if (moved - want).norm() > GEOMETRY_TOLERANCE * (1.0 + want.norm()) {
+                p.step(
+                    i,
+                    format!(
+                        "the poses move the object {:.6} m towards {:.3} deg; the slide says {distance} m towards {:.3} deg",
+                        moved.norm(),
+                        moved.y.atan2(moved.x).to_degrees(),
+                        direction[1].atan2(direction[0]).to_degrees()
+                    ),
+                );
+            }
+        }
+        MotionParams::Rotate { angle_deg, center } => {
+            let turn = b.rotation * a.rotation.inverse();
+            let yaw = (turn * Vector3::x()).y.atan2((turn * Vector3::x()).x);
+            let c = Vector3::new(center[0], center[1], 0.0);
+            let r = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), angle_deg.to_radians());
+            let moved_center = r * (a.translation.vector - c) + c;
+            if wrap(yaw - angle_deg.to_radians()).abs() > GEOMETRY_TOLERANCE
+                || !close_v(&b.translation.vector, &moved_center)
+            {
+                p.step(
+                    i,
+                    format!(
+                        "the poses turn the object by {:.4} deg; the rotation says {angle_deg} deg about ({}, {})",
+                        yaw.to_degrees(),
+                        center[0],
+                        center[1]
+                    ),
+                );
+            }
+        }
+        _ => {}
+    }
 }
 
 /// One recorded step against the instant its motion gives.

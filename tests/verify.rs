@@ -1,0 +1,434 @@
+//! `verify` against tampered plans: every tampering is rejected with its own message, benign edits
+//! are accepted, and malformed files are read errors (exit 2), never panics.
+
+mod common;
+
+use std::path::{Path, PathBuf};
+
+use graspless::plan::Plan;
+use graspless::planner::{Task, load_plan, verify_plan, verify_with_task};
+use serde_json::{Value, json};
+
+fn plans_dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("plans")
+}
+
+fn value(name: &str) -> Value {
+    let text = std::fs::read_to_string(plans_dir().join(format!("{name}.plan.json"))).unwrap();
+    serde_json::from_str(&text).unwrap()
+}
+
+fn problems(v: &Value) -> Vec<String> {
+    let plan: Plan = serde_json::from_value(v.clone()).unwrap();
+    verify_plan(&plan)
+}
+
+/// Renumber `steps[].index` and `summary.steps` after steps were removed or added.
+fn renumber(v: &mut Value) {
+    let steps = v["steps"].as_array_mut().unwrap();
+    for (i, s) in steps.iter_mut().enumerate() {
+        s["index"] = json!(i);
+    }
+    let n = steps.len();
+    v["summary"]["steps"] = json!(n);
+}
+
+/// Map every number of a JSON value (except integers) through `f`.
+fn map_floats(v: &mut Value, f: &dyn Fn(f64) -> f64) {
+    match v {
+        Value::Number(n) if n.is_f64() => *v = json!(f(n.as_f64().unwrap())),
+        Value::Array(a) => a.iter_mut().for_each(|x| map_floats(x, f)),
+        Value::Object(o) => o.values_mut().for_each(|x| map_floats(x, f)),
+        _ => {}
+    }
+}
+
+type Tamper = (&'static str, &'static str, fn(&mut Value), &'static str);
+
+#[test]
+fn every_tampering_is_rejected_with_its_own_message() {
+    // (plan, what, tampering, expected message)
+    let cases: Vec<Tamper> = vec![
+        (
+            "tumble_then_slide",
+            "status no_plan",
+            |v| v["status"] = json!("no_plan"),
+            "status is no_plan",
+        ),
+        (
+            "tumble_then_slide",
+            "below min_stability",
+            |v| v["analysis"]["min_stability"] = json!(100.0),
+            "is below min_stability 100",
+        ),
+        (
+            "tumble_then_slide",
+            "instant deleted (counts fixed)",
+            |v| {
+                v["steps"].as_array_mut().unwrap().remove(1);
+                for k in 0..3 {
+                    v["steps"][k]["motion"]["instants"] = json!(3);
+                    v["steps"][k]["motion"]["instant"] = json!(k);
+                }
+                renumber(v);
+            },
+            "has 3 instants, its parameters give 4",
+        ),
+        (
+            "tumble_then_slide",
+            "instant repeated",
+            |v| {
+                let s = v["steps"][1].clone();
+                v["steps"].as_array_mut().unwrap().insert(1, s);
+                renumber(v);
+            },
+            "repeats instant 1 of motion 0",
+        ),
+        (
+            "tumble_then_slide",
+            "instants reordered",
+            |v| {
+                v["steps"].as_array_mut().unwrap().swap(1, 2);
+                renumber(v);
+            },
+            "comes after instant 2: out of order",
+        ),
+        (
+            "tumble_then_slide",
+            "instant missing",
+            |v| {
+                v["steps"].as_array_mut().unwrap().remove(2);
+                renumber(v);
+            },
+            "instant 2 of motion 0 is missing",
+        ),
+        (
+            "tumble_then_slide",
+            "primitive relabelled",
+            |v| v["steps"][1]["primitive"] = json!("slide"),
+            "primitive is slide, the motion gives tumble",
+        ),
+        (
+            "tumble_then_slide",
+            "support relabelled",
+            |v| v["steps"][1]["support"]["kind"] = json!("face"),
+            "support is face [2, 3], the motion gives edge",
+        ),
+        (
+            "tumble_then_slide",
+            "rest moved 1 m along the slide",
+            |v| {
+                let x = v["steps"][5]["pose"]["position"][0].as_f64().unwrap();
+                v["steps"][5]["pose"]["position"][0] = json!(x + 1.0);
+            },
+            "the poses move the object 2.000000 m",
+        ),
+        (
+            "tumble_then_slide",
+            "slide distance in the record",
+            |v| v["steps"][4]["motion"]["params"]["distance"] = json!(0.5),
+            "the slide says 0.5 m",
+        ),
+        (
+            "tumble_then_slide",
+            "arbitrary cost",
+            |v| v["summary"]["cost"] = json!(1.0),
+            "summary: cost is 1",
+        ),
+        (
+            "tumble_then_slide",
+            "force on a position finger",
+            |v| v["steps"][2]["commanded_normal_forces"][0] = json!(3.0),
+            "finger 0 is position-controlled but has a commanded force",
+        ),
+        (
+            "tumble_then_slide",
+            "forces array short",
+            |v| v["steps"][2]["commanded_normal_forces"] = json!([null]),
+            "commanded_normal_forces has 1 entries for 2 fingers",
+        ),
+        (
+            "tumble_then_slide",
+            "modes array short",
+            |v| v["steps"][2]["modes"] = json!(["position"]),
+            "modes has 1 entries for 2 fingers",
+        ),
+        (
+            "tumble_then_slide",
+            "modes array long",
+            |v| v["steps"][2]["modes"] = json!(["position", "force", "force"]),
+            "modes has 3 entries for 2 fingers",
+        ),
+        (
+            "tumble_then_slide",
+            "force above the limit",
+            |v| v["steps"][2]["commanded_normal_forces"][1] = json!(25.0),
+            "outside [0, max_normal_force = 10 N]",
+        ),
+        (
+            "tumble_then_slide",
+            "stability raised",
+            |v| {
+                let z = v["steps"][3]["stability"].as_f64().unwrap();
+                v["steps"][3]["stability"] = json!(z + 0.5);
+            },
+            "the commanded forces certify",
+        ),
+        (
+            "tumble_then_slide",
+            "summary switches",
+            |v| v["summary"]["mode_switches"] = json!(1),
+            "summary: mode_switches is 1",
+        ),
+        (
+            "tumble_then_slide",
+            "step switches",
+            |v| v["steps"][3]["mode_switches"] = json!(1),
+            "mode_switches is 1, the modes differ in 0",
+        ),
+        (
+            "tumble_then_slide",
+            "tumble about another edge",
+            |v| {
+                for k in 0..4 {
+                    v["steps"][k]["motion"]["params"]["edge"] = json!([0, 1]);
+                }
+            },
+            "support is edge [2, 3], the motion gives edge [0, 1]",
+        ),
+        (
+            "tumble_then_slide",
+            "finger moved without relocation",
+            |v| v["steps"][2]["fingers"][0]["point"][2] = json!(0.4),
+            "fingers[0] moved on the object without a relocation",
+        ),
+        (
+            "tumble_then_slide",
+            "world finger point",
+            |v| v["steps"][2]["fingers"][1]["world"][0] = json!(7.0),
+            "fingers[1].world is not the object point",
+        ),
+        (
+            "tumble_then_slide",
+            "step index",
+            |v| v["steps"][3]["index"] = json!(9),
+            "index is 9",
+        ),
+        (
+            "tumble_then_slide",
+            "start not on a face",
+            |v| v["steps"][0]["pose"]["quaternion"] = json!([0.9238795325, 0.3826834324, 0.0, 0.0]),
+            "does not rest on a face at the start",
+        ),
+        (
+            "tumble_then_slide",
+            "force limit in the settings",
+            |v| v["analysis"]["max_normal_force"] = json!(9.9),
+            "limit or friction differs from the analysis settings",
+        ),
+        (
+            "tumble_then_slide",
+            "gravity in a scene",
+            |v| v["steps"][4]["scene"]["gravity"][2] = json!(-5.0),
+            "scene.gravity is not analysis.gravity",
+        ),
+        (
+            "tumble_then_slide",
+            "motion index jumps",
+            |v| v["steps"][5]["motion"]["index"] = json!(7),
+            "motion.index jumps from 1 to 7",
+        ),
+        (
+            "tumble_then_slide",
+            "lower bound above the cost",
+            |v| v["summary"]["cost_lower_bound"] = json!(99.0),
+            "cost_lower_bound 99 is above the cost",
+        ),
+        (
+            "relocate",
+            "relocation target",
+            |v| v["steps"][3]["motion"]["params"]["to"][0][0] = json!(0.25),
+            "motion.params.to differs from the fingers after the relocation",
+        ),
+        (
+            "relocate",
+            "rotation angle",
+            |v| v["steps"][0]["motion"]["params"]["angle_deg"] = json!(45.0),
+            "the rotation says 45 deg",
+        ),
+        (
+            "relocate",
+            "summary relocations",
+            |v| v["summary"]["relocations"] = json!(0),
+            "summary: relocations is 0, the plan has 1",
+        ),
+        (
+            "pivot_walk",
+            "pivot vertex",
+            |v| {
+                let about = v["steps"][0]["motion"]["params"]["about"].as_u64().unwrap();
+                let edge = v["steps"][0]["motion"]["params"]["edge"].clone();
+                let other = if edge[0].as_u64() == Some(about) {
+                    edge[1].clone()
+                } else {
+                    edge[0].clone()
+                };
+                let n = v["steps"][0]["motion"]["instants"].as_u64().unwrap() as usize;
+                for k in 0..n {
+                    v["steps"][k]["motion"]["params"]["about"] = other.clone();
+                }
+            },
+            "pose differs from what motion 0 gives",
+        ),
+    ];
+    let mut messages = std::collections::BTreeSet::new();
+    for (name, what, tamper, expected) in &cases {
+        let mut v = value(name);
+        assert!(problems(&v).is_empty(), "{name} verifies untouched");
+        tamper(&mut v);
+        let p = problems(&v);
+        assert!(
+            p.iter().any(|m| m.contains(expected)),
+            "{name}: {what}: expected `{expected}` in {p:#?}"
+        );
+        messages.insert(*expected);
+    }
+    assert!(cases.len() >= 20 && messages.len() == cases.len());
+}
+
+#[test]
+fn benign_edits_are_accepted() {
+    let base = value("tumble_then_slide");
+    // Re-indentation and key order: through compact text with sorted keys.
+    let compact = serde_json::to_string(&base).unwrap();
+    let v: Value = serde_json::from_str(&compact).unwrap();
+    assert!(problems(&v).is_empty(), "compact, keys sorted");
+    let pretty: Plan = serde_json::from_str(&serde_json::to_string_pretty(&v).unwrap()).unwrap();
+    assert!(verify_plan(&pretty).is_empty(), "re-indented");
+    // 1e-13 relative noise on every number.
+    let mut v = base.clone();
+    map_floats(&mut v, &|x| x * (1.0 + 1e-13));
+    assert!(problems(&v).is_empty(), "1e-13 noise: {:?}", problems(&v));
+    // Negated quaternions (the same rotation).
+    let mut v = base.clone();
+    for s in v["steps"].as_array_mut().unwrap() {
+        map_floats(&mut s["pose"]["quaternion"], &|x| -x);
+    }
+    assert!(
+        problems(&v).is_empty(),
+        "negated quaternions: {:?}",
+        problems(&v)
+    );
+    // The whole plan moved on the table (world positions of poses and fingers, rotation centres).
+    for name in ["tumble_then_slide", "relocate"] {
+        let mut v = value(name);
+        for s in v["steps"].as_array_mut().unwrap() {
+            for (k, d) in [(0, 0.7), (1, -0.3)] {
+                let x = s["pose"]["position"][k].as_f64().unwrap();
+                s["pose"]["position"][k] = json!(x + d);
+                for f in s["fingers"].as_array_mut().unwrap() {
+                    let x = f["world"][k].as_f64().unwrap();
+                    f["world"][k] = json!(x + d);
+                }
+                if s["motion"]["params"]["primitive"] == "rotate" {
+                    let x = s["motion"]["params"]["center"][k].as_f64().unwrap();
+                    s["motion"]["params"]["center"][k] = json!(x + d);
+                }
+            }
+        }
+        assert!(
+            problems(&v).is_empty(),
+            "{name} translated: {:?}",
+            problems(&v)
+        );
+    }
+    // The timing field.
+    let mut v = base;
+    v["summary"]["seconds"] = json!(123.0);
+    assert!(problems(&v).is_empty(), "seconds");
+}
+
+#[test]
+fn verify_with_task_checks_start_and_goal() {
+    let task = Task::load(&plans_dir().join("tumble_then_slide.toml")).unwrap();
+    let plan: Plan = serde_json::from_value(value("tumble_then_slide")).unwrap();
+    assert!(verify_with_task(&plan, &task).is_empty());
+    // The same plan against a goal it does not reach, and a start it does not leave from.
+    let path = plans_dir().join("tumble_then_slide.toml");
+    let mut spec: graspless::io::TaskSpec =
+        graspless::io::parse(&path, &graspless::io::read_text(&path).unwrap()).unwrap();
+    spec.goal.position[0] += 0.5;
+    spec.start.position[1] += 0.2;
+    let other = Task::from_spec(&spec, &plans_dir()).unwrap();
+    let p = verify_with_task(&plan, &other);
+    assert!(p.iter().any(|m| m.contains("m from the goal")), "{p:?}");
+    assert!(
+        p.iter()
+            .any(|m| m.contains("from the task's start position")),
+        "{p:?}"
+    );
+    // A yaw goal the plan misses.
+    spec.goal.position[0] -= 0.5;
+    spec.start.position[1] -= 0.2;
+    spec.goal.yaw_deg = Some(45.0);
+    let yawed = Task::from_spec(&spec, &plans_dir()).unwrap();
+    let p = verify_with_task(&plan, &yawed);
+    assert!(p.iter().any(|m| m.contains("off the goal yaw")), "{p:?}");
+}
+
+#[test]
+fn malformed_plan_files_are_read_errors() {
+    let text = std::fs::read_to_string(plans_dir().join("relocate.plan.json")).unwrap();
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR"));
+    let cases: Vec<(&str, String, &str)> = vec![
+        (
+            "version",
+            text.replace("graspless-plan/2", "graspless-plan/9"),
+            "format",
+        ),
+        (
+            "truncated",
+            text[..text.len() / 2].to_string(),
+            "relocate_bad_truncated",
+        ),
+        (
+            "type",
+            text.replacen("\"index\": 0", "\"index\": \"zero\"", 1),
+            "index",
+        ),
+        (
+            "vertex",
+            {
+                let mut v: Value = serde_json::from_str(&text).unwrap();
+                v["steps"][0]["support"]["vertices"][0] = json!(99);
+                serde_json::to_string(&v).unwrap()
+            },
+            "vertex 99",
+        ),
+        (
+            "face index",
+            {
+                let mut v: Value = serde_json::from_str(&text).unwrap();
+                v["object"]["faces"][0][0] = json!(42);
+                serde_json::to_string(&v).unwrap()
+            },
+            "object.faces[0]",
+        ),
+        (
+            "huge number",
+            text.replacen("9.8", "1e999", 1),
+            "relocate_bad_huge number",
+        ),
+        (
+            "unknown field",
+            text.replacen("\"task\":", "\"tusk\": 1, \"task\":", 1),
+            "tusk",
+        ),
+    ];
+    for (what, body, expected) in cases {
+        let path = dir.join(format!("relocate_bad_{what}.plan.json"));
+        std::fs::write(&path, body).unwrap();
+        let e = load_plan(&path).expect_err(what).to_string();
+        assert!(e.contains(expected) && !e.contains('\n'), "{what}: {e}");
+    }
+}
