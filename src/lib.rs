@@ -6,7 +6,7 @@
 //! object resists the largest disturbance without the fingers being able to squeeze it with
 //! unbounded internal force.
 //!
-//! Conventions (see `DESIGN.md` section 2): everything is in the **object frame**, origin at the
+//! Conventions (see `docs/design.md` section 2): everything is in the **object frame**, origin at the
 //! centre of mass; SI units (m, kg, N, N m); contact normals point **into** the object.
 //!
 //! ```

@@ -1,4 +1,4 @@
-//! Known-answer tests: the paper's Section IV cases (DESIGN section 3), for both LP strategies.
+//! Known-answer tests: the paper's Section IV cases (the README table of the paper cases), for both LP strategies.
 //! Tolerances: modes exact, stability within 0.005 and forces within 0.05 of the reference.
 
 use graspless::io::load_scene;

@@ -1,4 +1,4 @@
-//! The JSON report of `graspless modes --json` (DESIGN section 4): one object per scene and line.
+//! The JSON report of `graspless modes --json` (`docs/design.md` section 5): one object per scene and line.
 
 use serde::Serialize;
 

@@ -1,4 +1,4 @@
-//! The scene file (DESIGN section 4): TOML or JSON, chosen by extension. Unknown fields are errors.
+//! The scene file (`docs/design.md` section 5): TOML or JSON, chosen by extension. Unknown fields are errors.
 
 use std::path::Path;
 

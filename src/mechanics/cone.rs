@@ -1,4 +1,4 @@
-//! Polyhedral friction cones (DESIGN section 2).
+//! Polyhedral friction cones (`docs/design.md` section 2).
 
 use nalgebra::Vector3;
 

@@ -1,4 +1,4 @@
-//! Rigid-body statics of graspless manipulation: contacts, friction cones, wrenches (DESIGN section 2).
+//! Rigid-body statics of graspless manipulation: contacts, friction cones, wrenches (`docs/design.md` section 2).
 //!
 //! Everything is expressed in the **object frame**: origin at the centre of mass, axes of the model file.
 

@@ -87,7 +87,7 @@ fn contact(prefix: &str, c: &ContactInput) -> Result<Contact> {
 impl Scene {
     /// Validate raw inputs into a scene.
     ///
-    /// Errors name the field in the file schema of DESIGN section 4 (e.g. `fingers[1].normal`).
+    /// Errors name the field in the file schema of `docs/design.md` section 5 (e.g. `fingers[1].normal`).
     /// `gravity` is in m/s^2 (object frame), `external_wrench` is `[force; moment]` or `None`.
     pub fn new(
         mass: f64,

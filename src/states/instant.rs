@@ -101,7 +101,7 @@ pub struct Instant {
 pub const TABLE_CLEARANCE: f64 = 1e-9;
 
 impl Instant {
-    /// The contact scene of this instant (object frame, DESIGN section 4).
+    /// The contact scene of this instant (object frame, `docs/design.md` section 5).
     pub fn scene(
         &self,
         object: &RigidObject,

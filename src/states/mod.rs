@@ -1,5 +1,5 @@
-//! Contact states of an object on the table and the motion primitives between them (DESIGN
-//! section 5): face rest, slide, rotate, tumble, pivot stance and pivot.
+//! Contact states of an object on the table and the motion primitives between them (`docs/design.md`
+//! section 3): face rest, slide, rotate, tumble, pivot stance and pivot.
 //!
 //! World frame: table plane `z = 0`, up `+z`, gravity `(0, 0, -g)`. Object frame: origin at the centre
 //! of mass. Velocities are those of a unit-rate motion (1 m/s or 1 rad/s); only their directions

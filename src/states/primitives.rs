@@ -1,4 +1,4 @@
-//! Contact states and the primitives between them (DESIGN section 5). Every function returns the
+//! Contact states and the primitives between them (`docs/design.md` section 3). Every function returns the
 //! analysed instants of the motion (each at the start of its sub-motion) and the placement reached.
 
 use nalgebra::{Isometry3, Unit, Vector3};
