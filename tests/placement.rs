@@ -116,17 +116,17 @@ fn placement_equals_brute_force_on_tumbles_and_slides() {
     let mut totals = (0, 0);
     let cases: Vec<Task> = vec![
         // 2 fingers, grid 1 on the flat box: slides and tumbles from rest.
-        task("flat_box_slide_tumble", |s| s.fingers.grid = 1),
+        task("flat_box_slide_tumble", |s| s.fingers.grid = Some(1)),
         // The tall box with weak fingers: most sets fail, cuts do most of the work.
         task("too_weak", |s| {
-            s.fingers.grid = 1;
+            s.fingers.grid = Some(1);
             s.fingers.max_normal_force = 12.0;
         }),
         // 3 fingers on the wedge (not symmetric), grid 1.
-        task("wedge_flip", |s| s.fingers.grid = 1),
+        task("wedge_flip", |s| s.fingers.grid = Some(1)),
         // The prism roll, grid 1, demanding stability.
         task("prism_roll", |s| {
-            s.fingers.grid = 1;
+            s.fingers.grid = Some(1);
             s.planner.min_stability = 0.5;
         }),
     ];
@@ -144,7 +144,7 @@ fn placement_equals_brute_force_on_tumbles_and_slides() {
 
 #[test]
 fn witness_is_the_first_admitted_set_and_respects_every_constraint() {
-    let t = task("tall_box_end_over_end", |s| s.fingers.grid = 1);
+    let t = task("tall_box_end_over_end", |s| s.fingers.grid = Some(1));
     let lattice = Lattice::new(&t);
     let mut stats = SearchStats::default();
     let edges = lattice.successors(&lattice.start(), false, &mut stats);

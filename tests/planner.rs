@@ -27,34 +27,34 @@ fn small_tasks() -> Vec<Task> {
         task("tumble_then_slide", keep),
         task("tumble", |s| {
             s.fingers.candidates = None;
-            s.fingers.grid = 1;
+            s.fingers.grid = Some(1);
             s.fingers.max_normal_force = 25.0;
             s.planner.min_stability = 0.05;
         }),
         task("tumble", |s| {
             s.fingers.candidates = None;
-            s.fingers.grid = 1;
+            s.fingers.grid = Some(1);
             s.fingers.count = 3;
             s.fingers.max_normal_force = 25.0;
             s.planner.mode_switch_cost = 5.0;
         }),
         task("flat_box_slide_tumble", |s| {
-            s.fingers.grid = 1;
+            s.fingers.grid = Some(1);
             s.fingers.max_normal_force = 25.0;
             s.goal.position = [0.25, -0.075];
         }),
         task("wedge_flip", |s| {
-            s.fingers.grid = 1;
+            s.fingers.grid = Some(1);
             s.fingers.max_normal_force = 25.0;
         }),
         task("tall_box_end_over_end", |s| {
-            s.fingers.grid = 1;
+            s.fingers.grid = Some(1);
             s.fingers.max_normal_force = 60.0;
         }),
         task("pivot_walk", |s| s.planner.mode_switch_cost = 0.3),
         task("switches_free", |s| s.planner.mode_switch_cost = 0.2),
         task("hex_prism_rotate", |s| {
-            s.fingers.grid = 1;
+            s.fingers.grid = Some(1);
             s.planner.slide_step = 0.15;
             s.goal.position = [0.15, 0.0];
         }),
@@ -200,14 +200,14 @@ fn oversized_finger_sets_are_refused() {
     let path = dir.join("tumble.toml");
     let mut spec: TaskSpec = parse(&path, &read_text(&path).unwrap()).unwrap();
     spec.fingers.candidates = None;
-    spec.fingers.grid = 6;
+    spec.fingers.grid = Some(6);
     spec.fingers.count = 4;
     let e = Task::from_spec(&spec, &dir).unwrap_err().to_string();
     assert!(
         e.contains("fingers.grid") && e.contains("finger sets"),
         "{e}"
     );
-    spec.fingers.grid = 2;
+    spec.fingers.grid = Some(2);
     spec.planner.max_expansions = 10_000_000;
     let e = Task::from_spec(&spec, &dir).unwrap_err().to_string();
     assert!(e.contains("planner.max_expansions"), "{e}");

@@ -7,9 +7,6 @@ use super::script_file::{EnvironmentSection, ObjectSection};
 fn default_count() -> usize {
     2
 }
-fn default_grid() -> usize {
-    1
-}
 fn default_tolerance() -> f64 {
     0.05
 }
@@ -66,9 +63,10 @@ pub struct TaskFingers {
     pub friction: f64,
     /// Normal-force limit (N).
     pub max_normal_force: f64,
-    /// Grid density of generated candidate points per face (see `states::finger_candidates`).
-    #[serde(default = "default_grid")]
-    pub grid: usize,
+    /// Grid density of generated candidate points per face (see `states::finger_candidates`;
+    /// 1 when neither `grid` nor `candidates` is given).
+    #[serde(default)]
+    pub grid: Option<usize>,
     /// Explicit candidate points (model frame), snapped to the nearest face; replaces the grid.
     #[serde(default)]
     pub candidates: Option<Vec<[f64; 3]>>,

@@ -14,6 +14,11 @@ use crate::geometry::RigidObject;
 use crate::mechanics::{FingerColumns, Statics};
 use crate::states::{ContactParams, FingerPlacement, Instant};
 
+/// Most cuts kept per motion (more make the enumeration's pruning test slower than it saves).
+const MAX_CUTS_PER_MOTION: usize = 400;
+/// Most cut entries (cuts x candidates) kept in all: 128 MB of gains.
+const MAX_CUT_ENTRIES: usize = 16_000_000;
+
 /// Index of an object-frame motion known to a [`Placer`].
 pub type MotionId = usize;
 
@@ -312,8 +317,13 @@ impl<'a> Placer<'a> {
                     _ => None,
                 });
         if let Some(cut) = failed {
-            model.cuts.push(cut);
-            self.stats.cuts += 1;
+            // The set is rejected by its certificate either way; the cut is kept while there is
+            // room, so that memory stays bounded.
+            let entries = (self.stats.cuts + 1) * self.columns.len();
+            if model.cuts.len() < MAX_CUTS_PER_MOTION && entries <= MAX_CUT_ENTRIES {
+                model.cuts.push(cut);
+                self.stats.cuts += 1;
+            }
             return self.reject(m, set, SetRejection::Bound);
         }
         let certs = self.engine(m, set)?;

@@ -204,7 +204,8 @@ impl Script {
         default_name: &str,
     ) -> Result<(Script, Vec<String>)> {
         let mass = spec.object.mass_spec()?;
-        let (object, warnings) = load_object(&base.join(&spec.object.model), mass)?;
+        let (object, warnings) = load_object(&base.join(&spec.object.model), mass)
+            .map_err(|e| Error::invalid("object.model", e.to_string()))?;
         let env = &spec.environment;
         let params = ContactParams {
             gravity: positive("environment.gravity", env.gravity)?,

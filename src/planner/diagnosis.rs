@@ -16,7 +16,7 @@ const SAMPLE_SETS: usize = 64;
 pub enum Limitation {
     /// Fewer candidates than fingers stay off the table through the motion.
     FingerRules,
-    /// Ten times the force limit would make the set admissible.
+    /// A larger force limit (up to 1000 times) would make a set admissible.
     ForceLimit,
     /// Twice the friction (fingers and table) would make the set admissible.
     Friction,
@@ -74,8 +74,8 @@ impl Diagnosis {
             out += &format!(
                 "; best finger set {} reaches {z} at instant {} of {} (min_stability {})",
                 pts.join(" "),
-                self.instant,
-                self.instants.saturating_sub(1),
+                self.instant + 1,
+                self.instants,
                 self.min_stability
             );
         }
@@ -149,32 +149,36 @@ pub fn diagnose(
         report.best_stability = best.stability;
         report.instant = best.instant;
     }
-    // What-if: a placement search of its own with more force, then with more friction.
+    // What-if: a placement search of its own with more force (10, 100, 1000 times), then with
+    // more friction.
     let p = task.params;
-    let stronger = ContactParams {
-        max_normal_force: p.max_normal_force * 10.0,
-        ..p
-    };
     let grippier = ContactParams {
         finger_friction: p.finger_friction * 2.0,
         table_friction: p.table_friction * 2.0,
         ..p
     };
-    let changes = [
-        (
-            stronger,
-            Limitation::ForceLimit,
-            format!("fingers.max_normal_force = {} N", stronger.max_normal_force),
+    let mut changes: Vec<(ContactParams, Limitation, String)> = [10.0, 100.0, 1000.0]
+        .iter()
+        .map(|k| {
+            let stronger = ContactParams {
+                max_normal_force: p.max_normal_force * k,
+                ..p
+            };
+            (
+                stronger,
+                Limitation::ForceLimit,
+                format!("fingers.max_normal_force = {} N", stronger.max_normal_force),
+            )
+        })
+        .collect();
+    changes.push((
+        grippier,
+        Limitation::Friction,
+        format!(
+            "fingers.friction = {} and environment.friction = {}",
+            grippier.finger_friction, grippier.table_friction
         ),
-        (
-            grippier,
-            Limitation::Friction,
-            format!(
-                "fingers.friction = {} and environment.friction = {}",
-                grippier.finger_friction, grippier.table_friction
-            ),
-        ),
-    ];
+    ));
     for (params, limitation, change) in changes {
         let mut what_if = Placer::new(
             &task.object,

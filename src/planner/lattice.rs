@@ -111,6 +111,42 @@ impl<'a> Lattice<'a> {
         }
     }
 
+    /// Why the goal yaw cannot be reached with the allowed primitives, if it provably cannot:
+    /// without rotations, pivots or tumbles the yaw never changes, and with pivots alone it changes
+    /// by multiples of the pivot angle.
+    pub fn unreachable_yaw(&self) -> Option<String> {
+        let t = self.task;
+        let (goal, tol) = t.goal.yaw?;
+        let p = t.primitives;
+        if p.rotate || p.tumble {
+            return None;
+        }
+        let start = t.start.2;
+        let steps: Vec<f64> = if p.pivot {
+            let n = (std::f64::consts::TAU / t.pivot_angle).ceil() as i64 + 1;
+            (-n..=n).map(|k| start + k as f64 * t.pivot_angle).collect()
+        } else {
+            vec![start]
+        };
+        if steps.iter().any(|y| wrap(y - goal).abs() <= tol + 1e-9) {
+            return None;
+        }
+        Some(if p.pivot {
+            format!(
+                "the goal yaw {:.1} deg cannot be reached: pivots change the yaw by multiples of {:.1} deg from the start yaw {:.1} deg, and planner.primitives has no `rotate` or `tumble`",
+                goal.to_degrees(),
+                t.pivot_angle.to_degrees(),
+                start.to_degrees()
+            )
+        } else {
+            format!(
+                "the goal yaw {:.1} deg differs from the start yaw {:.1} deg, and planner.primitives has no `rotate`, `pivot` or `tumble` to turn the object",
+                goal.to_degrees(),
+                start.to_degrees()
+            )
+        })
+    }
+
     /// The start state.
     pub fn start(&self) -> ObjectState {
         let (face, pos, yaw) = self.task.start;

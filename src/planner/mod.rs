@@ -17,7 +17,7 @@ pub use diagnosis::{Diagnosis, Limitation};
 pub use exhaustive::{EXHAUSTIVE_MAX_EXPANSIONS, ExhaustiveResult, plan_exhaustive, plan_switches};
 pub use lattice::{KEY_RESOLUTION, Lattice, MotionEdge, ObjectState, wrap};
 pub use rejection::{Rejection, SearchStats};
-pub use search::{ASSIGN_SETS, EdgeRecord, Node, Search, SearchResult};
+pub use search::{ASSIGN_SETS, EdgeRecord, MAX_EDGES, Node, Search, SearchResult};
 pub use task::{DEFAULT_WORKSPACE, Goal, Primitives, Task};
 pub use verify::{load_plan, plan_object, verify_plan, verify_with_task};
 

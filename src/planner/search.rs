@@ -36,6 +36,10 @@ use crate::states::Motion;
 /// Finger sets per segment offered to the assignment.
 pub const ASSIGN_SETS: usize = 24;
 
+/// Most motions (edges) the search keeps: each costs about 200 bytes with its heap entry, so the
+/// store stays near 500 MB however many successors a state has (a 24-sided prism has ~100).
+pub const MAX_EDGES: usize = 2_500_000;
+
 /// A motion of the search with its object-frame identity. Its instants are not kept (they are
 /// recomputed from the parent state when a plan is built), so that an edge costs a few dozen bytes.
 #[derive(Debug, Clone)]
@@ -374,18 +378,23 @@ impl<'a> Search<'a> {
         let mut rejected: Vec<usize> = Vec::new();
         let start = self.lattice.start();
         let h0 = self.h(&start);
-        if start.face != task.goal.face && !task.primitives.tumble {
+        let unreachable = if start.face != task.goal.face && !task.primitives.tumble {
+            Some(format!(
+                "the goal face {} differs from the start face {} and only tumbles change the \
+                 face, but planner.primitives has no `tumble`",
+                task.goal.face, start.face
+            ))
+        } else {
+            self.lattice.unreachable_yaw()
+        };
+        if let Some(why) = unreachable {
             return Ok(SearchResult {
                 nodes: Vec::new(),
                 goal: None,
                 path: None,
                 lower_bound: None,
                 stats,
-                gave_up: Some(format!(
-                    "the goal face {} differs from the start face {} and only tumbles change the \
-                     face, but planner.primitives has no `tumble`",
-                    task.goal.face, start.face
-                )),
+                gave_up: Some(why),
                 diagnosis: None,
             });
         }
@@ -469,8 +478,16 @@ impl<'a> Search<'a> {
             }
             if stats.expanded >= task.max_expansions {
                 gave_up = Some(format!(
-                    "the expansion limit (planner.max_expansions = {}) was reached",
+                    "the expansion limit (planner.max_expansions = {}) was reached; raise it, or \
+                     check that the goal can be reached with the allowed primitives and step sizes",
                     task.max_expansions
+                ));
+                break;
+            }
+            if tentatives.len() >= MAX_EDGES {
+                gave_up = Some(format!(
+                    "the search stored {MAX_EDGES} motions, its memory bound, after {} states",
+                    stats.expanded
                 ));
                 break;
             }

@@ -17,7 +17,7 @@ pub const MAX_CANDIDATES: usize = 2000;
 /// search ends, and above this the search could pass 1 GB.
 pub const MAX_EXPANSIONS: usize = 100_000;
 /// Largest `planner.max_set_checks`: every decided (motion, set) pair is cached.
-pub const MAX_SET_CHECKS: u64 = 2_000_000;
+pub const MAX_SET_CHECKS: u64 = 1_000_000;
 /// Largest `planner.time_limit_s` (s).
 pub const MAX_TIME_LIMIT: f64 = 3600.0;
 
@@ -138,7 +138,8 @@ impl Task {
     /// Resolve a parsed task; the model path is relative to `base`.
     pub fn from_spec(spec: &TaskSpec, base: &Path) -> Result<Task> {
         let mass = spec.object.mass_spec()?;
-        let (object, warnings) = load_object(&base.join(&spec.object.model), mass)?;
+        let (object, warnings) = load_object(&base.join(&spec.object.model), mass)
+            .map_err(|e| Error::invalid("object.model", e.to_string()))?;
         let p = &spec.planner;
         let size = object.radius();
         let workspace = DEFAULT_WORKSPACE.max(4.0 * size);
@@ -162,16 +163,23 @@ impl Task {
                 format!("the planner supports 1 to 4 fingers (got {})", f.count),
             ));
         }
-        let candidates = match &f.candidates {
-            Some(points) => place_fingers(&object, "fingers.candidates", points)?,
-            None => {
-                if f.grid == 0 || f.grid > 10 {
+        let candidates = match (&f.candidates, f.grid) {
+            (Some(_), Some(_)) => {
+                return Err(Error::invalid(
+                    "fingers",
+                    "give `grid` or `candidates`, not both",
+                ));
+            }
+            (Some(points), None) => place_fingers(&object, "fingers.candidates", points)?,
+            (None, grid) => {
+                let grid = grid.unwrap_or(1);
+                if grid == 0 || grid > 10 {
                     return Err(Error::invalid(
                         "fingers.grid",
-                        format!("must be 1 to 10 (got {})", f.grid),
+                        format!("must be 1 to 10 (got {grid})"),
                     ));
                 }
-                finger_candidates(&object, f.grid)
+                finger_candidates(&object, grid)
             }
         };
         if candidates.len() > MAX_CANDIDATES {
@@ -203,7 +211,7 @@ impl Task {
             return Err(Error::invalid(
                 "fingers",
                 format!(
-                    "{} candidate points for {} fingers",
+                    "{} candidate points for {} fingers: each finger needs a candidate of its own",
                     candidates.len(),
                     f.count
                 ),
@@ -211,6 +219,18 @@ impl Task {
         }
         let start_face = resolve_face(&object, "start", spec.start.face, spec.start.down)?;
         let goal_face = resolve_face(&object, "goal", spec.goal.face, spec.goal.down)?;
+        let mut warnings = warnings;
+        for (what, face) in [("start", start_face), ("goal", goal_face)] {
+            let f = &object.hull.faces[face];
+            if !f.is_stable() {
+                warnings.push(format!(
+                    "the {what} face {face} is not stable without fingers (rest margin {:.4} m): \
+                     the object {} held by the fingers there",
+                    f.margin,
+                    if what == "goal" { "stays" } else { "must be" }
+                ));
+            }
+        }
         let placement = |field: &str, t: &TaskPlacement| {
             in_workspace(&format!("{field}.position"), t.position, workspace)
         };
