@@ -37,3 +37,19 @@ pub fn in_range(field: &str, v: f64, lo: f64, hi: f64, unit: &str) -> Result<f64
         ))
     }
 }
+
+/// Most friction-cone edges: beyond this the LPs grow without making the cones any rounder that
+/// matters.
+pub const MAX_CONE_EDGES: usize = 64;
+
+/// A friction-cone edge count, 3 to [`MAX_CONE_EDGES`].
+pub fn cone_edges(field: &str, n: usize) -> Result<usize> {
+    if (3..=MAX_CONE_EDGES).contains(&n) {
+        Ok(n)
+    } else {
+        Err(Error::invalid(
+            field,
+            format!("must be 3 to {MAX_CONE_EDGES} (got {n})"),
+        ))
+    }
+}

@@ -543,3 +543,98 @@ fn bad_tasks_get_one_line_and_exit_2() {
     let o = run(&["verify", "/nonexistent/plan.json"]);
     assert_eq!(o.status.code(), Some(2));
 }
+
+/// Sizes and values that used to crash, hang or pass silently: each is one line and exit 2.
+#[test]
+fn oversized_and_non_finite_inputs_exit_2_with_one_line() {
+    let models = format!("{}/models/", env!("CARGO_MANIFEST_DIR"));
+    let script = std::fs::read_to_string(example("examples/scripts/slide_pinch.toml"))
+        .unwrap()
+        .replace("../../models/", &models);
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("cli");
+    std::fs::create_dir_all(&dir).unwrap();
+    let self_urdf = dir.join("self.urdf");
+    std::fs::write(
+        &self_urdf,
+        r#"<robot name="r"><link name="l"><collision><geometry><mesh filename="self.urdf"/></geometry></collision></link></robot>"#,
+    )
+    .unwrap();
+    let urdf = |geometry: &str, inertial: &str| {
+        format!(
+            r#"<robot name="r"><link name="l">{inertial}<collision><geometry>{geometry}</geometry></collision></link></robot>"#
+        )
+    };
+    let cases: Vec<(Vec<String>, &str)> = vec![
+        (vec!["inspect".into(), self_urdf.display().to_string()], "URDFs cannot include URDFs"),
+        (
+            vec!["inspect".into(), temp_file("sphere.urdf", &urdf(r#"<sphere radius="0.1"/>"#, "")).display().to_string()],
+            "collision geometry is a sphere",
+        ),
+        (
+            vec!["inspect".into(), temp_file("neg.urdf", &urdf(r#"<box size="1 -2 1"/>"#, "")).display().to_string()],
+            "must be three positive numbers",
+        ),
+        (
+            vec!["inspect".into(), temp_file("inertia.urdf", &urdf(r#"<box size="1 2 1"/>"#, r#"<inertial><mass value="2"/><inertia ixx="-1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial>"#)).display().to_string()],
+            "positive definite",
+        ),
+        (
+            vec!["inspect".into(), temp_file("mass0.urdf", &urdf(r#"<box size="1 2 1"/>"#, r#"<inertial><mass value="0"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial>"#)).display().to_string()],
+            "mass 0 must be a positive number",
+        ),
+        (
+            vec!["run".into(), temp_file("edges.toml", &script.replace("cone_edges = 6", "cone_edges = 100000")).display().to_string()],
+            "environment.cone_edges: must be 3 to 64",
+        ),
+        (
+            vec!["run".into(), temp_file("sub.toml", &format!("{script}\n[analysis]\ntumble_substeps = 0\n")).display().to_string()],
+            "analysis.tumble_substeps: must be 1 to 90",
+        ),
+        (
+            vec!["run".into(), temp_file("nan.toml", &script.replace("direction = [-1.0, 0.0]", "direction = [nan, 0.0]")).display().to_string()],
+            "motion[0].direction: must be a finite non-zero",
+        ),
+        (
+            vec!["run".into(), temp_file("far.toml", &script.replace("distance = 1.0", "distance = 1e300")).display().to_string()],
+            "motion[0].distance",
+        ),
+        (
+            vec!["run".into(), temp_file("reach.toml", &script.replace("distance = 1.0", "distance = 900.0")).display().to_string()],
+            "off the table's reach",
+        ),
+        (
+            vec!["run".into(), temp_file("down.toml", &script.replace("down = [0.0, 0.0, -1.0]", "down = [nan, 0.0, -1.0]")).display().to_string()],
+            "start.down: must be finite",
+        ),
+        (
+            vec!["sweep".into(), example("examples/scripts/tumble_pinch.toml"), "--steps".into(), "4294967296".into()],
+            "--steps",
+        ),
+        (
+            vec!["modes".into(), "--min-stability".into(), "0".into(), example("examples/scenes/case1_pinch.toml")],
+            "--min-stability: must be a finite number > 0",
+        ),
+    ];
+    for (args, expected) in cases {
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        let o = run(&args);
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        assert!(
+            err.contains(expected),
+            "{args:?}: expected `{expected}` in {err}"
+        );
+        assert!(
+            !err.contains("panicked") && !err.contains("RUST_BACKTRACE"),
+            "{err}"
+        );
+    }
+    // Every subcommand's help lists the exit codes.
+    for sub in ["modes", "inspect", "run", "plan", "verify", "sweep"] {
+        let o = run(&[sub, "--help"]);
+        assert!(
+            String::from_utf8_lossy(&o.stdout).contains("Exit codes: 0 success"),
+            "{sub}"
+        );
+    }
+}

@@ -17,10 +17,10 @@ pub(crate) struct InspectArgs {
     /// Model file (.obj, .stl, .urdf).
     model: PathBuf,
     /// Mass (kg) for uniform density (default: the URDF inertial, else 1 kg).
-    #[arg(long, conflicts_with = "density")]
+    #[arg(long, conflicts_with = "density", allow_hyphen_values = true)]
     mass: Option<f64>,
     /// Density (kg/m^3) instead of a mass.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     density: Option<f64>,
     /// Print JSON instead of tables.
     #[arg(long)]

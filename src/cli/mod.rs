@@ -14,9 +14,13 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+/// Exit codes, listed in every `--help`.
+const EXIT_CODES: &str = "Exit codes: 0 success (stable, plan found, verified), 1 not stable / no plan / \
+                          verification failed, 2 bad input or error (one line on stderr).";
+
 /// Finger control modes and plans for graspless manipulation.
 #[derive(Debug, Parser)]
-#[command(name = "graspless", version, about, long_about = None)]
+#[command(name = "graspless", version, about, long_about = None, after_help = EXIT_CODES)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -25,16 +29,22 @@ struct Cli {
 #[derive(Debug, Subcommand)]
 enum Command {
     /// Determine finger control modes for contact scenes (TOML or JSON; schema in the README).
+    #[command(after_help = EXIT_CODES)]
     Modes(modes::ModesArgs),
     /// Show a model's mass properties, hull faces (with rest stability), edges and vertices.
+    #[command(after_help = EXIT_CODES)]
     Inspect(inspect::InspectArgs),
     /// Analyse a scripted motion (TOML) step by step and write the plan.
+    #[command(after_help = EXIT_CODES)]
     Run(run::RunArgs),
     /// Plan slides, tumbles and pivots from a start to a goal placement (task file, TOML).
+    #[command(after_help = EXIT_CODES)]
     Plan(plan::PlanArgs),
     /// Re-check every step of a plan file (geometry, consistency, modes, summary).
+    #[command(after_help = EXIT_CODES)]
     Verify(plan::VerifyArgs),
     /// Modes along one tumble or pivot tilt at fine angular steps (table, CSV, SVG chart).
+    #[command(after_help = EXIT_CODES)]
     Sweep(run::SweepArgs),
 }
 
@@ -67,6 +77,15 @@ pub fn run() -> ExitCode {
     match result {
         Ok(Outcome::Success) => ExitCode::SUCCESS,
         Ok(Outcome::Negative) => ExitCode::from(1),
+        // A reader that stops reading (`graspless ... | head`) is not an error.
+        Err(e)
+            if e.chain().any(|c| {
+                c.downcast_ref::<std::io::Error>()
+                    .is_some_and(|io| io.kind() == std::io::ErrorKind::BrokenPipe)
+            }) =>
+        {
+            ExitCode::SUCCESS
+        }
         Err(e) => {
             eprintln!("error: {e:#}");
             ExitCode::from(2)

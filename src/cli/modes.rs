@@ -38,8 +38,10 @@ enum StrategyArg {
 pub(crate) fn run(args: &ModesArgs) -> Result<Outcome> {
     let criterion = match args.min_stability {
         None => Criterion::MaxStability,
-        Some(z) if z.is_finite() && z >= 0.0 => Criterion::MinForce { z_min: z },
-        Some(z) => anyhow::bail!("--min-stability: must be a finite number >= 0 (got {z})"),
+        Some(z) if z.is_finite() && z > 0.0 => Criterion::MinForce { z_min: z },
+        Some(z) => anyhow::bail!(
+            "--min-stability: must be a finite number > 0 (got {z}); without it the stability is maximised"
+        ),
     };
     let options = DetermineOptions {
         criterion,
@@ -58,10 +60,24 @@ pub(crate) fn run(args: &ModesArgs) -> Result<Outcome> {
         let result = load_scene(path)
             .map_err(anyhow::Error::from)
             .and_then(|scene| {
-                Analyzer::new(scene)
-                    .with_strategy(strategy)
-                    .determine(&options)
-                    .with_context(|| name.clone())
+                let analyzer = Analyzer::new(scene).with_strategy(strategy);
+                let d = analyzer.determine(&options).with_context(|| name.clone())?;
+                if let Criterion::MinForce { z_min } = criterion
+                    && !d.stable()
+                {
+                    // Say whether the target is above what any mode vector reaches.
+                    let best = analyzer
+                        .determine(&DetermineOptions::default())
+                        .with_context(|| name.clone())?;
+                    match best.best().and_then(|c| c.stability.map(|z| (z, c))) {
+                        Some((z, c)) if z < z_min => eprintln!(
+                            "{name}: the required stability {z_min} is above the largest reachable, {z:.6} (modes {})",
+                            graspless::modes::mode_string(&c.modes)
+                        ),
+                        _ => {}
+                    }
+                }
+                Ok(d)
             });
         let determination = match result {
             Ok(d) => d,

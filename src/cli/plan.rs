@@ -126,11 +126,12 @@ pub(crate) fn verify(args: &VerifyArgs) -> Result<Outcome> {
         None => verify_plan(&plan),
     };
     if problems.is_empty() {
-        println!(
+        writeln!(
+            std::io::stdout(),
             "{}: {} steps verified",
             args.plan.display(),
             plan.steps.len()
-        );
+        )?;
         Ok(Outcome::Success)
     } else {
         for p in &problems {

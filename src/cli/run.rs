@@ -27,9 +27,9 @@ pub(crate) struct SweepArgs {
     /// Index of the motion to sweep (from 0).
     #[arg(long)]
     motion: Option<usize>,
-    /// Number of equal angular steps (the sweep has steps + 1 rows).
-    #[arg(long, default_value_t = 90)]
-    steps: usize,
+    /// Number of equal angular steps (the sweep has steps + 1 rows), 1 to 10000.
+    #[arg(long, default_value_t = 90, value_parser = clap::value_parser!(u16).range(1..=10000))]
+    steps: u16,
     /// Write the rows as CSV here.
     #[arg(long, value_name = "FILE")]
     csv: Option<PathBuf>,
@@ -179,7 +179,7 @@ fn csv_text(rows: &[SweepRow]) -> String {
 
 pub(crate) fn sweep(args: &SweepArgs) -> Result<Outcome> {
     let script = load(&args.script)?;
-    let (index, rows) = sweep_script(&script, args.motion, args.steps)
+    let (index, rows) = sweep_script(&script, args.motion, usize::from(args.steps))
         .with_context(|| args.script.display().to_string())?;
     let mut out = std::io::BufWriter::new(std::io::stdout().lock());
     if args.json {

@@ -181,21 +181,54 @@ fn load_urdf(path: &Path) -> Result<LoadedModel> {
         .ok_or_else(|| bad(path, "no link has a <collision> geometry"))?;
     let collision = &link.collision[0];
     let mesh = match &collision.geometry {
-        urdf_rs::Geometry::Box { size } => box_mesh(**size),
+        urdf_rs::Geometry::Box { size } => {
+            if !size.iter().all(|c| c.is_finite() && *c > 0.0) {
+                return Err(bad(
+                    path,
+                    format!("box size {:?} must be three positive numbers (m)", **size),
+                ));
+            }
+            box_mesh(**size)
+        }
         urdf_rs::Geometry::Cylinder { radius, length } => {
+            if !(radius.is_finite() && *radius > 0.0 && length.is_finite() && *length > 0.0) {
+                return Err(bad(
+                    path,
+                    format!("cylinder radius {radius} and length {length} must be positive (m)"),
+                ));
+            }
             prism_mesh(*radius, *length, CYLINDER_SIDES)
         }
         urdf_rs::Geometry::Mesh { filename, scale } => {
             let file = resolve_mesh_path(path, filename)?;
+            // A URDF's mesh is a mesh file: naming a URDF (itself, or one that names it back)
+            // would recurse without end.
+            let ext = file
+                .extension()
+                .and_then(|e| e.to_str())
+                .map(str::to_ascii_lowercase);
+            if !matches!(ext.as_deref(), Some("obj") | Some("stl")) {
+                return Err(bad(
+                    path,
+                    format!(
+                        "mesh {filename}: a URDF mesh must be an .obj or .stl file (URDFs cannot include URDFs)"
+                    ),
+                ));
+            }
             let inner = load_model(&file).map_err(|e| e.in_file(path))?;
             let s = scale.map_or(Vector3::repeat(1.0), |s| Vector3::from(*s));
             inner.mesh.scaled(&s)
         }
         other => {
+            let kind = match other {
+                urdf_rs::Geometry::Sphere { .. } => "a sphere",
+                urdf_rs::Geometry::Capsule { .. } => "a capsule",
+                _ => "this geometry",
+            };
             return Err(bad(
                 path,
                 format!(
-                    "link `{}`: collision geometry {other:?} is not a polyhedron",
+                    "link `{}`: collision geometry is {kind}, not a polyhedron (use a box, cylinder or mesh)",
                     link.name
                 ),
             ));
@@ -203,7 +236,33 @@ fn load_urdf(path: &Path) -> Result<LoadedModel> {
     }
     .transformed(&pose_of(&collision.origin));
     let i = &link.inertial;
-    let inertial = (i.mass.value > 0.0).then(|| {
+    let t = &i.inertia;
+    let given = i.mass.value != 0.0
+        || [t.ixx, t.ixy, t.ixz, t.iyy, t.iyz, t.izz]
+            .iter()
+            .any(|v| *v != 0.0);
+    if given {
+        // An <inertial> element (urdf-rs reads a missing one as all zeros): validate it.
+        if !(i.mass.value.is_finite() && i.mass.value > 0.0) {
+            return Err(bad(
+                path,
+                format!(
+                    "<inertial> mass {} must be a positive number (kg)",
+                    i.mass.value
+                ),
+            ));
+        }
+        let j = Matrix3::new(
+            t.ixx, t.ixy, t.ixz, t.ixy, t.iyy, t.iyz, t.ixz, t.iyz, t.izz,
+        );
+        if !j.iter().all(|v| v.is_finite()) || j.symmetric_eigenvalues().min() <= 0.0 {
+            return Err(bad(
+                path,
+                "<inertial> inertia must be symmetric positive definite (kg m^2)",
+            ));
+        }
+    }
+    let inertial = given.then(|| {
         let pose = pose_of(&i.origin);
         let t = &i.inertia;
         let local = Matrix3::new(

@@ -134,6 +134,7 @@ impl Scene {
                 format!("a friction cone needs at least 3 edges (got {cone_edges})"),
             ));
         }
+        crate::validate::cone_edges("cone_edges", cone_edges)?;
         if fingers.is_empty() {
             return Err(Error::invalid("fingers", "the scene has no fingers"));
         }

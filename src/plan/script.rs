@@ -15,6 +15,23 @@ use crate::validate::{nonneg, positive};
 /// reported as an error.
 const SNAP_TOLERANCE: f64 = 1e-6;
 
+/// Longest slide of one script motion (m): the table's reach.
+const MAX_SLIDE: f64 = 1000.0;
+/// Most sub-steps of a tumble or tilt.
+pub const MAX_SUBSTEPS: usize = 90;
+
+fn substeps_in(field: &str, n: usize) -> Result<usize> {
+    if n == 0 || n > MAX_SUBSTEPS {
+        return Err(Error::invalid(
+            format!("{field}.substeps"),
+            format!(
+                "must be 1 to {MAX_SUBSTEPS} (got {n}; the default is analysis.tumble_substeps)"
+            ),
+        ));
+    }
+    Ok(n)
+}
+
 /// A script resolved against its object.
 #[derive(Debug, Clone)]
 pub struct Script {
@@ -68,6 +85,9 @@ pub fn resolve_face(
             ),
         )),
         (None, Some(n)) => {
+            if !n.iter().all(|c| c.is_finite()) {
+                return Err(Error::invalid(format!("{field}.down"), "must be finite"));
+            }
             let (i, cos) = object
                 .hull
                 .face_towards(&Vector3::from(n))
@@ -215,6 +235,13 @@ impl Script {
             cone_edges: env.cone_edges,
         };
         let a = &spec.analysis;
+        substeps_in("analysis.tumble_substeps", a.tumble_substeps).map_err(|_| {
+            Error::invalid(
+                "analysis.tumble_substeps",
+                format!("must be 1 to {MAX_SUBSTEPS} (got {})", a.tumble_substeps),
+            )
+        })?;
+        crate::validate::cone_edges("environment.cone_edges", env.cone_edges)?;
         let face = resolve_face(&object, "start", spec.start.face, spec.start.down)?;
         let start = Placement::resting(
             &object,
@@ -233,14 +260,40 @@ impl Script {
                     MotionSpec::Slide {
                         direction,
                         distance,
-                    } => Motion::Slide {
-                        direction: *direction,
-                        distance: nonneg(&format!("{field}.distance"), *distance)?,
-                    },
-                    MotionSpec::Rotate { angle_deg, center } => Motion::Rotate {
-                        angle: angle_deg.to_radians(),
-                        center: *center,
-                    },
+                    } => {
+                        let norm = direction[0].hypot(direction[1]);
+                        if !(norm.is_finite() && norm > 0.0) {
+                            return Err(Error::invalid(
+                                format!("{field}.direction"),
+                                format!("must be a finite non-zero [x, y] (got {direction:?})"),
+                            ));
+                        }
+                        Motion::Slide {
+                            direction: *direction,
+                            distance: crate::validate::in_range(
+                                &format!("{field}.distance"),
+                                *distance,
+                                0.0,
+                                MAX_SLIDE,
+                                "m",
+                            )
+                            .or_else(|e| if *distance == 0.0 { Ok(0.0) } else { Err(e) })?,
+                        }
+                    }
+                    MotionSpec::Rotate { angle_deg, center } => {
+                        if !angle_deg.is_finite()
+                            || center.is_some_and(|c| !c.iter().all(|v| v.is_finite()))
+                        {
+                            return Err(Error::invalid(
+                                field.clone(),
+                                "angle_deg and center must be finite",
+                            ));
+                        }
+                        Motion::Rotate {
+                            angle: angle_deg.to_radians(),
+                            center: *center,
+                        }
+                    }
                     MotionSpec::Tumble {
                         face,
                         down,
@@ -248,7 +301,7 @@ impl Script {
                         substeps,
                     } => Motion::Tumble {
                         edge: resolve_edge(&object, &field, *face, *down, edge)?,
-                        substeps: substeps.unwrap_or(a.tumble_substeps).max(1),
+                        substeps: substeps_in(&field, substeps.unwrap_or(a.tumble_substeps))?,
                     },
                     MotionSpec::Pivot {
                         face,
@@ -267,7 +320,7 @@ impl Script {
                             tilt_deg.unwrap_or(a.pivot_tilt_deg),
                         )?
                         .to_radians(),
-                        substeps: substeps.unwrap_or(a.tumble_substeps).max(1),
+                        substeps: substeps_in(&field, substeps.unwrap_or(a.tumble_substeps))?,
                         lower: false,
                     },
                     MotionSpec::Relocate { points } => Motion::Relocate {
@@ -362,7 +415,19 @@ impl Script {
                 out.step(&lower, Some(i), obj)?;
             }
         }
-        out.step(m, Some(i), obj)
+        out.step(m, Some(i), obj)?;
+        let reach = crate::planner::DEFAULT_WORKSPACE.max(4.0 * obj.radius());
+        let t = out.placement.pose.translation.vector;
+        if t.x.abs() > reach || t.y.abs() > reach {
+            return Err(Error::invalid(
+                field,
+                format!(
+                    "the object's centre of mass reaches ({:.3}, {:.3}) m, off the table's reach (|x|, |y| <= {reach} m)",
+                    t.x, t.y
+                ),
+            ));
+        }
+        Ok(())
     }
 }
 
@@ -416,11 +481,15 @@ impl Expansion {
             instant.check_fingers(object, &self.fingers).map_err(|e| {
                 let where_ = match motion {
                     Some(i) => format!(
-                        "motion[{i}] ({:?} step {})",
-                        instant.primitive,
+                        "motion[{i}] ({} instant, plan step {})",
+                        format!("{:?}", instant.primitive).to_lowercase(),
                         self.instants.len()
                     ),
-                    None => format!("final {:?} step {}", instant.primitive, self.instants.len()),
+                    None => format!(
+                        "final {} step {}",
+                        format!("{:?}", instant.primitive).to_lowercase(),
+                        self.instants.len()
+                    ),
                 };
                 match e {
                     Error::Invalid { field, message } => {

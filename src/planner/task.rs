@@ -154,7 +154,10 @@ impl Task {
             table_friction: nonneg("environment.friction", spec.environment.friction)?,
             finger_friction: nonneg("fingers.friction", spec.fingers.friction)?,
             max_normal_force: nonneg("fingers.max_normal_force", spec.fingers.max_normal_force)?,
-            cone_edges: spec.environment.cone_edges,
+            cone_edges: crate::validate::cone_edges(
+                "environment.cone_edges",
+                spec.environment.cone_edges,
+            )?,
         };
         let f = &spec.fingers;
         if f.count == 0 || f.count > 4 {
@@ -285,6 +288,12 @@ impl Task {
                     ));
                 }
             }
+        }
+        if p.primitives.is_empty() {
+            return Err(Error::invalid(
+                "planner.primitives",
+                "is empty: allow at least one of slide, rotate, tumble, pivot",
+            ));
         }
         let start_yaw = spec.start.yaw_deg.unwrap_or(0.0);
         if !start_yaw.is_finite() {
