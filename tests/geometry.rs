@@ -344,3 +344,35 @@ fn scripted_plans_verify() {
     }
     assert_eq!(failed, 1, "tumble_pinch is the one unstable example");
 }
+
+/// An open mesh (a box without its top) gets the mass properties of its hull, with a warning saying
+/// so, instead of the wrong ones of the open surface.
+#[test]
+fn open_mesh_uses_its_hull_for_mass_properties() {
+    let mut obj = String::new();
+    for x in [-1.0, 1.0] {
+        for y in [-1.0, 1.0] {
+            for z in [-0.5, 0.5] {
+                obj += &format!("v {x} {y} {z}\n");
+            }
+        }
+    }
+    // Vertex (ix, iy, iz) has index 1 + 4 ix + 2 iy + iz; the top face (z = +0.5) is left out.
+    obj += "f 1 3 7 5\nf 1 5 6 2\nf 3 4 8 7\nf 1 2 4 3\nf 5 7 8 6\n";
+    let dir = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR"));
+    let path = dir.join("open_box.obj");
+    std::fs::write(&path, obj).unwrap();
+    let (o, warnings) =
+        graspless::io::load_object(&path, Some(graspless::geometry::MassSpec::Mass(1.0))).unwrap();
+    assert!(
+        warnings.iter().any(|w| w.contains("not a closed")),
+        "{warnings:?}"
+    );
+    assert!(
+        o.mass.center_of_mass.norm() < 1e-12,
+        "{}",
+        o.mass.center_of_mass
+    );
+    assert!((o.mass.inertia[(2, 2)] - 2.0 / 3.0).abs() < 1e-9);
+    assert!((o.mass.inertia[(0, 0)] - 5.0 / 12.0).abs() < 1e-9);
+}

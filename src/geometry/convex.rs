@@ -244,6 +244,25 @@ impl ConvexObject {
     }
 }
 
+/// The convex hull of a mesh's vertices as a closed, outward-wound triangle mesh (model frame).
+pub fn hull_mesh(mesh: &crate::geometry::TriangleMesh) -> Result<crate::geometry::TriangleMesh> {
+    let pts: Vec<PVec> = mesh
+        .vertices
+        .iter()
+        .map(|p| PVec::new(p.x, p.y, p.z))
+        .collect();
+    let (v, t) = parry3d_f64::transformation::try_convex_hull(&pts).map_err(|_| {
+        Error::invalid(
+            "mesh",
+            "the convex hull could not be built (degenerate points)",
+        )
+    })?;
+    Ok(crate::geometry::TriangleMesh {
+        vertices: v.iter().map(|p| Vector3::new(p.x, p.y, p.z)).collect(),
+        triangles: t,
+    })
+}
+
 /// `sum (v_i x v_{i+1}) / 2`: normal times area of a planar polygon (sign gives the winding).
 fn polygon_area_vector(ids: &[usize], v: &[Vector3<f64>]) -> Vector3<f64> {
     (0..ids.len())

@@ -7,7 +7,7 @@ mod mesh;
 mod object;
 mod shapes;
 
-pub use convex::{ConvexObject, Edge, Face};
+pub use convex::{ConvexObject, Edge, Face, hull_mesh};
 pub use mass::{MassProperties, MassSpec, bounding_size};
 pub use mesh::TriangleMesh;
 pub use object::RigidObject;

@@ -295,7 +295,19 @@ pub fn object_from_model(
     model: LoadedModel,
     spec: Option<crate::geometry::MassSpec>,
 ) -> Result<(crate::geometry::RigidObject, Vec<String>)> {
+    let mut warnings = Vec::new();
     let mass = match (spec, model.inertial) {
+        (Some(spec), _) if !model.mesh.is_closed() => {
+            // Uniform density over an open or inconsistently wound surface has no meaning; use
+            // the solid convex hull and say so.
+            warnings.push(format!(
+                "{}: the mesh is not a closed, consistently wound surface; its mass properties are \
+                 those of its convex hull",
+                path.display()
+            ));
+            let hull = crate::geometry::hull_mesh(&model.mesh).map_err(|e| e.in_file(path))?;
+            MassProperties::of_mesh(&hull, spec).map_err(|e| e.in_file(path))?
+        }
         (Some(spec), _) => {
             MassProperties::of_mesh(&model.mesh, spec).map_err(|e| e.in_file(path))?
         }
@@ -309,8 +321,7 @@ pub fn object_from_model(
     };
     let object =
         crate::geometry::RigidObject::new(&model.mesh, mass).map_err(|e| e.in_file(path))?;
-    let mut warnings = Vec::new();
-    if object.hulled {
+    if object.hulled && model.mesh.is_closed() {
         warnings.push(format!(
             "{}: the mesh is not convex; its convex hull is used for contacts",
             path.display()
