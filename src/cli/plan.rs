@@ -85,7 +85,14 @@ pub(crate) fn run(args: &PlanArgs) -> Result<Outcome> {
         st.placement.rejected_by_bound,
         st.placement.rejected_by_engine,
         st.lp_solves
-    );
+    ) + &if st.placement.solver_failures > 0 {
+        format!(
+            ", solver failures: {} (those sets were not admitted)",
+            st.placement.solver_failures
+        )
+    } else {
+        String::new()
+    };
     if plan_file.status == PlanStatus::Found {
         super::run::write_steps(&mut table, &plan_file)?;
         if let Some(lb) = plan_file.summary.cost_lower_bound {

@@ -56,6 +56,8 @@ pub struct PlacementStats {
     pub cuts: usize,
     /// LPs solved by the mode engine.
     pub lp_solves: usize,
+    /// Instants whose LPs the solver could not decide (the set is then not admitted).
+    pub solver_failures: usize,
 }
 
 /// The best finger set the mode engine evaluated for a motion: what a "no plan" report names.
@@ -419,14 +421,29 @@ impl<'a> Placer<'a> {
     }
 
     /// The mode engine on every instant of `m` with `set`; records the motion's best set.
+    /// A solver failure on some instant counts as "not admitted" (and is counted), so that one
+    /// numerically difficult set never aborts a search.
     fn engine(&mut self, m: MotionId, set: &FingerSet) -> Result<Vec<Certificate>> {
         let fingers = self.placements(set);
         let (object, params, min) = (self.object, self.params, self.min_stability);
-        let certs = crate::parallel::map_in_order(&self.motions[m].instants, self.threads, |i| {
+        let results = crate::parallel::map_in_order(&self.motions[m].instants, self.threads, |i| {
             certify(i.scene(object, &fingers, &params)?, min)
-        })
-        .into_iter()
-        .collect::<Result<Vec<_>>>()?;
+        });
+        let mut certs = Vec::with_capacity(results.len());
+        for r in results {
+            match r {
+                Ok(c) => certs.push(c),
+                Err(crate::error::Error::Solver { .. }) => {
+                    self.stats.solver_failures += 1;
+                    certs.push(Certificate {
+                        choices: Vec::new(),
+                        best: None,
+                        lp_solves: 0,
+                    });
+                }
+                Err(e) => return Err(e),
+            }
+        }
         self.stats.lp_solves += certs.iter().map(|c| c.lp_solves).sum::<usize>();
         let (instant, worst) = certs
             .iter()
