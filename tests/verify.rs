@@ -263,6 +263,79 @@ fn every_tampering_is_rejected_with_its_own_message() {
             "summary: relocations is 0, the plan has 1",
         ),
         (
+            "tumble_then_slide",
+            "finger floating off the object",
+            |v| {
+                for s in v["steps"].as_array_mut().unwrap() {
+                    s["fingers"][1]["point"][1] = json!(-0.7);
+                    s["scene"]["fingers"][1]["point"][1] = json!(-0.7);
+                }
+            },
+            "fingers[1].point is 2.000e-1 m off the object's surface",
+        ),
+        (
+            "tumble_then_slide",
+            "finger normal tilted",
+            |v| {
+                for s in v["steps"].as_array_mut().unwrap() {
+                    s["fingers"][1]["normal"] = json!([0.05, 0.997, 0.05]);
+                    s["scene"]["fingers"][1]["normal"] = json!([0.05, 0.997, 0.05]);
+                }
+            },
+            "fingers[1].normal is not the inward normal",
+        ),
+        (
+            "tumble_then_slide",
+            "scene inertia scaled",
+            |v| {
+                for s in v["steps"].as_array_mut().unwrap() {
+                    s["scene"]["object"]["inertia"][0][0] = json!(4.0);
+                }
+            },
+            "scene.object.inertia differs from the object's",
+        ),
+        (
+            "tumble_then_slide",
+            "external wrench added",
+            |v| v["steps"][2]["scene"]["external_wrench"] = json!([0.0, 0.0, 4.9, 0.0, 0.0, 0.0]),
+            "scene.external_wrench",
+        ),
+        (
+            "tumble_then_slide",
+            "tumble total angle",
+            |v| {
+                for k in 0..4 {
+                    v["steps"][k]["motion"]["params"]["total_deg"] = json!(45.0);
+                }
+            },
+            "motion.params.total_deg is 45",
+        ),
+        (
+            "tumble_then_slide",
+            "rest in the middle",
+            |v| {
+                let mut rest = v["steps"][5].clone();
+                rest["motion"]["index"] = json!(1);
+                v["steps"][4]["motion"]["index"] = json!(2);
+                v["steps"][5]["motion"]["index"] = json!(3);
+                v["steps"].as_array_mut().unwrap().insert(4, rest);
+                renumber(v);
+            },
+            "a rest motion before the end of the plan",
+        ),
+        (
+            "tumble_then_slide",
+            "scene finger list longer (no panic)",
+            |v| {
+                let f = v["steps"][1]["scene"]["fingers"][0].clone();
+                v["steps"][1]["scene"]["fingers"]
+                    .as_array_mut()
+                    .unwrap()
+                    .push(f);
+            },
+            "scene.fingers has 3 entries for 2 fingers",
+        ),
+        (
             "pivot_walk",
             "pivot vertex",
             |v| {
@@ -309,6 +382,23 @@ fn benign_edits_are_accepted() {
     let mut v = base.clone();
     map_floats(&mut v, &|x| x * (1.0 + 1e-13));
     assert!(problems(&v).is_empty(), "1e-13 noise: {:?}", problems(&v));
+    // Independent 1e-12 noise on every number, repeated values included.
+    let mut v = base.clone();
+    let counter = std::cell::Cell::new(0u64);
+    map_floats(&mut v, &|x| {
+        counter.set(counter.get() + 1);
+        x * (1.0
+            + if counter.get() % 2 == 0 {
+                1e-12
+            } else {
+                -1e-12
+            })
+    });
+    assert!(
+        problems(&v).is_empty(),
+        "independent noise: {:?}",
+        problems(&v)
+    );
     // Negated quaternions (the same rotation).
     let mut v = base.clone();
     for s in v["steps"].as_array_mut().unwrap() {
@@ -374,6 +464,22 @@ fn verify_with_task_checks_start_and_goal() {
     let yawed = Task::from_spec(&spec, &plans_dir()).unwrap();
     let p = verify_with_task(&plan, &yawed);
     assert!(p.iter().any(|m| m.contains("off the goal yaw")), "{p:?}");
+    // Settings the task fixes: friction, force limit, costs, name.
+    spec.goal.yaw_deg = None;
+    spec.environment.friction = 0.6;
+    spec.fingers.max_normal_force = 30.0;
+    spec.planner.mode_switch_cost = 5.0;
+    spec.name = "other".into();
+    let other = Task::from_spec(&spec, &plans_dir()).unwrap();
+    let p = verify_with_task(&plan, &other);
+    for want in [
+        "analysis.table_friction is 0.2, the task says 0.6",
+        "analysis.max_normal_force is 10, the task says 30",
+        "analysis.mode_switch_cost is 1, the task says 5",
+        "the plan is for task `tumble_then_slide`, not `other`",
+    ] {
+        assert!(p.iter().any(|m| m.contains(want)), "{want}: {p:?}");
+    }
 }
 
 #[test]

@@ -166,6 +166,17 @@ impl ConvexObject {
                 "zero volume: the points are coplanar (a solid needs 4 non-coplanar points)",
             ));
         }
+        let mut used = vec![false; n];
+        faces
+            .iter()
+            .flat_map(|f| &f.vertices)
+            .for_each(|&v| used[v] = true);
+        if let Some(v) = used.iter().position(|u| !u) {
+            return Err(Error::invalid(
+                "vertices",
+                format!("vertex {v} belongs to no face"),
+            ));
+        }
         let mut edge_faces: BTreeMap<(usize, usize), Vec<usize>> = BTreeMap::new();
         for (fi, f) in faces.iter().enumerate() {
             for k in 0..f.vertices.len() {

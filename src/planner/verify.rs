@@ -32,6 +32,40 @@ fn close(a: f64, b: f64) -> bool {
     (a - b).abs() <= VALUE_TOLERANCE * (1.0 + a.abs().max(b.abs()))
 }
 
+/// Two parameter records equal up to the geometric tolerance in every number.
+fn same_params(a: &MotionParams, b: &MotionParams) -> bool {
+    match (serde_json::to_value(a), serde_json::to_value(b)) {
+        (Ok(x), Ok(y)) => same_json(&x, &y),
+        _ => false,
+    }
+}
+
+fn same_json(a: &serde_json::Value, b: &serde_json::Value) -> bool {
+    use serde_json::Value;
+    match (a, b) {
+        (Value::Number(x), Value::Number(y)) => match (x.as_f64(), y.as_f64()) {
+            (Some(x), Some(y)) => {
+                (x - y).abs() <= GEOMETRY_TOLERANCE * (1.0 + x.abs().max(y.abs()))
+            }
+            _ => x == y,
+        },
+        (Value::Array(x), Value::Array(y)) => {
+            x.len() == y.len() && x.iter().zip(y).all(|(a, b)| same_json(a, b))
+        }
+        (Value::Object(x), Value::Object(y)) => {
+            x.len() == y.len()
+                && x.iter()
+                    .all(|(k, v)| y.get(k).is_some_and(|w| same_json(v, w)))
+        }
+        _ => a == b,
+    }
+}
+
+/// Two lists of points equal up to the geometric tolerance.
+fn same_points(a: &[[f64; 3]], b: &[[f64; 3]]) -> bool {
+    a.len() == b.len() && a.iter().zip(b).all(|(x, y)| close3(x, &Vector3::from(*y)))
+}
+
 fn pose(step: &Step) -> Isometry3<f64> {
     let [w, x, y, z] = step.pose.quaternion;
     Isometry3::from_parts(
@@ -72,6 +106,7 @@ pub fn load_plan(path: &std::path::Path) -> crate::error::Result<Plan> {
                 ),
             ));
         }
+        crate::validate::cone_edges("analysis.cone_edges", plan.analysis.cone_edges)?;
         let object = plan_object(&plan.object).map_err(|e| match e {
             Error::Invalid { field, message } => Error::invalid(format!("object.{field}"), message),
             e => e,
@@ -216,7 +251,7 @@ fn check_sequence(plan: &Plan, p: &mut Problems) -> bool {
                     format!("instant {} of motion {j} is missing", prev.instant + 1),
                 );
             }
-            if m.instants != prev.instants || m.params != prev.params {
+            if m.instants != prev.instants || !same_params(&m.params, &prev.params) {
                 p.step(
                     i,
                     format!("motion {} changes its parameters between instants", m.index),
@@ -278,6 +313,9 @@ fn check_motions(plan: &Plan, object: &RigidObject, p: &mut Problems) -> Option<
             );
             return None;
         };
+        if let Some(problem) = record_mismatch(&rec.params, &motion, object, &placement) {
+            p.step(i, problem);
+        }
         let outcome = match motion.apply(object, &placement) {
             Ok(o) => o,
             Err(e) => {
@@ -308,13 +346,13 @@ fn check_motions(plan: &Plan, object: &RigidObject, p: &mut Problems) -> Option<
         }
         if let MotionParams::Relocate { from, to } = &rec.params {
             let points = |s: &Step| s.fingers.iter().map(|f| f.point).collect::<Vec<_>>();
-            if i > 0 && *from != points(&steps[i - 1]) {
+            if i > 0 && !same_points(from, &points(&steps[i - 1])) {
                 p.step(
                     i,
                     "motion.params.from differs from the fingers before the relocation",
                 );
             }
-            if *to != points(&steps[i]) {
+            if !same_points(to, &points(&steps[i])) {
                 p.step(
                     i,
                     "motion.params.to differs from the fingers after the relocation",
@@ -324,6 +362,12 @@ fn check_motions(plan: &Plan, object: &RigidObject, p: &mut Problems) -> Option<
         cost += outcome.cost;
         placement = outcome.to;
         i += n;
+    }
+    if let Some(k) = steps[..steps.len() - 1]
+        .iter()
+        .position(|s| s.motion.params == MotionParams::Rest)
+    {
+        p.step(k, "a rest motion before the end of the plan");
     }
     if plan.status == PlanStatus::Found
         && steps
@@ -378,6 +422,37 @@ fn check_extent(i: usize, first: &Step, next: &Step, p: &mut Problems) {
             }
         }
         _ => {}
+    }
+}
+
+/// Recorded parameters that the geometry fixes but the motion does not use: a tumble's total angle
+/// and the edge of a lowered stance.
+fn record_mismatch(
+    params: &MotionParams,
+    motion: &crate::states::Motion,
+    object: &RigidObject,
+    from: &Placement,
+) -> Option<String> {
+    let edge = motion.edge(object, from).ok().flatten()?;
+    let e = &object.hull.edges[edge];
+    match params {
+        MotionParams::Tumble { total_deg, .. }
+            if (total_deg.to_radians() - e.rolling_angle).abs() > GEOMETRY_TOLERANCE =>
+        {
+            Some(format!(
+                "motion.params.total_deg is {total_deg}, the edge's rolling angle is {:.6} deg",
+                e.rolling_angle.to_degrees()
+            ))
+        }
+        MotionParams::Lower { edge: rec, .. }
+            if !(rec == &e.vertices || [rec[1], rec[0]] == e.vertices) =>
+        {
+            Some(format!(
+                "motion.params.edge is {}-{}, but the stance is on edge {}-{}",
+                rec[0], rec[1], e.vertices[0], e.vertices[1]
+            ))
+        }
+        _ => None,
     }
 }
 
@@ -474,7 +549,7 @@ fn check_steps(plan: &Plan, object: &RigidObject, p: &mut Problems) -> (usize, u
                     format!("scene.environment[{k}].point is not at object vertex {v}"),
                 );
             }
-            if !close3(&e.normal, &up) {
+            if !close_v(&Vector3::from(e.normal).normalize(), &up) {
                 p.step(
                     i,
                     format!("scene.environment[{k}].normal is not the table normal"),
@@ -509,6 +584,25 @@ fn check_steps(plan: &Plan, object: &RigidObject, p: &mut Problems) -> (usize, u
         if !close(sc.object.mass, o.mass) {
             p.step(i, "scene.object.mass differs from the object's");
         }
+        if sc
+            .object
+            .inertia
+            .iter()
+            .flatten()
+            .zip(o.inertia.iter().flatten())
+            .any(|(a, b)| !close(*a, *b))
+        {
+            p.step(i, "scene.object.inertia differs from the object's");
+        }
+        if sc
+            .external_wrench
+            .is_some_and(|w| w.iter().any(|v| *v != 0.0))
+        {
+            p.step(
+                i,
+                "scene.external_wrench: a plan's scenes carry no external wrench",
+            );
+        }
         if o.vertices
             .iter()
             .any(|v| (x * nalgebra::Point3::from(Vector3::from(*v))).z < -GEOMETRY_TOLERANCE)
@@ -525,10 +619,29 @@ fn check_steps(plan: &Plan, object: &RigidObject, p: &mut Problems) -> (usize, u
                 ),
             );
         }
+        let size = object.radius().max(1e-9);
         let placements: Vec<FingerPlacement> = s
             .fingers
             .iter()
-            .map(|f| FingerPlacement::snapped(object, &Vector3::from(f.point)).0)
+            .enumerate()
+            .map(|(k, f)| {
+                let (fp, d) = FingerPlacement::snapped(object, &Vector3::from(f.point));
+                if d > GEOMETRY_TOLERANCE * size {
+                    p.step(
+                        i,
+                        format!("fingers[{k}].point is {d:.3e} m off the object's surface"),
+                    );
+                } else if !close3(&f.normal, &fp.normal) {
+                    p.step(
+                        i,
+                        format!(
+                            "fingers[{k}].normal is not the inward normal of face {}",
+                            fp.face
+                        ),
+                    );
+                }
+                fp
+            })
             .collect();
         for (k, f) in s.fingers.iter().enumerate() {
             if let Some(sf) = sc.fingers.get(k) {
@@ -553,8 +666,11 @@ fn check_steps(plan: &Plan, object: &RigidObject, p: &mut Problems) -> (usize, u
             if world.z <= 0.0 {
                 p.step(i, format!("fingers[{k}] is at or below the table"));
             }
-            let moved =
-                previous.is_some_and(|q| q.fingers.get(k).is_none_or(|g| g.point != f.point));
+            let moved = previous.is_some_and(|q| {
+                q.fingers
+                    .get(k)
+                    .is_none_or(|g| !close3(&g.point, &Vector3::from(f.point)))
+            });
             let relocating =
                 s.motion.instant == 0 && matches!(s.motion.params, MotionParams::Relocate { .. });
             if moved && !relocating {
@@ -686,6 +802,9 @@ fn check_modes(i: usize, s: &Step, plan: &Plan, p: &mut Problems) -> Option<f64>
             ),
         );
     }
+    if s.scene.fingers.len() != n_f {
+        ok = false;
+    }
     if !ok {
         return Some(z);
     }
@@ -781,10 +900,58 @@ pub fn verify_with_task(plan: &Plan, task: &Task) -> Vec<String> {
         return problems;
     };
     let object = &task.object;
-    if plan.object.vertices.len() != object.hull.vertices.len()
-        || !close(plan.object.mass, object.mass.mass)
+    let o = &plan.object;
+    let com = Vector3::from(o.center_of_mass);
+    let inertia_differs = o
+        .inertia
+        .iter()
+        .flatten()
+        .zip(object.mass.inertia.transpose().iter())
+        .any(|(a, b)| !close(*a, *b));
+    if o.vertices.len() != object.hull.vertices.len()
+        || o.vertices
+            .iter()
+            .zip(&object.hull.vertices)
+            .any(|(a, b)| !close3(a, b))
+        || !close(o.mass, object.mass.mass)
+        || !close_v(&com, &object.mass.center_of_mass)
+        || inertia_differs
     {
-        p.plan("the plan's object is not the task's");
+        p.plan("the plan's object (hull or mass properties) is not the task's");
+    }
+    if plan.task != task.name {
+        p.plan(format!(
+            "the plan is for task `{}`, not `{}`",
+            plan.task, task.name
+        ));
+    }
+    let a = &plan.analysis;
+    let t = &task.params;
+    let settings = [
+        ("gravity", a.gravity, t.gravity),
+        ("table_friction", a.table_friction, t.table_friction),
+        ("finger_friction", a.finger_friction, t.finger_friction),
+        ("max_normal_force", a.max_normal_force, t.max_normal_force),
+        ("cone_edges", a.cone_edges as f64, t.cone_edges as f64),
+        ("min_stability", a.min_stability, task.min_stability),
+        (
+            "mode_switch_cost",
+            a.mode_switch_cost,
+            task.mode_switch_cost,
+        ),
+        ("relocation_cost", a.relocation_cost, task.relocation_cost),
+    ];
+    for (name, got, want) in settings {
+        if !close(got, want) {
+            p.plan(format!("analysis.{name} is {got}, the task says {want}"));
+        }
+    }
+    if plan
+        .steps
+        .iter()
+        .any(|s| s.fingers.len() != task.finger_count)
+    {
+        p.plan(format!("the task has {} fingers", task.finger_count));
     }
     let yaw_on = |s: &Step, face: usize| {
         let r = pose(s).rotation * face_down_rotation(&object.hull.faces[face].normal).inverse();
