@@ -611,6 +611,10 @@ fn oversized_and_non_finite_inputs_exit_2_with_one_line() {
             "--steps",
         ),
         (
+            vec!["modes".into(), temp_file("long.toml", &std::fs::read_to_string(example("examples/scenes/case1_push.toml")).unwrap().replacen("point = [1.0, 1.0, -0.5]", "point = [1.0, 1.0, -0.5, \"junk\"]", 1)).display().to_string()],
+            "field `environment[0].point`: invalid length 4",
+        ),
+        (
             vec!["modes".into(), "--min-stability".into(), "0".into(), example("examples/scenes/case1_pinch.toml")],
             "--min-stability: must be a finite number > 0",
         ),

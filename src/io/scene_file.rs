@@ -214,10 +214,26 @@ pub fn parse<T: serde::de::DeserializeOwned>(path: &Path, text: &str) -> Result<
             };
             let de =
                 toml::de::Deserializer::parse(text).map_err(|e| toml_error(e, String::new()))?;
-            serde_path_to_error::deserialize(de).map_err(|e| {
+            let value: T = serde_path_to_error::deserialize(de).map_err(|e| {
                 let prefix = field(e.path());
                 toml_error(e.into_inner(), prefix)
-            })
+            })?;
+            // The TOML deserializer fills a fixed-length array from a longer one without complaint
+            // (`point = [1, 1, -0.5, "junk"]`); the same document read strictly through JSON values
+            // refuses it, naming the field.
+            let strict = toml::from_str::<toml::Value>(text)
+                .map_err(|e| toml_error(e, String::new()))
+                .and_then(|v| serde_json::to_value(v).map_err(|e| syntax(e.to_string())))?;
+            // Only length errors are taken from this pass (JSON has no NaN, so a TOML `nan`
+            // reads as null here; the first pass has already accepted it and validation decides).
+            if let Err(e) = serde_path_to_error::deserialize::<_, T>(strict) {
+                let prefix = field(e.path());
+                let inner = e.into_inner().to_string();
+                if inner.starts_with("invalid length") {
+                    return Err(syntax(format!("{prefix}{inner}")));
+                }
+            }
+            Ok(value)
         }
         Format::Json => {
             let json_error = |e: serde_json::Error, prefix: String| {
