@@ -165,10 +165,10 @@ impl Analyzer {
         fixed: &[Option<f64>],
         solves: &mut usize,
     ) -> Result<StabilityOutcome> {
-        let outcome = match self.strategy {
+        let solve = |strategy: Strategy, solves: &mut usize| match strategy {
             Strategy::Full => {
                 *solves += 1;
-                solve_stability(&self.statics, modes, &self.directions, objective, fixed)?
+                solve_stability(&self.statics, modes, &self.directions, objective, fixed)
             }
             Strategy::Lazy => super::lazy::solve_lazy(
                 &self.statics,
@@ -177,7 +177,22 @@ impl Analyzer {
                 objective,
                 fixed,
                 solves,
-            )?,
+            ),
+        };
+        // When the solver stops short, decide "no equilibrium" by a checked certificate (any mode
+        // vector's LP is infeasible then), else fall back to the full formulation before giving up.
+        let outcome = match solve(self.strategy, solves) {
+            Ok(o) => o,
+            Err(e @ Error::Solver { .. }) => {
+                if super::equilibrium::no_equilibrium(&self.statics) {
+                    StabilityOutcome::Infeasible
+                } else if self.strategy == Strategy::Lazy {
+                    solve(Strategy::Full, solves).map_err(|_| e)?
+                } else {
+                    return Err(e);
+                }
+            }
+            Err(e) => return Err(e),
         };
         if outcome == StabilityOutcome::Unbounded {
             return Err(Error::Solver {

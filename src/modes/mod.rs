@@ -3,6 +3,7 @@
 
 mod acceptance;
 mod analyzer;
+mod equilibrium;
 mod internal_force;
 mod lazy;
 mod mode;
@@ -13,6 +14,7 @@ pub use analyzer::{
     Analyzer, Combination, Criterion, Determination, DetermineOptions, Evaluation, Status,
     Strategy, TIE_TOLERANCE,
 };
+pub use equilibrium::{contact_system, no_equilibrium};
 pub use internal_force::EXCESS_THRESHOLD;
 pub use lazy::VERIFY_SLACK;
 pub use mode::{Mode, enumerate_mode_vectors, mode_string};

@@ -16,7 +16,7 @@
 
 use nalgebra::Vector6;
 
-use crate::lp::{Basis, DenseSystem};
+use crate::lp::Basis;
 use crate::mechanics::{FingerColumns, Statics, directions};
 
 /// A necessary condition on finger sets at one instant: `sum_{i in S} gains[i] >= rhs`.
@@ -107,29 +107,7 @@ impl InstantBound {
     /// Check the fingers `set` (columns of the candidates); `candidates` gives every candidate's
     /// columns for the cut.
     pub fn check(&mut self, set: &[&FingerColumns], candidates: &[FingerColumns]) -> BoundOutcome {
-        let mut a_eq = vec![Vec::new(); 6];
-        for col in self
-            .environment
-            .iter()
-            .chain(set.iter().flat_map(|f| &f.columns))
-        {
-            for (r, row) in a_eq.iter_mut().enumerate() {
-                row.push(col[r]);
-            }
-        }
-        let n = a_eq[0].len();
-        let env = self.environment.len();
-        let mut a_le = Vec::with_capacity(set.len());
-        let mut b_le = Vec::with_capacity(set.len());
-        let mut offset = env;
-        for f in set {
-            let mut row = vec![0.0; n];
-            row[offset..offset + f.columns.len()].copy_from_slice(&f.normal_components);
-            offset += f.columns.len();
-            a_le.push(row);
-            b_le.push(f.max_normal_force);
-        }
-        let system = DenseSystem { n, a_eq, a_le };
+        let (system, b_le) = crate::modes::contact_system(&self.environment, set);
         let mut bases: Vec<Basis> = Vec::new();
         let mut unknown = false;
         for pos in 0..self.order.len() {

@@ -103,3 +103,61 @@ pub fn plans_task(
     edit(&mut spec);
     graspless::planner::Task::from_spec(&spec, &dir).unwrap()
 }
+
+/// A random valid box scene over extreme ranges: sizes 1e-3 to 10 m, mass 1e-3 to 1e3 kg, friction
+/// 0.01 to 2, force limits 1e-2 to 1e4 N, 3 to 16 cone edges, 1 to 6 fingers on the sides and top;
+/// the table contacts at the bottom corners stick or slide in a random direction.
+pub fn extreme_box_scene(rng: &mut Rng) -> Scene {
+    let s = 10f64.powf(rng.uniform(-3.0, 1.0));
+    let (a, b, c) = (
+        s * rng.uniform(0.3, 1.2),
+        s * rng.uniform(0.3, 1.2),
+        s * rng.uniform(0.3, 1.2),
+    );
+    let mass = 10f64.powf(rng.uniform(-3.0, 3.0));
+    let inertia = [
+        [mass / 3.0 * (b * b + c * c), 0.0, 0.0],
+        [0.0, mass / 3.0 * (a * a + c * c), 0.0],
+        [0.0, 0.0, mass / 3.0 * (a * a + b * b)],
+    ];
+    let mu_env = rng.uniform(0.01, 2.0);
+    let velocity = if rng.below(3) == 0 {
+        None
+    } else {
+        let th = rng.uniform(0.0, std::f64::consts::TAU);
+        Some([th.cos(), th.sin(), 0.0])
+    };
+    let env: Vec<ContactInput> = [(1.0, 1.0), (1.0, -1.0), (-1.0, 1.0), (-1.0, -1.0)]
+        .iter()
+        .map(|(sx, sy)| ContactInput {
+            point: [sx * a, sy * b, -c],
+            normal: [0.0, 0.0, 1.0],
+            friction: mu_env,
+            velocity,
+            max_normal_force: None,
+        })
+        .collect();
+    let k = 1 + rng.below(6);
+    let fingers: Vec<ContactInput> = (0..k)
+        .map(|_| {
+            let face = rng.below(5);
+            let (u, v) = (rng.uniform(-0.9, 0.9), rng.uniform(-0.9, 0.9));
+            let (point, normal) = match face {
+                0 => ([a, u * b, v * c], [-1.0, 0.0, 0.0]),
+                1 => ([-a, u * b, v * c], [1.0, 0.0, 0.0]),
+                2 => ([u * a, b, v * c], [0.0, -1.0, 0.0]),
+                3 => ([u * a, -b, v * c], [0.0, 1.0, 0.0]),
+                _ => ([u * a, v * b, c], [0.0, 0.0, -1.0]),
+            };
+            ContactInput {
+                point,
+                normal,
+                friction: rng.uniform(0.01, 2.0),
+                velocity: None,
+                max_normal_force: Some(10f64.powf(rng.uniform(-2.0, 4.0))),
+            }
+        })
+        .collect();
+    let edges = 3 + rng.below(14);
+    Scene::new(mass, inertia, [0.0, 0.0, -9.8], None, edges, &env, &fingers).expect("valid scene")
+}

@@ -1,0 +1,33 @@
+//! Stress run of the mode engine: `cargo run --release --example stress [N]` (default 100,000)
+//! determines the modes of N seeded random valid scenes over extreme ranges (see
+//! `tests/common/mod.rs`, `extreme_box_scene`) and prints the solver failures (0 expected), the
+//! stable count and the time.
+
+#[path = "../tests/common/mod.rs"]
+mod common;
+
+use graspless::modes::{Analyzer, DetermineOptions};
+
+fn main() {
+    let n: usize = std::env::args()
+        .nth(1)
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(100_000);
+    let mut rng = common::Rng(0x5eed_2026);
+    let (mut failures, mut stable) = (0, 0);
+    let t = std::time::Instant::now();
+    for i in 0..n {
+        let scene = common::extreme_box_scene(&mut rng);
+        match Analyzer::new(scene).determine(&DetermineOptions::default()) {
+            Ok(d) => stable += usize::from(d.stable()),
+            Err(e) => {
+                failures += 1;
+                eprintln!("scene {i}: {e}");
+            }
+        }
+    }
+    println!(
+        "{n} scenes: {failures} solver failures, {stable} stable, {:.1} s",
+        t.elapsed().as_secs_f64()
+    );
+}
