@@ -44,6 +44,15 @@ pub fn load_model(path: &Path) -> Result<LoadedModel> {
             error: std::io::Error::new(std::io::ErrorKind::NotFound, "no such file"),
         });
     }
+    let bytes = std::fs::metadata(path).map(|m| m.len()).unwrap_or(0);
+    if bytes > MAX_MODEL_BYTES {
+        return Err(bad(
+            path,
+            format!(
+                "the file is {bytes} bytes; models of at most {MAX_MODEL_BYTES} bytes are read (simplify the mesh: only its convex hull is used for contacts)"
+            ),
+        ));
+    }
     let model = match ext.as_deref() {
         Some("obj") => LoadedModel {
             mesh: load_obj(path)?,
@@ -65,7 +74,22 @@ pub fn load_model(path: &Path) -> Result<LoadedModel> {
     Ok(model)
 }
 
+/// Largest model file read (bytes).
+pub const MAX_MODEL_BYTES: u64 = 200_000_000;
+/// Most mesh vertices and triangles.
+pub const MAX_MESH_ELEMENTS: usize = 2_000_000;
+
 fn check_mesh(path: &Path, mesh: &TriangleMesh) -> Result<()> {
+    if mesh.vertices.len() > MAX_MESH_ELEMENTS || mesh.triangles.len() > MAX_MESH_ELEMENTS {
+        return Err(bad(
+            path,
+            format!(
+                "{} vertices and {} triangles; at most {MAX_MESH_ELEMENTS} of each are supported",
+                mesh.vertices.len(),
+                mesh.triangles.len()
+            ),
+        ));
+    }
     if mesh
         .vertices
         .iter()
