@@ -40,3 +40,35 @@ fn extreme_scenes_never_fail_and_lazy_equals_full() {
     assert!(stable > 500 && stable < 1800, "{stable} stable of 2000");
     assert_eq!(compared, 40);
 }
+
+/// Extreme but valid friction gives the limit value, not a degraded one: stability does not fall as
+/// friction grows, and 1e6 or 1e12 give what 1000 gives.
+#[test]
+fn huge_friction_gives_the_limit_value() {
+    let text = std::fs::read_to_string(
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/scenes/case1_pinch.toml"),
+    )
+    .unwrap();
+    let z = |mu: &str| {
+        let dir = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR"));
+        let path = dir.join(format!("mu_{mu}.toml"));
+        std::fs::write(
+            &path,
+            text.replace("friction = 0.5", &format!("friction = {mu}")),
+        )
+        .unwrap();
+        let scene = graspless::io::load_scene(&path).unwrap();
+        Analyzer::new(scene)
+            .determine(&DetermineOptions::default())
+            .unwrap()
+            .best()
+            .and_then(|c| c.stability)
+            .unwrap()
+    };
+    let (z1, z1000, z1e6, z1e12) = (z("1.0"), z("1000.0"), z("1e6"), z("1e12"));
+    assert!(z1000 >= z1 - 1e-9, "{z1000} < {z1}");
+    assert!(
+        (z1e6 - z1000).abs() < 1e-9 && (z1e12 - z1000).abs() < 1e-9,
+        "{z1000} {z1e6} {z1e12}"
+    );
+}

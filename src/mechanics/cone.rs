@@ -17,11 +17,17 @@ pub fn tangent_basis(n: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
     (t1, t2)
 }
 
+/// Friction coefficients above this are used as this value: the cone's half-angle is then within
+/// 0.06 degrees of a right angle, while larger values only make the normal component of each edge
+/// vanish numerically (a coefficient of 1e12 would make the LPs meaningless).
+pub const MAX_EFFECTIVE_FRICTION: f64 = 1000.0;
+
 /// The `s` unit edge vectors of the polyhedral friction cone at a sticking contact:
 /// `c_i = (n + mu (cos th_i t1 + sin th_i t2)) / sqrt(1 + mu^2)`, `th_i = 2 pi i / s`.
 ///
-/// `n` must be a unit vector (inward normal), `mu >= 0`.
+/// `n` must be a unit vector (inward normal), `mu >= 0` (capped at [`MAX_EFFECTIVE_FRICTION`]).
 pub fn cone_edges(n: &Vector3<f64>, mu: f64, s: usize) -> Vec<Vector3<f64>> {
+    let mu = mu.min(MAX_EFFECTIVE_FRICTION);
     let (t1, t2) = tangent_basis(n);
     let scale = 1.0 / (1.0 + mu * mu).sqrt();
     (0..s)
@@ -35,6 +41,7 @@ pub fn cone_edges(n: &Vector3<f64>, mu: f64, s: usize) -> Vec<Vector3<f64>> {
 /// The single edge `normalise(n - mu v_t/|v_t|)` of a sliding contact, whose tangential velocity is
 /// `v_t` (non-zero, perpendicular to the unit normal `n`).
 pub fn sliding_edge(n: &Vector3<f64>, mu: f64, v_t: &Vector3<f64>) -> Vector3<f64> {
+    let mu = mu.min(MAX_EFFECTIVE_FRICTION);
     (n - v_t.normalize() * mu).normalize()
 }
 
