@@ -116,8 +116,13 @@ pub(crate) fn run(args: &PlanArgs) -> Result<Outcome> {
         if let Some(d) = &result.diagnosis {
             eprintln!("  {}", d.message());
         } else if let Some(((name, r), n)) = st.most_common_rejection() {
+            let times = if n == 1 {
+                "once".to_string()
+            } else {
+                format!("{n} times")
+            };
             eprintln!(
-                "  most common rejection: {name}: {} ({n} times)",
+                "  most common rejection: {name}: {} ({times})",
                 r.describe()
             );
         }
