@@ -642,3 +642,37 @@ fn oversized_and_non_finite_inputs_exit_2_with_one_line() {
         );
     }
 }
+
+/// The size limits hold under a memory cap: oversized inputs are refused before anything large is
+/// allocated (1 GB of address space; the refusal must come with exit 2, not an abort).
+#[test]
+fn size_limits_hold_under_a_memory_cap() {
+    let models = format!("{}/models/", env!("CARGO_MANIFEST_DIR"));
+    let script = std::fs::read_to_string(example("examples/scripts/slide_pinch.toml"))
+        .unwrap()
+        .replace("../../models/", &models);
+    let task = std::fs::read_to_string(example("plans/tumble.toml"))
+        .unwrap()
+        .replace("../models/", &models);
+    let bin = env!("CARGO_BIN_EXE_graspless");
+    let cases = [
+        vec!["run".to_string(), temp_file("cap_edges.toml", &script.replace("cone_edges = 6", "cone_edges = 100000")).display().to_string()],
+        vec!["run".to_string(), temp_file("cap_sub.toml", &format!("{script}\n[analysis]\ntumble_substeps = 1000000000\n")).display().to_string()],
+        vec!["sweep".to_string(), example("examples/scripts/tumble_pinch.toml"), "--steps".to_string(), "1000000000".to_string()],
+        vec!["plan".to_string(), temp_file("cap_grid.toml", &task.replace("count = 2", "count = 4").replace("candidates = [[-0.25, 0.5, 0.5], [0.25, -0.5, 0.5], [0.0, 0.5, 0.5], [0.0, -0.5, 0.5], [-0.5, 0.0, 0.9]]", "grid = 10")).display().to_string()],
+    ];
+    for args in cases {
+        let cmd = format!("ulimit -v 1000000; exec {bin} {}", args.join(" "));
+        let o = std::process::Command::new("sh")
+            .arg("-c")
+            .arg(&cmd)
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        assert!(
+            err.starts_with("error: ") && !err.contains("panicked"),
+            "{args:?}: {err}"
+        );
+    }
+}
