@@ -82,7 +82,6 @@ struct MotionModel {
     cuts: Vec<Cut>,
     verdicts: HashMap<FingerSet, Option<Rc<Vec<Certificate>>>>,
     best: Option<BestSet>,
-    rejections: [usize; 4],
 }
 
 /// Proposes and certifies finger sets for object-frame motions (see the module docs).
@@ -196,17 +195,11 @@ impl<'a> Placer<'a> {
             cuts: Vec::new(),
             verdicts: HashMap::new(),
             best: None,
-            rejections: [0; 4],
         });
         self.stats.motions += 1;
         let id = self.motions.len() - 1;
         self.index.insert(key, id);
         id
-    }
-
-    /// The representative instants of a motion.
-    pub fn instants(&self, m: MotionId) -> &[Instant] {
-        &self.motions[m].instants
     }
 
     /// Whether no candidate at all passes the finger rules of motion `m` with `fingers` fingers.
@@ -217,17 +210,6 @@ impl<'a> Placer<'a> {
     /// The best set the mode engine has seen for motion `m`.
     pub fn best_set(&self, m: MotionId) -> Option<&BestSet> {
         self.motions[m].best.as_ref()
-    }
-
-    /// Rejection counts of motion `m` by kind.
-    pub fn rejections(&self, m: MotionId) -> [(SetRejection, usize); 4] {
-        let r = self.motions[m].rejections;
-        [
-            (SetRejection::FingerRule, r[0]),
-            (SetRejection::Cut, r[1]),
-            (SetRejection::Bound, r[2]),
-            (SetRejection::ModeEngine, r[3]),
-        ]
     }
 
     /// The per-instant certificates of an admitted set (after [`Placer::admits`] said yes).
@@ -261,7 +243,6 @@ impl<'a> Placer<'a> {
 
     fn reject(&mut self, m: MotionId, set: &FingerSet, why: SetRejection) -> Result<bool> {
         self.motions[m].verdicts.insert(set.clone(), None);
-        self.motions[m].rejections[why as usize] += 1;
         match why {
             SetRejection::FingerRule => self.stats.rejected_by_rule += 1,
             SetRejection::Cut => self.stats.rejected_by_cut += 1,
@@ -394,30 +375,10 @@ impl<'a> Placer<'a> {
         out
     }
 
-    /// Run the mode engine on motion `m` with `set` (recording the motion's best set) and say
-    /// whether every instant has an admissible vector; with `params`, for other contact
-    /// parameters (what-if questions; not recorded).
-    pub fn evaluate(
-        &mut self,
-        m: MotionId,
-        set: &FingerSet,
-        params: Option<ContactParams>,
-    ) -> Result<bool> {
-        let certs = match params {
-            None => self.engine(m, set)?,
-            Some(p) => {
-                let fingers = self.placements(set);
-                let mut out = Vec::new();
-                for i in &self.motions[m].instants {
-                    out.push(certify(
-                        i.scene(self.object, &fingers, &p)?,
-                        self.min_stability,
-                    )?);
-                }
-                out
-            }
-        };
-        Ok(certs.iter().all(|c| !c.choices.is_empty()))
+    /// Run the mode engine on motion `m` with `set`, recording the motion's best set, and say
+    /// whether every instant has an admissible vector (no verdict is cached).
+    pub fn evaluate(&mut self, m: MotionId, set: &FingerSet) -> Result<bool> {
+        Ok(self.engine(m, set)?.iter().all(|c| !c.choices.is_empty()))
     }
 
     /// The mode engine on every instant of `m` with `set`; records the motion's best set.

@@ -134,7 +134,7 @@ pub fn diagnose(
     }
     let sample = placer.promising_sets(m, SAMPLE_SETS);
     for set in &sample {
-        placer.evaluate(m, set, None)?;
+        placer.evaluate(m, set)?;
     }
     let points = |set: &FingerSet| -> Vec<[f64; 3]> {
         set.indices()
@@ -144,11 +144,14 @@ pub fn diagnose(
             })
             .collect()
     };
-    if let Some(best) = placer.best_set(m).cloned() {
-        report.best_set = Some((best.set.clone(), points(&best.set)));
-        report.best_stability = best.stability;
-        report.instant = best.instant;
-    }
+    let take_best = |report: &mut Diagnosis, placer: &Placer| {
+        if let Some(best) = placer.best_set(m) {
+            report.best_set = Some((best.set.clone(), points(&best.set)));
+            report.best_stability = best.stability;
+            report.instant = best.instant;
+        }
+    };
+    take_best(&mut report, placer);
     // What-if: a placement search of its own with more force (10, 100, 1000 times), then with
     // more friction.
     let p = task.params;
@@ -195,12 +198,8 @@ pub fn diagnose(
         if let Some(set) = what_if.witness(&[wm])? {
             report.limitation = limitation;
             report.remedy = Some((change, points(&set)));
-            placer.evaluate(m, &set, None)?;
-            if let Some(best) = placer.best_set(m).cloned() {
-                report.best_set = Some((best.set.clone(), points(&best.set)));
-                report.best_stability = best.stability;
-                report.instant = best.instant;
-            }
+            placer.evaluate(m, &set)?;
+            take_best(&mut report, placer);
             if report.best_stability.is_none() {
                 report.best_set = Some((set.clone(), points(&set)));
             }
