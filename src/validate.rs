@@ -53,3 +53,18 @@ pub fn cone_edges(field: &str, n: usize) -> Result<usize> {
         ))
     }
 }
+
+/// Most sub-steps of a tumble or a pivot tilt.
+pub const MAX_SUBSTEPS: usize = 90;
+
+/// A sub-step count, 1 to [`MAX_SUBSTEPS`].
+pub fn substeps(field: &str, n: usize) -> Result<usize> {
+    if (1..=MAX_SUBSTEPS).contains(&n) {
+        Ok(n)
+    } else {
+        Err(Error::invalid(
+            field,
+            format!("must be 1 to {MAX_SUBSTEPS} (got {n})"),
+        ))
+    }
+}

@@ -17,21 +17,6 @@ const SNAP_TOLERANCE: f64 = 1e-6;
 
 /// Longest slide of one script motion (m): the table's reach.
 const MAX_SLIDE: f64 = 1000.0;
-/// Most sub-steps of a tumble or tilt.
-pub const MAX_SUBSTEPS: usize = 90;
-
-fn substeps_in(field: &str, n: usize) -> Result<usize> {
-    if n == 0 || n > MAX_SUBSTEPS {
-        return Err(Error::invalid(
-            format!("{field}.substeps"),
-            format!(
-                "must be 1 to {MAX_SUBSTEPS} (got {n}; the default is analysis.tumble_substeps)"
-            ),
-        ));
-    }
-    Ok(n)
-}
-
 /// A script resolved against its object.
 #[derive(Debug, Clone)]
 pub struct Script {
@@ -235,12 +220,7 @@ impl Script {
             cone_edges: env.cone_edges,
         };
         let a = &spec.analysis;
-        substeps_in("analysis.tumble_substeps", a.tumble_substeps).map_err(|_| {
-            Error::invalid(
-                "analysis.tumble_substeps",
-                format!("must be 1 to {MAX_SUBSTEPS} (got {})", a.tumble_substeps),
-            )
-        })?;
+        crate::validate::substeps("analysis.tumble_substeps", a.tumble_substeps)?;
         crate::validate::cone_edges("environment.cone_edges", env.cone_edges)?;
         let face = resolve_face(&object, "start", spec.start.face, spec.start.down)?;
         let start = Placement::resting(
@@ -301,7 +281,10 @@ impl Script {
                         substeps,
                     } => Motion::Tumble {
                         edge: resolve_edge(&object, &field, *face, *down, edge)?,
-                        substeps: substeps_in(&field, substeps.unwrap_or(a.tumble_substeps))?,
+                        substeps: crate::validate::substeps(
+                            &format!("{field}.substeps"),
+                            substeps.unwrap_or(a.tumble_substeps),
+                        )?,
                     },
                     MotionSpec::Pivot {
                         face,
@@ -320,7 +303,10 @@ impl Script {
                             tilt_deg.unwrap_or(a.pivot_tilt_deg),
                         )?
                         .to_radians(),
-                        substeps: substeps_in(&field, substeps.unwrap_or(a.tumble_substeps))?,
+                        substeps: crate::validate::substeps(
+                            &format!("{field}.substeps"),
+                            substeps.unwrap_or(a.tumble_substeps),
+                        )?,
                         lower: false,
                     },
                     MotionSpec::Relocate { points } => Motion::Relocate {

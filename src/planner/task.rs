@@ -299,13 +299,7 @@ impl Task {
         if !start_yaw.is_finite() {
             return Err(Error::invalid("start.yaw_deg", "must be finite"));
         }
-        let substeps = p.tumble_substeps;
-        if substeps == 0 || substeps > 90 {
-            return Err(Error::invalid(
-                "planner.tumble_substeps",
-                format!("must be 1 to 90 (got {substeps})"),
-            ));
-        }
+        let substeps = crate::validate::substeps("planner.tumble_substeps", p.tumble_substeps)?;
         Ok(Task {
             name: spec.name.clone(),
             params,
@@ -344,14 +338,7 @@ impl Task {
                 0.0,
                 MAX_TIME_LIMIT,
                 "s",
-            )
-            .and_then(|t| {
-                if t > 0.0 {
-                    Ok(t)
-                } else {
-                    Err(Error::invalid("planner.time_limit_s", "must be positive"))
-                }
-            })?,
+            )?,
             workspace,
             object,
             warnings,
