@@ -93,29 +93,29 @@ fn mutated_files_never_panic() {
     run("urdf", &project("models/box.urdf"), n, &|p| {
         let _ = load_object(p, None);
     });
-    // Scripts and tasks name their models relative to themselves: point them at the project's.
+    // Scripts and tasks name their models relative to themselves: copies point at the project's.
     let models = format!("{}/models/", env!("CARGO_MANIFEST_DIR"));
     let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("fuzz");
     std::fs::create_dir_all(&dir).unwrap();
-    let script = dir.join("script_source.toml");
-    std::fs::write(
-        &script,
-        std::fs::read_to_string(project("examples/scripts/walk_pivot.toml"))
-            .unwrap()
-            .replace("../../models/", &models),
-    )
-    .unwrap();
+    let copy = |name: &str, source: &str, prefix: &str| {
+        let path = dir.join(name);
+        let text = std::fs::read_to_string(project(source)).unwrap();
+        std::fs::write(&path, text.replace(prefix, &models)).unwrap();
+        path
+    };
+    let script = copy(
+        "script_source.toml",
+        "examples/scripts/walk_pivot.toml",
+        "../../models/",
+    );
     run("script", &script, n, &|p| {
         let _ = Script::load(p);
     });
-    let task = dir.join("task_source.toml");
-    std::fs::write(
-        &task,
-        std::fs::read_to_string(project("plans/tumble_then_slide.toml"))
-            .unwrap()
-            .replace("../models/", &models),
-    )
-    .unwrap();
+    let task = copy(
+        "task_source.toml",
+        "plans/tumble_then_slide.toml",
+        "../models/",
+    );
     run("task", &task, n, &|p| {
         let _ = Task::load(p);
     });

@@ -22,6 +22,50 @@ impl Rng {
     }
 }
 
+/// The diagonal inertia (kg m^2) of a uniform box of half sizes `a, b, c` (m).
+fn box_inertia(mass: f64, a: f64, b: f64, c: f64) -> [[f64; 3]; 3] {
+    [
+        [mass / 3.0 * (b * b + c * c), 0.0, 0.0],
+        [0.0, mass / 3.0 * (a * a + c * c), 0.0],
+        [0.0, 0.0, mass / 3.0 * (a * a + b * b)],
+    ]
+}
+
+/// The table contacts at the four bottom corners: sticking (one in three) or sliding in a random
+/// horizontal direction.
+fn bottom_corners(rng: &mut Rng, a: f64, b: f64, c: f64, mu: f64) -> Vec<ContactInput> {
+    let velocity = if rng.below(3) == 0 {
+        None
+    } else {
+        let th = rng.uniform(0.0, std::f64::consts::TAU);
+        Some([th.cos(), th.sin(), 0.0])
+    };
+    [(1.0, 1.0), (1.0, -1.0), (-1.0, 1.0), (-1.0, -1.0)]
+        .iter()
+        .map(|(sx, sy)| ContactInput {
+            point: [sx * a, sy * b, -c],
+            normal: [0.0, 0.0, 1.0],
+            friction: mu,
+            velocity,
+            max_normal_force: None,
+        })
+        .collect()
+}
+
+/// A random finger point and inward normal on the +x, -x, +y, -y or +z face (never the bottom
+/// face, which touches the table).
+fn side_point(rng: &mut Rng, a: f64, b: f64, c: f64) -> ([f64; 3], [f64; 3]) {
+    let face = rng.below(5);
+    let (u, v) = (rng.uniform(-0.9, 0.9), rng.uniform(-0.9, 0.9));
+    match face {
+        0 => ([a, u * b, v * c], [-1.0, 0.0, 0.0]),
+        1 => ([-a, u * b, v * c], [1.0, 0.0, 0.0]),
+        2 => ([u * a, b, v * c], [0.0, -1.0, 0.0]),
+        3 => ([u * a, -b, v * c], [0.0, 1.0, 0.0]),
+        _ => ([u * a, v * b, c], [0.0, 0.0, -1.0]),
+    }
+}
+
 /// A random box on a table with `fingers` fingers on its side and top faces: half sizes 0.3-1.2 m,
 /// mass 0.5-2 kg, table friction 0.1-0.6 at the four bottom corners (sliding in a random horizontal
 /// direction or sticking), finger friction 0.2-0.9, force limit 3-20 N.
@@ -32,40 +76,11 @@ pub fn random_box_scene(rng: &mut Rng, fingers: usize) -> Scene {
         rng.uniform(0.3, 1.2),
     );
     let mass = rng.uniform(0.5, 2.0);
-    let inertia = [
-        [mass / 3.0 * (b * b + c * c), 0.0, 0.0],
-        [0.0, mass / 3.0 * (a * a + c * c), 0.0],
-        [0.0, 0.0, mass / 3.0 * (a * a + b * b)],
-    ];
     let mu_env = rng.uniform(0.1, 0.6);
-    let velocity = if rng.below(3) == 0 {
-        None
-    } else {
-        let th = rng.uniform(0.0, std::f64::consts::TAU);
-        Some([th.cos(), th.sin(), 0.0])
-    };
-    let env: Vec<ContactInput> = [(1.0, 1.0), (1.0, -1.0), (-1.0, 1.0), (-1.0, -1.0)]
-        .iter()
-        .map(|(sx, sy)| ContactInput {
-            point: [sx * a, sy * b, -c],
-            normal: [0.0, 0.0, 1.0],
-            friction: mu_env,
-            velocity,
-            max_normal_force: None,
-        })
-        .collect();
+    let env = bottom_corners(rng, a, b, c, mu_env);
     let fingers: Vec<ContactInput> = (0..fingers)
         .map(|_| {
-            // faces: +x, -x, +y, -y, +z (never the bottom face, which touches the table)
-            let face = rng.below(5);
-            let (u, v) = (rng.uniform(-0.9, 0.9), rng.uniform(-0.9, 0.9));
-            let (point, normal) = match face {
-                0 => ([a, u * b, v * c], [-1.0, 0.0, 0.0]),
-                1 => ([-a, u * b, v * c], [1.0, 0.0, 0.0]),
-                2 => ([u * a, b, v * c], [0.0, -1.0, 0.0]),
-                3 => ([u * a, -b, v * c], [0.0, 1.0, 0.0]),
-                _ => ([u * a, v * b, c], [0.0, 0.0, -1.0]),
-            };
+            let (point, normal) = side_point(rng, a, b, c);
             ContactInput {
                 point,
                 normal,
@@ -75,6 +90,7 @@ pub fn random_box_scene(rng: &mut Rng, fingers: usize) -> Scene {
             }
         })
         .collect();
+    let inertia = box_inertia(mass, a, b, c);
     Scene::new(mass, inertia, [0.0, 0.0, -9.8], None, 6, &env, &fingers).expect("valid scene")
 }
 
@@ -115,40 +131,12 @@ pub fn extreme_box_scene(rng: &mut Rng) -> Scene {
         s * rng.uniform(0.3, 1.2),
     );
     let mass = 10f64.powf(rng.uniform(-3.0, 3.0));
-    let inertia = [
-        [mass / 3.0 * (b * b + c * c), 0.0, 0.0],
-        [0.0, mass / 3.0 * (a * a + c * c), 0.0],
-        [0.0, 0.0, mass / 3.0 * (a * a + b * b)],
-    ];
     let mu_env = rng.uniform(0.01, 2.0);
-    let velocity = if rng.below(3) == 0 {
-        None
-    } else {
-        let th = rng.uniform(0.0, std::f64::consts::TAU);
-        Some([th.cos(), th.sin(), 0.0])
-    };
-    let env: Vec<ContactInput> = [(1.0, 1.0), (1.0, -1.0), (-1.0, 1.0), (-1.0, -1.0)]
-        .iter()
-        .map(|(sx, sy)| ContactInput {
-            point: [sx * a, sy * b, -c],
-            normal: [0.0, 0.0, 1.0],
-            friction: mu_env,
-            velocity,
-            max_normal_force: None,
-        })
-        .collect();
+    let env = bottom_corners(rng, a, b, c, mu_env);
     let k = 1 + rng.below(6);
     let fingers: Vec<ContactInput> = (0..k)
         .map(|_| {
-            let face = rng.below(5);
-            let (u, v) = (rng.uniform(-0.9, 0.9), rng.uniform(-0.9, 0.9));
-            let (point, normal) = match face {
-                0 => ([a, u * b, v * c], [-1.0, 0.0, 0.0]),
-                1 => ([-a, u * b, v * c], [1.0, 0.0, 0.0]),
-                2 => ([u * a, b, v * c], [0.0, -1.0, 0.0]),
-                3 => ([u * a, -b, v * c], [0.0, 1.0, 0.0]),
-                _ => ([u * a, v * b, c], [0.0, 0.0, -1.0]),
-            };
+            let (point, normal) = side_point(rng, a, b, c);
             ContactInput {
                 point,
                 normal,
@@ -159,5 +147,6 @@ pub fn extreme_box_scene(rng: &mut Rng) -> Scene {
         })
         .collect();
     let edges = 3 + rng.below(14);
+    let inertia = box_inertia(mass, a, b, c);
     Scene::new(mass, inertia, [0.0, 0.0, -9.8], None, edges, &env, &fingers).expect("valid scene")
 }
