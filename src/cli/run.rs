@@ -70,15 +70,9 @@ pub(crate) fn write_steps(out: &mut dyn Write, plan: &Plan) -> std::io::Result<(
         let modes = s.modes.as_deref().map_or("none".to_string(), mode_string);
         let z = s.stability.map_or("-".to_string(), |z| format!("{z:.3}"));
         let kind = format!("{:?}", s.support.kind).to_lowercase();
-        let prim = format!("{:?}", s.primitive).to_lowercase();
+        let prim = s.primitive.name();
         let m = &s.motion;
-        let name = serde_json::to_value(&m.params)
-            .ok()
-            .and_then(|v| {
-                v.get("primitive")
-                    .and_then(|p| p.as_str().map(String::from))
-            })
-            .unwrap_or_default();
+        let name = m.params.name();
         let angle = if m.angle_deg != 0.0 {
             format!(", at {:.1} deg", m.angle_deg)
         } else {

@@ -207,6 +207,19 @@ impl MotionParams {
         })
     }
 
+    /// The primitive's name, as its `primitive` tag in the file.
+    pub fn name(&self) -> &'static str {
+        match self {
+            MotionParams::Slide { .. } => "slide",
+            MotionParams::Rotate { .. } => "rotate",
+            MotionParams::Tumble { .. } => "tumble",
+            MotionParams::Pivot { .. } => "pivot",
+            MotionParams::Lower { .. } => "lower",
+            MotionParams::Relocate { .. } => "relocate",
+            MotionParams::Rest => "rest",
+        }
+    }
+
     /// Short description for the step table: the primitive's parameters.
     pub fn summary(&self) -> String {
         match self {

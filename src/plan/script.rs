@@ -468,12 +468,12 @@ impl Expansion {
                 let where_ = match motion {
                     Some(i) => format!(
                         "motion[{i}] ({} instant, plan step {})",
-                        format!("{:?}", instant.primitive).to_lowercase(),
+                        instant.primitive.name(),
                         self.instants.len()
                     ),
                     None => format!(
                         "final {} step {}",
-                        format!("{:?}", instant.primitive).to_lowercase(),
+                        instant.primitive.name(),
                         self.instants.len()
                     ),
                 };

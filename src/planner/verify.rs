@@ -477,10 +477,10 @@ fn compare_instant(i: usize, s: &Step, inst: &Instant, p: &mut Problems) {
         p.step(
             i,
             format!(
-                "primitive is {:?}, the motion gives {:?}",
-                s.primitive, inst.primitive
-            )
-            .to_lowercase(),
+                "primitive is {}, the motion gives {}",
+                s.primitive.name(),
+                inst.primitive.name()
+            ),
         );
     }
     if s.support.kind != inst.support_kind || s.support.vertices != inst.support {

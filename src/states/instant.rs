@@ -27,6 +27,20 @@ pub enum Primitive {
     Rest,
 }
 
+impl Primitive {
+    /// The name written in plan files and tables (`slide`, `tumble`, ...).
+    pub fn name(self) -> &'static str {
+        match self {
+            Primitive::Slide => "slide",
+            Primitive::Rotate => "rotate",
+            Primitive::Tumble => "tumble",
+            Primitive::Pivot => "pivot",
+            Primitive::Relocate => "relocate",
+            Primitive::Rest => "rest",
+        }
+    }
+}
+
 /// What touches the table.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
