@@ -22,7 +22,7 @@
 //! Modules: [`mechanics`] (contacts, cones, wrenches, scenes), [`lp`] (the solver adapter),
 //! [`modes`] (the mode engine), [`geometry`] (meshes, mass properties, hulls), [`states`] (poses,
 //! contact states, primitives), [`plan`] (plan files, scripted motions, sweeps), [`planner`] (tasks,
-//! search, verification), [`io`] (files and reports).
+//! search, verification), [`show`] (the plan viewer and storyboard), [`io`] (files and reports).
 
 #![warn(missing_docs)]
 
@@ -37,6 +37,7 @@ pub mod parallel;
 pub mod placement;
 pub mod plan;
 pub mod planner;
+pub mod show;
 pub mod states;
 pub mod validate;
 

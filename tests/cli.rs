@@ -634,7 +634,7 @@ fn oversized_and_non_finite_inputs_exit_2_with_one_line() {
         );
     }
     // Every subcommand's help lists the exit codes.
-    for sub in ["modes", "inspect", "run", "plan", "verify", "sweep"] {
+    for sub in ["modes", "inspect", "run", "plan", "verify", "sweep", "show"] {
         let o = run(&[sub, "--help"]);
         assert!(
             String::from_utf8_lossy(&o.stdout).contains("Exit codes: 0 success"),

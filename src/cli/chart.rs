@@ -1,32 +1,27 @@
-//! SVG chart of a sweep: stability against angle, the chosen mode vector as coloured bands.
+//! SVG chart of a sweep: stability against angle, the chosen mode vector as coloured bands. A mode
+//! vector has the same colour in every chart (and in `show`'s pictures): `graspless::show::colour`.
 
 use std::path::Path;
 
 use anyhow::Result;
 use plotters::prelude::*;
 
-use graspless::modes::mode_string;
+use graspless::modes::{Mode, mode_string};
 use graspless::plan::SweepRow;
+use graspless::show::colour::vector_colour;
 
-const PALETTE: [RGBColor; 8] = [
-    RGBColor(166, 206, 227),
-    RGBColor(178, 223, 138),
-    RGBColor(251, 154, 153),
-    RGBColor(253, 191, 111),
-    RGBColor(202, 178, 214),
-    RGBColor(255, 255, 153),
-    RGBColor(177, 89, 40),
-    RGBColor(31, 120, 180),
-];
+fn colour(modes: Option<&[Mode]>) -> RGBColor {
+    let c = vector_colour(modes);
+    RGBColor(c.0, c.1, c.2)
+}
 
 pub(crate) fn write_sweep_svg(path: &Path, title: &str, rows: &[SweepRow]) -> Result<()> {
-    let label = |r: &SweepRow| r.modes.as_deref().map_or("none".to_string(), mode_string);
-    // Distinct mode vectors in order of first appearance, each with a colour.
-    let mut kinds: Vec<String> = Vec::new();
+    let label = |m: Option<&[Mode]>| m.map_or("none".to_string(), mode_string);
+    // Distinct mode vectors in order of first appearance (for the legend).
+    let mut kinds: Vec<Option<&[Mode]>> = Vec::new();
     for r in rows {
-        let l = label(r);
-        if !kinds.contains(&l) {
-            kinds.push(l);
+        if !kinds.contains(&r.modes.as_deref()) {
+            kinds.push(r.modes.as_deref());
         }
     }
     let x0 = rows.first().map_or(0.0, |r| r.angle_deg);
@@ -62,21 +57,20 @@ pub(crate) fn write_sweep_svg(path: &Path, title: &str, rows: &[SweepRow]) -> Re
         } else {
             0.5 * (r.angle_deg + rows[i + 1].angle_deg)
         };
-        let k = kinds.iter().position(|l| *l == label(r)).unwrap_or(0);
-        let colour = PALETTE[k % PALETTE.len()].mix(0.45);
+        let colour = colour(r.modes.as_deref()).mix(0.45);
         chart.draw_series(std::iter::once(Rectangle::new(
             [(lo, 0.0), (hi, zmax)],
             colour.filled(),
         )))?;
     }
-    for (k, l) in kinds.iter().enumerate() {
-        let c = PALETTE[k % PALETTE.len()];
+    for &m in &kinds {
+        let c = colour(m);
         chart
             .draw_series(std::iter::once(Rectangle::new(
                 [(x0, 0.0), (x0, 0.0)],
                 c.filled(),
             )))?
-            .label(l.clone())
+            .label(label(m))
             .legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 14, y + 5)], c.filled()));
     }
     chart.draw_series(LineSeries::new(

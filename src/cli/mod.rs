@@ -8,6 +8,7 @@ mod inspect;
 mod modes;
 mod plan;
 mod run;
+mod show;
 mod table;
 
 use std::process::ExitCode;
@@ -46,6 +47,9 @@ enum Command {
     /// Modes along one tumble or pivot tilt at fine angular steps (table, CSV, SVG chart).
     #[command(after_help = EXIT_CODES)]
     Sweep(run::SweepArgs),
+    /// Draw a plan: an interactive 3D viewer (`-o plan.html`) or a storyboard (`-o plan.svg`).
+    #[command(after_help = EXIT_CODES)]
+    Show(show::ShowArgs),
 }
 
 /// What a command reports besides errors.
@@ -73,6 +77,7 @@ pub fn run() -> ExitCode {
         Command::Sweep(args) => run::sweep(&args),
         Command::Plan(args) => plan::run(&args),
         Command::Verify(args) => plan::verify(&args),
+        Command::Show(args) => show::run(&args),
     };
     match result {
         Ok(Outcome::Success) => ExitCode::SUCCESS,

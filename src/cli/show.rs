@@ -1,0 +1,75 @@
+//! `graspless show`: a plan as an interactive 3D viewer (HTML) or a storyboard (SVG).
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result, bail};
+use clap::{Args, ValueEnum};
+
+use graspless::planner::load_plan;
+use graspless::show::{View, html, storyboard};
+
+use super::Outcome;
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum Format {
+    /// One self-contained HTML page: 3D view, step slider, stability chart, table of steps.
+    Html,
+    /// A storyboard: one panel per motion, printable.
+    Svg,
+}
+
+#[derive(Debug, Args)]
+pub(crate) struct ShowArgs {
+    /// Plan file (JSON, as `plan` and `run` write it).
+    plan: PathBuf,
+    /// Output file; its extension (`.html`, `.svg`) chooses the picture unless `--format` is given.
+    #[arg(short, long, value_name = "FILE")]
+    output: PathBuf,
+    /// Picture to write (default: from the output file's extension).
+    #[arg(long, value_enum)]
+    format: Option<Format>,
+}
+
+fn format_of(args: &ShowArgs) -> Result<Format> {
+    if let Some(f) = args.format {
+        return Ok(f);
+    }
+    let ext = args
+        .output
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase);
+    match ext.as_deref() {
+        Some("html" | "htm") => Ok(Format::Html),
+        Some("svg") => Ok(Format::Svg),
+        _ => bail!(
+            "{}: cannot tell the picture from the extension (use .html or .svg, or --format)",
+            args.output.display()
+        ),
+    }
+}
+
+fn write(path: &Path, text: &str) -> Result<()> {
+    std::fs::write(path, text).with_context(|| format!("{}: cannot write", path.display()))
+}
+
+pub(crate) fn run(args: &ShowArgs) -> Result<Outcome> {
+    let format = format_of(args)?;
+    let plan = load_plan(&args.plan)?;
+    let view = View::of(&plan);
+    let text = match format {
+        Format::Html => html(&view),
+        Format::Svg => storyboard(&view),
+    };
+    write(&args.output, &text)?;
+    let failing = view
+        .failing_step()
+        .map_or(String::new(), |i| format!("; step {i} fails (marked)"));
+    eprintln!(
+        "{}: {} steps drawn ({:.0} KB){failing}",
+        args.output.display(),
+        view.steps.len(),
+        text.len() as f64 / 1024.0
+    );
+    Ok(Outcome::Success)
+}

@@ -1,0 +1,655 @@
+//! The storyboard: one SVG with a panel per motion of a plan, in the fixed oblique view of
+//! [`Projection`]. In each panel the object is drawn solid at the motion's first instant (only the
+//! faces turned to the viewer, so hidden faces never show), the later instants and the end pose as
+//! ghosted outlines; fingers are coloured by mode (a finger on a face turned away is a dashed ring), force
+//! fingers carry an arrow proportional to the commanded normal force with its value; support
+//! contacts show sticking or sliding; the motion's direction or turning edge is marked. Under each
+//! panel: the primitive, the steps, the stability range against the required one, the modes along
+//! the motion (one colour chip per instant) and the mode switches. Panels wrap three to a row.
+
+use std::fmt::Write;
+
+use nalgebra::Vector3;
+
+use super::colour::{FAIL, FORCE, MOTION, NONE, POSITION, SLIDING, STICKING, mode_colour};
+use super::html::escape_html;
+use super::projection::Projection;
+use super::view::{View, ViewStep};
+use crate::modes::Mode;
+
+const COLUMNS: usize = 3;
+const PANEL_W: f64 = 330.0;
+const DRAW_H: f64 = 250.0;
+const TEXT_H: f64 = 100.0;
+const MARGIN: f64 = 16.0;
+const HEADER_H: f64 = 92.0;
+const FONT: &str = "DejaVu Sans, Helvetica, Arial, sans-serif";
+
+/// The storyboard of `view` as an SVG document.
+pub fn storyboard(view: &View) -> String {
+    let motions = group_motions(&view.steps);
+    let columns = motions.len().clamp(1, COLUMNS);
+    let rows = motions.len().div_ceil(COLUMNS).max(1);
+    let width = MARGIN * 2.0 + PANEL_W * columns as f64;
+    let height = HEADER_H + rows as f64 * (DRAW_H + TEXT_H) + MARGIN;
+    let mut svg = String::new();
+    let _ = writeln!(
+        svg,
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{width:.0}" height="{height:.0}" viewBox="0 0 {width:.0} {height:.0}" font-family="{FONT}" font-size="12">"#
+    );
+    let _ = writeln!(svg, r#"<rect width="100%" height="100%" fill="white"/>"#);
+    header(&mut svg, view, width);
+    if motions.is_empty() {
+        let _ = writeln!(
+            svg,
+            r#"<text x="{MARGIN}" y="{:.0}" fill="{}">This plan has no steps: no plan was found.</text>"#,
+            HEADER_H + 30.0,
+            FAIL.hex()
+        );
+    }
+    for (k, range) in motions.iter().enumerate() {
+        let x = MARGIN + (k % COLUMNS) as f64 * PANEL_W;
+        let y = HEADER_H + (k / COLUMNS) as f64 * (DRAW_H + TEXT_H);
+        panel(&mut svg, view, range.clone(), x, y);
+    }
+    svg.push_str("</svg>\n");
+    svg
+}
+
+/// Consecutive steps of one motion.
+fn group_motions(steps: &[ViewStep]) -> Vec<std::ops::Range<usize>> {
+    let mut out: Vec<std::ops::Range<usize>> = Vec::new();
+    for (i, s) in steps.iter().enumerate() {
+        match out.last_mut() {
+            Some(r) if steps[r.start].motion == s.motion => r.end = i + 1,
+            _ => out.push(i..i + 1),
+        }
+    }
+    out
+}
+
+fn header(svg: &mut String, view: &View, width: f64) {
+    let status = if view.found { "plan found" } else { "no plan" };
+    let _ = writeln!(
+        svg,
+        r#"<text x="{MARGIN}" y="24" font-size="17" font-weight="bold">{}</text>"#,
+        escape_html(&view.task)
+    );
+    let _ = writeln!(
+        svg,
+        r#"<text x="{MARGIN}" y="43" fill="{}">{status} · {} steps · cost {:.3} · {} mode switches · required stability {}</text>"#,
+        if view.found {
+            "#445".to_string()
+        } else {
+            FAIL.hex()
+        },
+        view.steps.len(),
+        view.cost,
+        view.mode_switches,
+        view.min_stability
+    );
+    let items = [
+        (POSITION, "position finger"),
+        (FORCE, "force finger, arrow = commanded force"),
+        (STICKING, "sticking support"),
+        (SLIDING, "sliding support"),
+        (MOTION, "motion / turning edge"),
+    ];
+    // Legend entries left to right, wrapping onto a second line on a narrow board.
+    let (mut x, mut y) = (MARGIN, 58.0);
+    for (c, label) in items {
+        let w = 22.0 + 6.2 * label.len() as f64;
+        if x + w > width - MARGIN && x > MARGIN {
+            (x, y) = (MARGIN, y + 16.0);
+        }
+        let _ = writeln!(
+            svg,
+            r#"<circle cx="{:.1}" cy="{y:.1}" r="5" fill="{}"/><text x="{:.1}" y="{:.1}" font-size="11">{label}</text>"#,
+            x + 5.0,
+            c.hex(),
+            x + 14.0,
+            y + 4.0
+        );
+        x += w;
+    }
+}
+
+/// Outward normal of a face (Newell's method), world frame.
+fn outward(points: &[Vector3<f64>]) -> Vector3<f64> {
+    let mut n = Vector3::zeros();
+    for i in 0..points.len() {
+        let (a, b) = (points[i], points[(i + 1) % points.len()]);
+        n += Vector3::new(
+            (a.y - b.y) * (a.z + b.z),
+            (a.z - b.z) * (a.x + b.x),
+            (a.x - b.x) * (a.y + b.y),
+        );
+    }
+    n.try_normalize(1e-15).unwrap_or_else(Vector3::z)
+}
+
+fn path(points: &[(f64, f64)], close: bool) -> String {
+    let mut d = String::new();
+    for (i, (x, y)) in points.iter().enumerate() {
+        let _ = write!(d, "{}{x:.1},{y:.1}", if i == 0 { "M" } else { " L" });
+    }
+    if close {
+        d.push_str(" Z");
+    }
+    d
+}
+
+fn panel(svg: &mut String, view: &View, range: std::ops::Range<usize>, x: f64, y: f64) {
+    let steps = &view.steps[range.clone()];
+    let first = &steps[0];
+    // The poses drawn: every instant of the motion and the pose it ends in (the next step).
+    let mut poses: Vec<&ViewStep> = steps.iter().collect();
+    if let Some(end) = view.steps.get(range.end) {
+        poses.push(end);
+    }
+    let world: Vec<Vec<Vector3<f64>>> = poses
+        .iter()
+        .map(|s| view.vertices.iter().map(|v| s.world(v)).collect())
+        .collect();
+    // The table patch under every pose, a little wider than the object.
+    let (mut lo, mut hi) = (
+        (f64::INFINITY, f64::INFINITY),
+        (f64::NEG_INFINITY, f64::NEG_INFINITY),
+    );
+    for v in world.iter().flatten() {
+        lo = (lo.0.min(v.x), lo.1.min(v.y));
+        hi = (hi.0.max(v.x), hi.1.max(v.y));
+    }
+    let pad = 0.25 * view.size;
+    let table = [
+        Vector3::new(lo.0 - pad, lo.1 - pad, 0.0),
+        Vector3::new(hi.0 + pad, lo.1 - pad, 0.0),
+        Vector3::new(hi.0 + pad, hi.1 + pad, 0.0),
+        Vector3::new(lo.0 - pad, hi.1 + pad, 0.0),
+    ];
+    let mut extent: Vec<Vector3<f64>> = world.iter().flatten().copied().collect();
+    extent.extend(table);
+    let proj = Projection::fit(&extent, (x + 14.0, y + 10.0, PANEL_W - 28.0, DRAW_H - 40.0));
+    let failing = steps.iter().any(|s| s.stability.is_none());
+    let _ = writeln!(
+        svg,
+        r#"<g><rect x="{:.1}" y="{:.1}" width="{:.1}" height="{:.1}" rx="6" fill="none" stroke="{}" stroke-width="{}"/>"#,
+        x + 4.0,
+        y + 2.0,
+        PANEL_W - 8.0,
+        DRAW_H + TEXT_H - 8.0,
+        if failing {
+            FAIL.hex()
+        } else {
+            "#d5dae0".to_string()
+        },
+        if failing { 2 } else { 1 }
+    );
+    let t: Vec<(f64, f64)> = table.iter().map(|p| proj.screen(p)).collect();
+    let _ = writeln!(
+        svg,
+        r##"<path d="{}" fill="#eef1f4" stroke="#b9c2cc"/>"##,
+        path(&t, true)
+    );
+    scale_bar(svg, &proj, view.size, x + 14.0, y + DRAW_H - 20.0);
+    // Ghosts: later instants and the end pose, outlines of their visible faces.
+    for (k, w) in world.iter().enumerate().skip(1) {
+        let last = k + 1 == world.len();
+        faces(
+            svg,
+            view,
+            &proj,
+            w,
+            false,
+            if last { 0.55 } else { 0.25 },
+            last,
+        );
+    }
+    faces(svg, view, &proj, &world[0], true, 1.0, false);
+    marks(svg, view, &proj, first);
+    caption(svg, view, steps, x, y + DRAW_H);
+    svg.push_str("</g>\n");
+}
+
+/// The visible faces of the object at one pose: filled and shaded when `solid`, else outlines at
+/// `opacity` (dashed for the end pose).
+fn faces(
+    svg: &mut String,
+    view: &View,
+    proj: &Projection,
+    world: &[Vector3<f64>],
+    solid: bool,
+    opacity: f64,
+    dashed: bool,
+) {
+    let light = Vector3::new(0.3, -0.5, 0.8).normalize();
+    for (n, screen) in visible_faces(&view.faces, proj, world) {
+        let d = path(&screen, true);
+        match solid {
+            true => {
+                let shade = 0.55 + 0.45 * n.dot(&light).max(0.0);
+                let c = |base: f64| (base * shade).round().clamp(0.0, 255.0) as u8;
+                let _ = writeln!(
+                    svg,
+                    r##"<path d="{d}" fill="#{:02x}{:02x}{:02x}" stroke="#1d2733" stroke-width="1.2" stroke-linejoin="round"/>"##,
+                    c(196.0),
+                    c(208.0),
+                    c(226.0)
+                );
+            }
+            false => {
+                let _ = writeln!(
+                    svg,
+                    r##"<path d="{d}" fill="none" stroke="#55606e" stroke-opacity="{opacity}" stroke-width="1"{}/>"##,
+                    if dashed {
+                        r#" stroke-dasharray="4 3""#
+                    } else {
+                        ""
+                    }
+                );
+            }
+        }
+    }
+}
+
+/// The faces of a convex object (vertex indices into `world`, counter-clockwise from outside) that
+/// face the viewer, with their outward normals and screen polygons. For a convex object these never
+/// overlap, and together they cover its projected outline exactly: hidden faces never show.
+fn visible_faces(
+    faces: &[Vec<usize>],
+    proj: &Projection,
+    world: &[Vector3<f64>],
+) -> Vec<(Vector3<f64>, Vec<(f64, f64)>)> {
+    faces
+        .iter()
+        .filter_map(|f| {
+            let pts: Vec<Vector3<f64>> = f.iter().map(|&v| world[v]).collect();
+            let n = outward(&pts);
+            proj.faces_viewer(&n)
+                .then(|| (n, pts.iter().map(|p| proj.screen(p)).collect()))
+        })
+        .collect()
+}
+
+/// Fingers, force arrows, supports and the motion's direction or edge at step `s`.
+fn marks(svg: &mut String, view: &View, proj: &Projection, s: &ViewStep) {
+    let r = 5.0;
+    for c in &s.supports {
+        let (px, py) = proj.screen(&s.world(&c.point));
+        let colour = if c.sliding { SLIDING } else { STICKING };
+        let _ = writeln!(
+            svg,
+            r#"<circle cx="{px:.1}" cy="{py:.1}" r="4" fill="{}" stroke="white" stroke-width="1"/>"#,
+            colour.hex()
+        );
+        if let Some(v) = c.velocity {
+            let tip = s.world(&c.point) + Vector3::from(v) * 0.2 * view.size;
+            arrow(svg, (px, py), proj.screen(&tip), &SLIDING.hex(), 1.5);
+        }
+    }
+    if let Some([a, b]) = s.edge {
+        let (pa, pb) = (
+            proj.screen(&s.world(&view.vertices[a])),
+            proj.screen(&s.world(&view.vertices[b])),
+        );
+        let _ = writeln!(
+            svg,
+            r#"<line x1="{:.1}" y1="{:.1}" x2="{:.1}" y2="{:.1}" stroke="{}" stroke-width="4" stroke-linecap="round"/>"#,
+            pa.0,
+            pa.1,
+            pb.0,
+            pb.1,
+            MOTION.hex()
+        );
+    }
+    if let Some(v) = s.about {
+        let (px, py) = proj.screen(&s.world(&view.vertices[v]));
+        let _ = writeln!(
+            svg,
+            r#"<circle cx="{px:.1}" cy="{py:.1}" r="6" fill="{}"/>"#,
+            MOTION.hex()
+        );
+    }
+    if let Some(d) = s.direction {
+        let c = Vector3::from(s.position);
+        let from = proj.screen(&(c + Vector3::from(d) * 0.1 * view.size));
+        let to = proj.screen(&(c + Vector3::from(d) * 0.75 * view.size));
+        arrow(svg, from, to, &MOTION.hex(), 3.0);
+    }
+    if let (Some(centre), Some(turn)) = (s.center, s.turn_deg) {
+        let pts: Vec<(f64, f64)> = turn_arc(centre, s.position, turn, 0.8 * view.size)
+            .iter()
+            .map(|p| proj.screen(p))
+            .collect();
+        let _ = writeln!(
+            svg,
+            r#"<path d="{}" fill="none" stroke="{}" stroke-width="2.5"/>"#,
+            path(&pts, false),
+            MOTION.hex()
+        );
+        arrow(
+            svg,
+            pts[pts.len() - 3],
+            pts[pts.len() - 1],
+            &MOTION.hex(),
+            2.5,
+        );
+    }
+    for (k, f) in s.fingers.iter().enumerate() {
+        let p = s.world(&f.point);
+        let inward = s.world_dir(&f.normal);
+        let hidden = !proj.faces_viewer(&-inward);
+        let (px, py) = proj.screen(&p);
+        let colour = f.mode.map_or(NONE, mode_colour).hex();
+        if let (Some(Mode::Force), Some(force)) = (f.mode, f.force) {
+            let len = (0.6 * view.size * force / view.max_normal_force).max(0.08 * view.size);
+            let tail = proj.screen(&(p - inward * len));
+            arrow(svg, tail, (px, py), &FORCE.hex(), 2.5);
+            let _ = writeln!(
+                svg,
+                r#"<text x="{:.1}" y="{:.1}" font-size="11" fill="{}" text-anchor="middle" stroke="white" stroke-width="3" paint-order="stroke">{force:.2} N</text>"#,
+                tail.0,
+                tail.1 - 5.0,
+                FORCE.hex()
+            );
+        }
+        // A finger on a face turned away is a dashed ring in its colour; a visible one a filled dot.
+        let _ = if hidden {
+            writeln!(
+                svg,
+                r#"<circle cx="{px:.1}" cy="{py:.1}" r="{r}" fill="white" fill-opacity="0.6" stroke="{colour}" stroke-width="2.5" stroke-dasharray="3 2"/>"#
+            )
+        } else {
+            writeln!(
+                svg,
+                r#"<circle cx="{px:.1}" cy="{py:.1}" r="{r}" fill="{colour}" stroke="white" stroke-width="1.5"/>"#
+            )
+        };
+        let _ = writeln!(
+            svg,
+            r##"<text x="{:.1}" y="{:.1}" font-size="10" fill="#223">f{}</text>"##,
+            px + 6.0,
+            py + 11.0,
+            k + 1
+        );
+    }
+}
+
+/// Points (world, on the table) of an arc about `centre` through `turn_deg`, starting on the side of
+/// the centre of mass (or along +x when it sits on the axis), `radius` beyond it.
+fn turn_arc(centre: [f64; 2], com: [f64; 3], turn_deg: f64, radius: f64) -> Vec<Vector3<f64>> {
+    let (dx, dy) = (com[0] - centre[0], com[1] - centre[1]);
+    let start = if dx.hypot(dy) > 1e-9 {
+        dy.atan2(dx)
+    } else {
+        0.0
+    };
+    let r = dx.hypot(dy) + radius;
+    (0..=24)
+        .map(|i| {
+            let a = start + turn_deg.to_radians() * f64::from(i) / 24.0;
+            Vector3::new(centre[0] + r * a.cos(), centre[1] + r * a.sin(), 0.0)
+        })
+        .collect()
+}
+
+fn arrow(svg: &mut String, from: (f64, f64), to: (f64, f64), colour: &str, width: f64) {
+    let (dx, dy) = (to.0 - from.0, to.1 - from.1);
+    let len = (dx * dx + dy * dy).sqrt();
+    if len < 1e-6 {
+        return;
+    }
+    let (ux, uy) = (dx / len, dy / len);
+    let head = (3.5 * width).min(0.6 * len);
+    let base = (to.0 - ux * head, to.1 - uy * head);
+    let side = (-uy * head * 0.5, ux * head * 0.5);
+    let _ = writeln!(
+        svg,
+        r#"<line x1="{:.1}" y1="{:.1}" x2="{:.1}" y2="{:.1}" stroke="{colour}" stroke-width="{width}"/><path d="M{:.1},{:.1} L{:.1},{:.1} L{:.1},{:.1} Z" fill="{colour}"/>"#,
+        from.0,
+        from.1,
+        base.0,
+        base.1,
+        to.0,
+        to.1,
+        base.0 + side.0,
+        base.1 + side.1,
+        base.0 - side.0,
+        base.1 - side.1
+    );
+}
+
+/// A horizontal bar of a round length near a third of the object's size, with its length.
+fn scale_bar(svg: &mut String, proj: &Projection, size: f64, x: f64, y: f64) {
+    let raw = size / 3.0;
+    let p10 = 10f64.powf(raw.log10().floor());
+    let len = [1.0, 2.0, 5.0, 10.0]
+        .iter()
+        .map(|m| m * p10)
+        .rfind(|&l| l <= raw)
+        .unwrap_or(p10);
+    // Measured along the world x axis, whose screen length is what the bar shows.
+    let a = proj.screen(&Vector3::zeros());
+    let b = proj.screen(&Vector3::new(len, 0.0, 0.0));
+    let px = ((b.0 - a.0).powi(2) + (b.1 - a.1).powi(2)).sqrt();
+    let text = if len >= 1.0 {
+        format!("{len} m along x")
+    } else if len >= 0.01 {
+        format!("{} cm along x", (len * 1000.0).round() / 10.0)
+    } else {
+        format!("{} mm along x", (len * 1e4).round() / 10.0)
+    };
+    let _ = writeln!(
+        svg,
+        r##"<line x1="{x:.1}" y1="{y:.1}" x2="{:.1}" y2="{y:.1}" stroke="#445" stroke-width="2"/><text x="{:.1}" y="{:.1}" font-size="10" fill="#445">{text}</text>"##,
+        x + px,
+        x + px + 6.0,
+        y + 4.0
+    );
+}
+
+fn caption(svg: &mut String, view: &View, steps: &[ViewStep], x: f64, y: f64) {
+    let first = &steps[0];
+    let last = &steps[steps.len() - 1];
+    let title = format!("{}. {}", first.motion + 1, first.primitive);
+    let range = if steps.len() == 1 {
+        format!("step {}", first.index)
+    } else {
+        format!("steps {}–{}", first.index, last.index)
+    };
+    let values: Vec<f64> = steps.iter().filter_map(|s| s.stability).collect();
+    let stab = match (
+        values.iter().copied().reduce(f64::min),
+        values.iter().copied().reduce(f64::max),
+    ) {
+        (Some(a), Some(b)) if values.len() == steps.len() && (b - a).abs() < 5e-4 => {
+            format!(" · stability {a:.3} (required {})", view.min_stability)
+        }
+        (Some(a), Some(b)) if values.len() == steps.len() => {
+            format!(
+                " · stability {a:.3}–{b:.3} (required {})",
+                view.min_stability
+            )
+        }
+        _ => String::new(),
+    };
+    let lines = [
+        (title, r#" font-weight="bold""#),
+        (first.label.clone(), r#" font-size="11""#),
+        (format!("{range}{stab}"), ""),
+    ];
+    for (k, (text, style)) in lines.iter().enumerate() {
+        let _ = writeln!(
+            svg,
+            r#"<text x="{:.1}" y="{:.1}"{style}>{}</text>"#,
+            x + 14.0,
+            y + 8.0 + 15.0 * k as f64,
+            escape_html(text)
+        );
+    }
+    // Modes along the motion: one chip per instant, its vector's colour and letters when they change.
+    let mut cx = x + 14.0;
+    let cy = y + 46.0;
+    let chip_w = ((PANEL_W - 40.0) / steps.len() as f64).clamp(4.0, 44.0);
+    let mut previous: Option<&str> = None;
+    for s in steps {
+        let _ = writeln!(
+            svg,
+            r##"<rect x="{cx:.1}" y="{cy:.1}" width="{:.1}" height="14" fill="{}" stroke="white"/>"##,
+            chip_w, s.colour
+        );
+        if previous != Some(s.modes.as_str()) && chip_w >= 20.0 {
+            let _ = writeln!(
+                svg,
+                r##"<text x="{:.1}" y="{:.1}" font-size="10" font-family="DejaVu Sans Mono, monospace">{}</text>"##,
+                cx + 2.0,
+                cy + 11.0,
+                escape_html(&s.modes)
+            );
+        }
+        previous = Some(s.modes.as_str());
+        cx += chip_w;
+    }
+    let switches: Vec<String> = steps
+        .iter()
+        .filter(|s| !s.switched.is_empty())
+        .map(|s| {
+            let who: Vec<String> = s.switched.iter().map(|k| format!("f{}", k + 1)).collect();
+            format!("{} at step {}", who.join(" "), s.index)
+        })
+        .collect();
+    let (text, colour) = match steps.iter().find(|s| s.stability.is_none()) {
+        Some(s) => (
+            format!("fails at step {}: no admissible mode vector", s.index),
+            FAIL.hex(),
+        ),
+        None if switches.is_empty() => (
+            format!("modes {} · no mode switch", first.modes),
+            "#334".to_string(),
+        ),
+        None => (
+            format!("mode switches: {}", switches.join(", ")),
+            "#334".to_string(),
+        ),
+    };
+    let _ = writeln!(
+        svg,
+        r#"<text x="{:.1}" y="{:.1}" fill="{colour}">{}</text>"#,
+        x + 14.0,
+        cy + 30.0,
+        escape_html(&text)
+    );
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::UnitQuaternion;
+
+    fn area(poly: &[(f64, f64)]) -> f64 {
+        let n = poly.len();
+        (0..n)
+            .map(|i| {
+                let (a, b) = (poly[i], poly[(i + 1) % n]);
+                a.0 * b.1 - b.0 * a.1
+            })
+            .sum::<f64>()
+            / 2.0
+    }
+
+    /// Convex hull of points (monotone chain), counter-clockwise in (x, y).
+    fn hull(mut p: Vec<(f64, f64)>) -> Vec<(f64, f64)> {
+        p.sort_by(|a, b| a.partial_cmp(b).unwrap());
+        let cross = |o: (f64, f64), a: (f64, f64), b: (f64, f64)| {
+            (a.0 - o.0) * (b.1 - o.1) - (a.1 - o.1) * (b.0 - o.0)
+        };
+        let mut lower: Vec<(f64, f64)> = Vec::new();
+        for &q in &p {
+            while lower.len() >= 2
+                && cross(lower[lower.len() - 2], lower[lower.len() - 1], q) <= 0.0
+            {
+                lower.pop();
+            }
+            lower.push(q);
+        }
+        let mut upper: Vec<(f64, f64)> = Vec::new();
+        for &q in p.iter().rev() {
+            while upper.len() >= 2
+                && cross(upper[upper.len() - 2], upper[upper.len() - 1], q) <= 0.0
+            {
+                upper.pop();
+            }
+            upper.push(q);
+        }
+        lower.pop();
+        upper.pop();
+        lower.extend(upper);
+        lower
+    }
+
+    /// Hidden-face removal is exact: in any orientation the visible faces of a convex object (a box
+    /// and a triangular prism, 200 random rotations each) tile its projected outline, so their areas
+    /// add up to the outline's area (an overlap or a hole would break the sum).
+    #[test]
+    fn visible_faces_tile_the_outline_in_any_orientation() {
+        let cube: Vec<Vector3<f64>> = (0..8)
+            .map(|i| {
+                Vector3::new(
+                    f64::from(i & 1),
+                    f64::from(i >> 1 & 1),
+                    f64::from(i >> 2 & 1) * 0.5,
+                )
+            })
+            .collect();
+        let cube_faces = vec![
+            vec![0, 2, 3, 1],
+            vec![4, 5, 7, 6],
+            vec![0, 1, 5, 4],
+            vec![2, 6, 7, 3],
+            vec![0, 4, 6, 2],
+            vec![1, 3, 7, 5],
+        ];
+        let prism: Vec<Vector3<f64>> = vec![
+            Vector3::new(0.0, 0.0, 0.0),
+            Vector3::new(1.0, 0.0, 0.0),
+            Vector3::new(0.3, 0.8, 0.0),
+            Vector3::new(0.0, 0.0, 2.0),
+            Vector3::new(1.0, 0.0, 2.0),
+            Vector3::new(0.3, 0.8, 2.0),
+        ];
+        let prism_faces = vec![
+            vec![0, 2, 1],
+            vec![3, 4, 5],
+            vec![0, 1, 4, 3],
+            vec![1, 2, 5, 4],
+            vec![2, 0, 3, 5],
+        ];
+        let mut seed = 0x9e37_79b9_7f4a_7c15u64;
+        let mut next = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for (vertices, faces) in [(cube, cube_faces), (prism, prism_faces)] {
+            for _ in 0..200 {
+                let axis = Vector3::new(next() - 0.5, next() - 0.5, next() - 0.5);
+                let rot = UnitQuaternion::from_scaled_axis(axis.normalize() * next() * 6.3);
+                let world: Vec<Vector3<f64>> = vertices.iter().map(|v| rot * v).collect();
+                let proj = Projection::fit(&world, (0.0, 0.0, 100.0, 100.0));
+                let visible = visible_faces(&faces, &proj, &world);
+                // Screen y points down, so counter-clockwise faces have negative signed area.
+                let sum: f64 = visible.iter().map(|(_, p)| -area(p)).sum();
+                let outline = area(&hull(world.iter().map(|p| proj.screen(p)).collect()));
+                assert!(
+                    visible.iter().all(|(_, p)| area(p) < 1e-9),
+                    "a visible face is drawn back to front"
+                );
+                assert!(
+                    (sum - outline).abs() < 1e-6 * outline.max(1.0),
+                    "{sum} vs {outline}"
+                );
+            }
+        }
+    }
+}

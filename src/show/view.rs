@@ -1,0 +1,275 @@
+//! What a picture of a plan shows, read off a plan file once: the object, and per step its pose,
+//! fingers (mode, commanded force), support contacts (sticking or sliding), the motion and its
+//! direction, stability and mode switches. The viewer receives this as JSON; the storyboard draws it.
+//!
+//! Frames: object-frame points (m) are mapped to the world (table plane `z = 0`, `z` up) by the
+//! step's pose; `direction` and slide velocities are world vectors.
+
+use nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion, Vector3};
+use serde::Serialize;
+
+use super::colour::vector_colour;
+use crate::modes::{Mode, mode_string};
+use crate::numeric::clean;
+use crate::plan::{MotionParams, Plan, PlanStatus, Step};
+
+/// A speed (m/s) below which a support contact counts as sticking.
+const STICKING_SPEED: f64 = 1e-9;
+
+/// A plan as pictures show it.
+#[derive(Debug, Clone, Serialize)]
+pub struct View {
+    /// Task or script name.
+    pub task: String,
+    /// Whether the plan was found.
+    pub found: bool,
+    /// Required stability of every step.
+    pub min_stability: f64,
+    /// Normal-force limit of every finger (N): force arrows are drawn relative to it.
+    pub max_normal_force: f64,
+    /// Plan cost.
+    pub cost: f64,
+    /// Total mode switches.
+    pub mode_switches: usize,
+    /// Hull vertices, object frame (m).
+    pub vertices: Vec<[f64; 3]>,
+    /// Hull faces, vertex indices counter-clockwise seen from outside.
+    pub faces: Vec<Vec<usize>>,
+    /// Hull edges as vertex index pairs.
+    pub edges: Vec<[usize; 2]>,
+    /// The object's size: the largest distance between two hull vertices (m).
+    pub size: f64,
+    /// The steps, in order.
+    pub steps: Vec<ViewStep>,
+}
+
+/// One step (instant) of a plan.
+#[derive(Debug, Clone, Serialize)]
+pub struct ViewStep {
+    /// Step index, from 0.
+    pub index: usize,
+    /// Which motion of the plan (from 0).
+    pub motion: usize,
+    /// The instant's place in its motion, `0..instants`.
+    pub instant: usize,
+    /// Instants of the motion.
+    pub instants: usize,
+    /// The motion's primitive (`slide`, `rotate`, `tumble`, `pivot`, `lower`, `relocate`, `rest`).
+    pub primitive: &'static str,
+    /// The motion's parameters in words (as the step table prints them).
+    pub label: String,
+    /// Centre of mass in the world (m).
+    pub position: [f64; 3],
+    /// Orientation `[w, x, y, z]`.
+    pub quaternion: [f64; 4],
+    /// Fingers.
+    pub fingers: Vec<ViewFinger>,
+    /// Support contacts with the table.
+    pub supports: Vec<ViewSupport>,
+    /// The edge the object turns about (tumble, pivot, lower), hull vertex indices.
+    pub edge: Option<[usize; 2]>,
+    /// The vertex a pivot turns about.
+    pub about: Option<usize>,
+    /// Rotation centre of a `rotate` motion on the table `[x, y]` (m, world).
+    pub center: Option<[f64; 2]>,
+    /// Angle of a `rotate` motion (deg, counter-clockwise seen from above).
+    pub turn_deg: Option<f64>,
+    /// Unit direction of the motion (world): a slide's direction, else the direction in which the
+    /// centre of mass moves to the next instant of the same motion (`None` at a motion's last
+    /// instant, or when the centre of mass does not move).
+    pub direction: Option<[f64; 3]>,
+    /// Stability reached (`None`: no admissible mode vector, the instant that fails).
+    pub stability: Option<f64>,
+    /// Mode vector as letters (`F P`), or `none`.
+    pub modes: String,
+    /// The mode vector's colour (`#rrggbb`), the same in every picture.
+    pub colour: String,
+    /// Fingers whose mode differs from the previous step's.
+    pub switched: Vec<usize>,
+}
+
+/// One finger of a step.
+#[derive(Debug, Clone, Serialize)]
+pub struct ViewFinger {
+    /// Contact point, object frame (m).
+    pub point: [f64; 3],
+    /// Inward normal, object frame.
+    pub normal: [f64; 3],
+    /// Mode (`None` when the step has no admissible mode vector).
+    pub mode: Option<Mode>,
+    /// Commanded normal force of a force-controlled finger (N).
+    pub force: Option<f64>,
+}
+
+/// One support contact of a step.
+#[derive(Debug, Clone, Serialize)]
+pub struct ViewSupport {
+    /// Contact point, object frame (m).
+    pub point: [f64; 3],
+    /// Whether the contact slides on the table.
+    pub sliding: bool,
+    /// Unit sliding direction (world) of a sliding contact.
+    pub velocity: Option<[f64; 3]>,
+}
+
+impl View {
+    /// The view of a plan (read with `planner::load_plan`, which checks its indices).
+    pub fn of(plan: &Plan) -> View {
+        let vertices = plan.object.vertices.clone();
+        let mut edges: Vec<[usize; 2]> = plan
+            .object
+            .faces
+            .iter()
+            .flat_map(|f| (0..f.len()).map(move |i| (f[i], f[(i + 1) % f.len()])))
+            .map(|(a, b)| [a.min(b), a.max(b)])
+            .collect();
+        edges.sort_unstable();
+        edges.dedup();
+        let size = vertices
+            .iter()
+            .flat_map(|a| vertices.iter().map(move |b| distance(a, b)))
+            .fold(0.0, f64::max)
+            .max(1e-9);
+        let mut steps: Vec<ViewStep> = Vec::with_capacity(plan.steps.len());
+        for (i, s) in plan.steps.iter().enumerate() {
+            let previous = i.checked_sub(1).and_then(|p| plan.steps[p].modes.as_ref());
+            let next = plan
+                .steps
+                .get(i + 1)
+                .filter(|n| n.motion.index == s.motion.index);
+            steps.push(view_step(s, previous, next));
+        }
+        View {
+            task: plan.task.clone(),
+            found: plan.status == PlanStatus::Found,
+            min_stability: plan.analysis.min_stability,
+            max_normal_force: plan.analysis.max_normal_force,
+            cost: plan.summary.cost,
+            mode_switches: plan.summary.mode_switches,
+            vertices,
+            faces: plan.object.faces.clone(),
+            edges,
+            size,
+            steps,
+        }
+    }
+
+    /// Index of the first step with no admissible mode vector (a failing scripted instant).
+    pub fn failing_step(&self) -> Option<usize> {
+        self.steps.iter().position(|s| s.stability.is_none())
+    }
+}
+
+impl ViewStep {
+    /// The step's pose: object frame to world.
+    pub fn pose(&self) -> Isometry3<f64> {
+        let [w, x, y, z] = self.quaternion;
+        Isometry3::from_parts(
+            Translation3::from(Vector3::from(self.position)),
+            UnitQuaternion::from_quaternion(Quaternion::new(w, x, y, z)),
+        )
+    }
+
+    /// An object-frame point in the world.
+    pub fn world(&self, p: &[f64; 3]) -> Vector3<f64> {
+        self.pose()
+            .transform_point(&Vector3::from(*p).into())
+            .coords
+    }
+
+    /// An object-frame direction in the world.
+    pub fn world_dir(&self, v: &[f64; 3]) -> Vector3<f64> {
+        self.pose().rotation * Vector3::from(*v)
+    }
+}
+
+fn distance(a: &[f64; 3], b: &[f64; 3]) -> f64 {
+    (Vector3::from(*a) - Vector3::from(*b)).norm()
+}
+
+fn unit(v: Vector3<f64>) -> Option<[f64; 3]> {
+    let n = v.norm();
+    (n > 1e-12 && n.is_finite()).then(|| (v / n).map(clean).into())
+}
+
+fn view_step(s: &Step, previous: Option<&Vec<Mode>>, next: Option<&Step>) -> ViewStep {
+    let modes = s.modes.as_ref().filter(|m| m.len() == s.fingers.len());
+    let forces = s
+        .commanded_normal_forces
+        .as_ref()
+        .filter(|f| f.len() == s.fingers.len());
+    let fingers = s
+        .fingers
+        .iter()
+        .enumerate()
+        .map(|(k, f)| ViewFinger {
+            point: f.point,
+            normal: f.normal,
+            mode: modes.map(|m| m[k]),
+            force: forces.and_then(|f| f[k]).filter(|v| v.is_finite()),
+        })
+        .collect();
+    let switched = match (previous, modes) {
+        (Some(p), Some(m)) if p.len() == m.len() => {
+            (0..m.len()).filter(|&k| p[k] != m[k]).collect()
+        }
+        _ => Vec::new(),
+    };
+    let mut step = ViewStep {
+        index: s.index,
+        motion: s.motion.index,
+        instant: s.motion.instant,
+        instants: s.motion.instants,
+        primitive: s.motion.params.name(),
+        label: s.motion.params.summary(),
+        position: s.pose.position,
+        quaternion: s.pose.quaternion,
+        fingers,
+        supports: Vec::new(),
+        edge: None,
+        about: None,
+        center: None,
+        turn_deg: None,
+        direction: None,
+        stability: s.stability.filter(|z| z.is_finite()),
+        modes: modes.map_or("none".to_string(), |m| mode_string(m)),
+        colour: vector_colour(modes.map(Vec::as_slice)).hex(),
+        switched,
+    };
+    step.supports = s
+        .scene
+        .environment
+        .iter()
+        .map(|e| {
+            let v = e.velocity.map(|v| step.world_dir(&v));
+            let sliding = v.is_some_and(|v| v.norm() > STICKING_SPEED);
+            ViewSupport {
+                point: e.point,
+                sliding,
+                velocity: v.filter(|_| sliding).and_then(unit),
+            }
+        })
+        .collect();
+    match &s.motion.params {
+        MotionParams::Slide { direction, .. } => {
+            step.direction = unit(Vector3::new(direction[0], direction[1], 0.0));
+        }
+        MotionParams::Rotate { center, angle_deg } => {
+            step.center = Some(*center);
+            step.turn_deg = Some(*angle_deg).filter(|a| a.is_finite());
+        }
+        MotionParams::Tumble { edge, .. } | MotionParams::Lower { edge, .. } => {
+            step.edge = Some(*edge)
+        }
+        MotionParams::Pivot { edge, about, .. } => {
+            step.edge = Some(*edge);
+            step.about = Some(*about);
+        }
+        MotionParams::Relocate { .. } | MotionParams::Rest => {}
+    }
+    if step.direction.is_none() {
+        step.direction = next
+            .and_then(|n| unit(Vector3::from(n.pose.position) - Vector3::from(s.pose.position)));
+    }
+    step
+}
