@@ -399,6 +399,26 @@ fn sweep_writes_csv_and_svg() {
     assert!(lines[3].starts_with("30,PF,2.5495"), "{}", lines[3]);
     let chart = std::fs::read_to_string(&svg).unwrap();
     assert!(chart.starts_with("<svg") && chart.contains("P F"));
+    // A mode vector has one colour in every chart, whatever else the chart shows: here `none` (the
+    // upright instant) comes first and `P F` second; in the pivot walk's sweep `F P` alone.
+    use graspless::modes::Mode::{Force as F, Position as P};
+    use graspless::show::colour::vector_colour;
+    let fill = |m: Option<&[graspless::modes::Mode]>| {
+        format!("fill=\"{}\"", vector_colour(m).hex().to_uppercase())
+    };
+    assert!(chart.contains(&fill(None)) && chart.contains(&fill(Some(&[P, F]))));
+    let other = dir.join("sweep_walk.svg");
+    let o = run(&[
+        "sweep",
+        &example("examples/scripts/walk_pivot.toml"),
+        "--steps",
+        "6",
+        "--svg",
+        other.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let chart = std::fs::read_to_string(&other).unwrap();
+    assert!(chart.contains(&fill(Some(&[F, P]))) && !chart.contains(&fill(Some(&[P, F]))));
 }
 
 #[test]

@@ -252,6 +252,9 @@ fn faces(
     }
 }
 
+/// A polygon on the panel (px).
+type ScreenPolygon = Vec<(f64, f64)>;
+
 /// The faces of a convex object (vertex indices into `world`, counter-clockwise from outside) that
 /// face the viewer, with their outward normals and screen polygons. For a convex object these never
 /// overlap, and together they cover its projected outline exactly: hidden faces never show.
@@ -259,7 +262,7 @@ fn visible_faces(
     faces: &[Vec<usize>],
     proj: &Projection,
     world: &[Vector3<f64>],
-) -> Vec<(Vector3<f64>, Vec<(f64, f64)>)> {
+) -> Vec<(Vector3<f64>, ScreenPolygon)> {
     faces
         .iter()
         .filter_map(|f| {

@@ -30,9 +30,14 @@ fn main() {
     println!("| plan | steps | html ms | html KB | svg ms | svg KB | verify ms |");
     println!("|---|---|---|---|---|---|---|");
     for path in common::project_files("plans", Some("json")) {
-        let name = path.file_name().unwrap().to_string_lossy().replace(".plan.json", "");
+        let name = path
+            .file_name()
+            .unwrap()
+            .to_string_lossy()
+            .replace(".plan.json", "");
         let (html_ms, html_len) = median_ms(|| html(&View::of(&load_plan(&path).unwrap())).len());
-        let (svg_ms, svg_len) = median_ms(|| storyboard(&View::of(&load_plan(&path).unwrap())).len());
+        let (svg_ms, svg_len) =
+            median_ms(|| storyboard(&View::of(&load_plan(&path).unwrap())).len());
         let (verify_ms, steps) = median_ms(|| {
             let plan = load_plan(&path).unwrap();
             assert!(verify_plan(&plan).is_empty() || plan.steps.is_empty());
