@@ -54,6 +54,14 @@ fn all_plans() -> Vec<PathBuf> {
     plans
 }
 
+/// `plans/tumble.plan.json` -> `tumble`.
+fn plan_name(plan: &Path) -> String {
+    plan.file_name()
+        .unwrap()
+        .to_string_lossy()
+        .replace(".plan.json", "")
+}
+
 fn near(p: &[u8], c: Rgb, tol: i32) -> bool {
     (i32::from(p[0]) - i32::from(c.0)).abs() <= tol
         && (i32::from(p[1]) - i32::from(c.1)).abs() <= tol
@@ -73,12 +81,7 @@ fn count(pix: &Pixmap, x1: u32, (y0, y1): (u32, u32), f: impl Fn(&[u8]) -> bool)
 #[test]
 fn every_plan_is_drawn_small_offline_and_deterministic() {
     for plan in all_plans() {
-        let name = plan
-            .file_name()
-            .unwrap()
-            .to_str()
-            .unwrap()
-            .replace(".plan.json", "");
+        let name = plan_name(&plan);
         let html = show(&plan, &tmp(&format!("{name}.html")));
         let svg = show(&plan, &tmp(&format!("{name}.svg")));
         assert!(html.len() < 2 << 20, "{name}: HTML {} bytes", html.len());
@@ -157,6 +160,52 @@ fn malformed_plans_exit_2_with_one_line() {
         assert_eq!(err.lines().count(), 1, "{what}: {err}");
         assert!(err.contains(want), "{what}: {err}");
     }
+    // Numbers a picture cannot draw.
+    let json: serde_json::Value = serde_json::from_str(&good).unwrap();
+    let edits: [(&str, fn(&mut serde_json::Value), &str); 4] = [
+        (
+            "far",
+            |j| {
+                for v in j["object"]["vertices"].as_array_mut().unwrap() {
+                    for c in v.as_array_mut().unwrap() {
+                        *c = (c.as_f64().unwrap() * 1e7).into();
+                    }
+                }
+            },
+            "object.vertices[0]: -5e6 m is too far",
+        ),
+        (
+            "limit",
+            |j| j["analysis"]["max_normal_force"] = 0.0.into(),
+            "analysis.max_normal_force",
+        ),
+        (
+            "rotation",
+            |j| j["steps"][2]["pose"]["quaternion"] = serde_json::json!([0, 0, 0, 0]),
+            "steps[2].pose.quaternion",
+        ),
+        (
+            "force",
+            |j| j["steps"][1]["commanded_normal_forces"][0] = (-1.0).into(),
+            "steps[1].commanded_normal_forces",
+        ),
+    ];
+    for (what, edit, want) in edits {
+        let mut j = json.clone();
+        edit(&mut j);
+        let p = tmp(&format!("bad_{what}.plan.json"));
+        std::fs::write(&p, serde_json::to_string(&j).unwrap()).unwrap();
+        let o = graspless(&[
+            "show",
+            p.to_str().unwrap(),
+            "-o",
+            tmp("bad.svg").to_str().unwrap(),
+        ]);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{what}: {err}");
+        assert_eq!(err.lines().count(), 1, "{what}: {err}");
+        assert!(err.contains(want), "{what}: {err}");
+    }
     let plan = format!("{}/plans/tumble.plan.json", env!("CARGO_MANIFEST_DIR"));
     let o = graspless(&["show", &plan, "-o", tmp("tumble.png").to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(2));
@@ -182,12 +231,7 @@ fn render_svg(svg: &str) -> Pixmap {
 #[test]
 fn storyboards_render_with_objects_and_mode_colours() {
     for plan in all_plans() {
-        let name = plan
-            .file_name()
-            .unwrap()
-            .to_str()
-            .unwrap()
-            .replace(".plan.json", "");
+        let name = plan_name(&plan);
         let text = std::fs::read_to_string(&plan).unwrap();
         let json: serde_json::Value = serde_json::from_str(&text).unwrap();
         let steps = json["steps"].as_array().unwrap();
@@ -342,12 +386,7 @@ fn viewer_draws_the_object_and_follows_the_step_fragment() {
     graspless(&["run", &script, "-o", &plans[1]]);
     for plan in &plans {
         let plan = Path::new(plan);
-        let name = plan
-            .file_name()
-            .unwrap()
-            .to_str()
-            .unwrap()
-            .replace(".plan.json", "");
+        let name = plan_name(&plan);
         let html = tmp(&format!("{name}.view.html"));
         show(plan, &html);
         let json: serde_json::Value =

@@ -56,7 +56,7 @@ fn write(path: &Path, text: &str) -> Result<()> {
 pub(crate) fn run(args: &ShowArgs) -> Result<Outcome> {
     let format = format_of(args)?;
     let plan = load_plan(&args.plan)?;
-    let view = View::of(&plan);
+    let view = View::of(&plan).map_err(|e| e.in_file(&args.plan))?;
     let text = match format {
         Format::Html => html(&view),
         Format::Svg => storyboard(&view),

@@ -79,9 +79,10 @@ pub(crate) fn escape_html(s: &str) -> String {
         .replace('"', "&quot;")
 }
 
-/// JSON that cannot end its `<script>` element early (`</` becomes `<\/`, the same JSON string).
+/// JSON that cannot end its `<script>` element early or open a comment in it: every `<` (which JSON
+/// has only inside strings) becomes the escape `\u003c`, the same JSON string.
 fn script_safe(json: &str) -> String {
-    json.replace("</", "<\\/")
+    json.replace('<', "\\u003c")
 }
 
 #[cfg(test)]
@@ -100,9 +101,9 @@ mod tests {
     #[test]
     fn task_names_cannot_break_out_of_the_page() {
         assert_eq!(escape_html("<b>&\""), "&lt;b&gt;&amp;&quot;");
-        assert_eq!(
-            script_safe(r#"{"task":"</script>"}"#),
-            r#"{"task":"<\/script>"}"#
-        );
+        let json = r#"{"task":"</script><!--"}"#;
+        assert_eq!(script_safe(json), r#"{"task":"\u003c/script>\u003c!--"}"#);
+        let back: serde_json::Value = serde_json::from_str(&script_safe(json)).unwrap();
+        assert_eq!(back["task"], "</script><!--");
     }
 }

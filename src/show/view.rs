@@ -9,12 +9,16 @@ use nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion, Vector3};
 use serde::Serialize;
 
 use super::colour::vector_colour;
+use crate::error::{Error, Result};
 use crate::modes::{Mode, mode_string};
 use crate::numeric::clean;
 use crate::plan::{MotionParams, Plan, PlanStatus, Step};
 
 /// A speed (m/s) below which a support contact counts as sticking.
 const STICKING_SPEED: f64 = 1e-9;
+/// Largest coordinate (m) a picture draws: far beyond any table, small enough that no product of
+/// coordinates overflows.
+const MAX_COORDINATE: f64 = 1e6;
 
 /// A plan as pictures show it.
 #[derive(Debug, Clone, Serialize)]
@@ -113,8 +117,11 @@ pub struct ViewSupport {
 }
 
 impl View {
-    /// The view of a plan (read with `planner::load_plan`, which checks its indices).
-    pub fn of(plan: &Plan) -> View {
+    /// The view of a plan (read with `planner::load_plan`, which checks its indices). Errors name the
+    /// field whose numbers cannot be drawn (coordinates beyond 1e6 m, a zero quaternion, a force limit
+    /// that is not positive).
+    pub fn of(plan: &Plan) -> Result<View> {
+        check_drawable(plan)?;
         let vertices = plan.object.vertices.clone();
         let mut edges: Vec<[usize; 2]> = plan
             .object
@@ -139,7 +146,7 @@ impl View {
                 .filter(|n| n.motion.index == s.motion.index);
             steps.push(view_step(s, previous, next));
         }
-        View {
+        Ok(View {
             task: plan.task.clone(),
             found: plan.status == PlanStatus::Found,
             min_stability: plan.analysis.min_stability,
@@ -151,7 +158,7 @@ impl View {
             edges,
             size,
             steps,
-        }
+        })
     }
 
     /// Index of the first step with no admissible mode vector (a failing scripted instant).
@@ -181,6 +188,62 @@ impl ViewStep {
     pub fn world_dir(&self, v: &[f64; 3]) -> Vector3<f64> {
         self.pose().rotation * Vector3::from(*v)
     }
+}
+
+/// Refuse numbers that a picture cannot draw: every coordinate within `MAX_COORDINATE`, every
+/// quaternion non-zero, forces finite and non-negative, the force limit positive.
+fn check_drawable(plan: &Plan) -> Result<()> {
+    let coordinates = |field: String, v: &[f64]| -> Result<()> {
+        match v.iter().find(|x| !(x.abs() <= MAX_COORDINATE)) {
+            Some(x) => Err(Error::invalid(
+                field,
+                format!("{x:e} m is too far to draw (limit {MAX_COORDINATE:e} m)"),
+            )),
+            None => Ok(()),
+        }
+    };
+    let m = plan.analysis.max_normal_force;
+    if !(m > 0.0 && m.is_finite()) {
+        return Err(Error::invalid(
+            "analysis.max_normal_force",
+            format!("{m} N is not a positive force limit"),
+        ));
+    }
+    for (i, v) in plan.object.vertices.iter().enumerate() {
+        coordinates(format!("object.vertices[{i}]"), v)?;
+    }
+    for (i, s) in plan.steps.iter().enumerate() {
+        coordinates(format!("steps[{i}].pose.position"), &s.pose.position)?;
+        let q = s.pose.quaternion;
+        let norm = q.iter().map(|c| c * c).sum::<f64>().sqrt();
+        if !(0.5..=2.0).contains(&norm) {
+            return Err(Error::invalid(
+                format!("steps[{i}].pose.quaternion"),
+                format!("norm {norm} is not a rotation (expected 1)"),
+            ));
+        }
+        for (k, f) in s.fingers.iter().enumerate() {
+            coordinates(format!("steps[{i}].fingers[{k}].point"), &f.point)?;
+            coordinates(format!("steps[{i}].fingers[{k}].normal"), &f.normal)?;
+        }
+        for (k, e) in s.scene.environment.iter().enumerate() {
+            coordinates(format!("steps[{i}].scene.environment[{k}].point"), &e.point)?;
+            if let Some(v) = &e.velocity {
+                coordinates(format!("steps[{i}].scene.environment[{k}].velocity"), v)?;
+            }
+        }
+        let forces = s.commanded_normal_forces.iter().flatten().flatten();
+        if let Some(f) = forces.into_iter().find(|f| !(**f >= 0.0 && f.is_finite())) {
+            return Err(Error::invalid(
+                format!("steps[{i}].commanded_normal_forces"),
+                format!("{f} N is not a force"),
+            ));
+        }
+        if let MotionParams::Rotate { center, .. } = &s.motion.params {
+            coordinates(format!("steps[{i}].motion.params.center"), center)?;
+        }
+    }
+    Ok(())
 }
 
 fn distance(a: &[f64; 3], b: &[f64; 3]) -> f64 {

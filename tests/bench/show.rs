@@ -35,9 +35,10 @@ fn main() {
             .unwrap()
             .to_string_lossy()
             .replace(".plan.json", "");
-        let (html_ms, html_len) = median_ms(|| html(&View::of(&load_plan(&path).unwrap())).len());
+        let (html_ms, html_len) =
+            median_ms(|| html(&View::of(&load_plan(&path).unwrap()).unwrap()).len());
         let (svg_ms, svg_len) =
-            median_ms(|| storyboard(&View::of(&load_plan(&path).unwrap())).len());
+            median_ms(|| storyboard(&View::of(&load_plan(&path).unwrap()).unwrap()).len());
         let (verify_ms, steps) = median_ms(|| {
             let plan = load_plan(&path).unwrap();
             assert!(verify_plan(&plan).is_empty() || plan.steps.is_empty());
