@@ -194,7 +194,7 @@ impl ViewStep {
 /// quaternion non-zero, forces finite and non-negative, the force limit positive.
 fn check_drawable(plan: &Plan) -> Result<()> {
     let coordinates = |field: String, v: &[f64]| -> Result<()> {
-        match v.iter().find(|x| !(x.abs() <= MAX_COORDINATE)) {
+        match v.iter().find(|x| x.is_nan() || x.abs() > MAX_COORDINATE) {
             Some(x) => Err(Error::invalid(
                 field,
                 format!("{x:e} m is too far to draw (limit {MAX_COORDINATE:e} m)"),
