@@ -162,7 +162,8 @@ fn malformed_plans_exit_2_with_one_line() {
     }
     // Numbers a picture cannot draw.
     let json: serde_json::Value = serde_json::from_str(&good).unwrap();
-    let edits: [(&str, fn(&mut serde_json::Value), &str); 4] = [
+    type Edit = fn(&mut serde_json::Value);
+    let edits: [(&str, Edit, &str); 4] = [
         (
             "far",
             |j| {
@@ -386,7 +387,7 @@ fn viewer_draws_the_object_and_follows_the_step_fragment() {
     graspless(&["run", &script, "-o", &plans[1]]);
     for plan in &plans {
         let plan = Path::new(plan);
-        let name = plan_name(&plan);
+        let name = plan_name(plan);
         let html = tmp(&format!("{name}.view.html"));
         show(plan, &html);
         let json: serde_json::Value =
