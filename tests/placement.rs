@@ -6,7 +6,7 @@
 mod common;
 
 use graspless::io::TaskSpec;
-use graspless::placement::{FingerSet, PlacementLimits, Placer, certify};
+use graspless::placement::{Combinations, FingerSet, PlacementLimits, Placer, certify};
 use graspless::planner::{Lattice, SearchStats, Task};
 use graspless::states::Instant;
 
@@ -15,22 +15,11 @@ fn task(name: &str, edit: impl Fn(&mut TaskSpec)) -> Task {
 }
 
 fn all_sets(n: usize, k: usize) -> Vec<FingerSet> {
-    let mut out = Vec::new();
-    let mut idx: Vec<usize> = (0..k).collect();
-    loop {
-        out.push(FingerSet(idx.iter().map(|&i| i as u16).collect()));
-        let mut d = k;
-        while d > 0 && idx[d - 1] == n - k + d - 1 {
-            d -= 1;
-        }
-        if d == 0 {
-            return out;
-        }
-        idx[d - 1] += 1;
-        for j in d..k {
-            idx[j] = idx[j - 1] + 1;
-        }
-    }
+    let sets: Vec<FingerSet> = Combinations::new(n, k)
+        .map(|c| FingerSet(c.into_iter().map(|i| i as u16).collect()))
+        .collect();
+    assert_eq!(sets.len() as u64, graspless::placement::set_count(n, k));
+    sets
 }
 
 /// The engine's verdict alone: finger rules, then every instant has an admissible mode vector.

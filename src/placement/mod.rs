@@ -27,6 +27,6 @@ mod motion_key;
 mod placer;
 
 pub use certify::{Certificate, Choice, certify};
-pub use finger_set::{FingerSet, set_count};
+pub use finger_set::{Combinations, FingerSet, set_count};
 pub use motion_key::MotionKey;
 pub use placer::{BestSet, MotionId, PlacementLimits, PlacementStats, Placer, SetRejection};

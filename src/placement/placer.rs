@@ -7,7 +7,7 @@ use std::time::Instant as Clock;
 
 use super::bound::{BoundOutcome, Cut, InstantBound};
 use super::certify::{Certificate, certify};
-use super::finger_set::FingerSet;
+use super::finger_set::{Combinations, FingerSet};
 use super::motion_key::MotionKey;
 use crate::error::Result;
 use crate::geometry::RigidObject;
@@ -351,28 +351,17 @@ impl<'a> Placer<'a> {
             top += 1;
         }
         let pool: Vec<u16> = ranked.iter().take(top).map(|r| r.1 as u16).collect();
-        let mut out = Vec::new();
-        if pool.len() < k || k == 0 {
-            return out;
+        if k == 0 {
+            return Vec::new();
         }
-        let mut idx: Vec<usize> = (0..k).collect();
-        while out.len() < n {
-            let mut set: Vec<u16> = idx.iter().map(|&i| pool[i]).collect();
-            set.sort_unstable();
-            out.push(FingerSet(set));
-            let mut d = k;
-            while d > 0 && idx[d - 1] == pool.len() - k + d - 1 {
-                d -= 1;
-            }
-            if d == 0 {
-                break;
-            }
-            idx[d - 1] += 1;
-            for j in d..k {
-                idx[j] = idx[j - 1] + 1;
-            }
-        }
-        out
+        Combinations::new(pool.len(), k)
+            .take(n)
+            .map(|idx| {
+                let mut set: Vec<u16> = idx.iter().map(|&i| pool[i]).collect();
+                set.sort_unstable();
+                FingerSet(set)
+            })
+            .collect()
     }
 
     /// Run the mode engine on motion `m` with `set`, recording the motion's best set, and say

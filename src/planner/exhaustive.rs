@@ -11,7 +11,7 @@ use super::rejection::SearchStats;
 use super::task::Task;
 use crate::error::Result;
 use crate::modes::Mode;
-use crate::placement::{Choice, FingerSet, MotionKey, certify};
+use crate::placement::{Choice, Combinations, FingerSet, MotionKey, certify};
 use crate::states::Motion;
 use crate::states::{FingerPlacement, Instant};
 
@@ -57,20 +57,9 @@ pub struct ExhaustiveResult {
 }
 
 fn combinations(n: usize, k: usize) -> Vec<FingerSet> {
-    fn rec(start: usize, n: usize, k: usize, cur: &mut Vec<u16>, out: &mut Vec<FingerSet>) {
-        if cur.len() == k {
-            out.push(FingerSet(cur.clone()));
-            return;
-        }
-        for i in start..n {
-            cur.push(i as u16);
-            rec(i + 1, n, k, cur, out);
-            cur.pop();
-        }
-    }
-    let mut out = Vec::new();
-    rec(0, n, k, &mut Vec::with_capacity(k), &mut out);
-    out
+    Combinations::new(n, k)
+        .map(|c| FingerSet(c.into_iter().map(|i| i as u16).collect()))
+        .collect()
 }
 
 /// Per final mode vector of a motion with `set`, the fewest switches from `start` and the choices.
