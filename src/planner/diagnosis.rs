@@ -183,12 +183,8 @@ pub fn diagnose(
         ),
     ));
     for (params, limitation, change) in changes {
-        let mut what_if = Placer::new(
-            &task.object,
+        let mut what_if = task.placer(
             params,
-            &task.candidates,
-            task.finger_count,
-            task.min_stability,
             PlacementLimits {
                 max_set_checks: 20_000,
                 deadline: std::time::Instant::now().checked_add(std::time::Duration::from_secs(20)),

@@ -142,12 +142,8 @@ impl<'a> Search<'a> {
     pub fn new(task: &'a Task) -> Search<'a> {
         let deadline = std::time::Instant::now()
             .checked_add(std::time::Duration::from_secs_f64(task.time_limit));
-        let placer = Placer::new(
-            &task.object,
+        let placer = task.placer(
             task.params,
-            &task.candidates,
-            task.finger_count,
-            task.min_stability,
             PlacementLimits {
                 max_set_checks: task.max_set_checks,
                 deadline,

@@ -5,6 +5,7 @@ use std::path::Path;
 use crate::error::{Error, Result};
 use crate::geometry::RigidObject;
 use crate::io::{TaskPlacement, TaskSpec, load_object, parse, read_text};
+use crate::placement::{PlacementLimits, Placer};
 use crate::plan::{place_fingers, resolve_face};
 use crate::states::{ContactParams, FingerPlacement, finger_candidates};
 use crate::validate::{in_range, nonneg};
@@ -129,6 +130,19 @@ fn in_workspace(field: &str, p: [f64; 2], w: f64) -> Result<[f64; 2]> {
 }
 
 impl Task {
+    /// The placement module for this task's object, candidates, finger count and required stability,
+    /// with contact parameters `params` (the task's own, or a what-if variant) and `limits`.
+    pub fn placer(&self, params: ContactParams, limits: PlacementLimits) -> Placer<'_> {
+        Placer::new(
+            &self.object,
+            params,
+            &self.candidates,
+            self.finger_count,
+            self.min_stability,
+            limits,
+        )
+    }
+
     /// Load and validate a task file.
     pub fn load(path: &Path) -> Result<Task> {
         let spec: TaskSpec = parse(path, &read_text(path)?)?;
