@@ -361,6 +361,51 @@ fn open(chrome: &Path, url: &str, shot: &Path) -> (Pixmap, String) {
     )
 }
 
+/// Playing moves the object between steps along the screw joining their poses: a tumble turns about
+/// its edge, a pivot about its vertex, so no hull vertex dips below the table on the way (a straight
+/// blend of position and orientation would sink a 90-degree tumble by a third of its size).
+#[test]
+fn playing_never_sinks_the_object_into_the_table() {
+    let Some(chrome) = chromium() else { return };
+    for name in [
+        "tumble_then_slide",
+        "pivot_walk",
+        "tall_box_end_over_end",
+        "wedge_flip",
+    ] {
+        let plan = PathBuf::from(format!(
+            "{}/plans/{name}.plan.json",
+            env!("CARGO_MANIFEST_DIR")
+        ));
+        let html = show(&plan, &tmp(&format!("{name}.play.html")));
+        // Sample 20 fractions between every pair of steps and record the lowest vertex height.
+        let probe = r#"<script>
+window.addEventListener('load', () => {
+  const v = window.grasplessViewer;
+  let low = Infinity;
+  for (let i = 0; i + 1 < v.steps; i++) for (let k = 0; k <= 20; k++) low = Math.min(low, v.lowestAt(i, k / 20));
+  document.body.dataset.lowest = String(low / v.size);
+});
+</script></body>"#;
+        let page = tmp(&format!("{name}.probe.html"));
+        std::fs::write(&page, html.replace("</body>", probe)).unwrap();
+        let (_, dom) = open(
+            &chrome,
+            &format!("file://{}", page.display()),
+            &tmp(&format!("{name}.probe.png")),
+        );
+        let lowest: f64 = body_attr(&dom, "data-lowest")
+            .unwrap_or_else(|| panic!("{name}: the probe did not run"))
+            .parse()
+            .unwrap();
+        assert!(
+            lowest > -1e-6,
+            "{name}: a vertex reaches {lowest} object sizes below the table"
+        );
+        assert_eq!(body_attr(&dom, "data-errors"), Some("0"), "{name}");
+    }
+}
+
 fn body_attr<'a>(dom: &'a str, name: &str) -> Option<&'a str> {
     let body = &dom[dom.find("<body")?..];
     let body = &body[..body.find('>')?];

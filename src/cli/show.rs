@@ -31,21 +31,35 @@ pub(crate) struct ShowArgs {
 }
 
 fn format_of(args: &ShowArgs) -> Result<Format> {
-    if let Some(f) = args.format {
-        return Ok(f);
-    }
     let ext = args
         .output
         .extension()
         .and_then(|e| e.to_str())
         .map(str::to_ascii_lowercase);
-    match ext.as_deref() {
-        Some("html" | "htm") => Ok(Format::Html),
-        Some("svg") => Ok(Format::Svg),
-        _ => bail!(
+    let by_extension = match ext.as_deref() {
+        Some("html" | "htm") => Some(Format::Html),
+        Some("svg") => Some(Format::Svg),
+        _ => None,
+    };
+    match (args.format, by_extension) {
+        (Some(f), Some(e)) if f != e => bail!(
+            "{}: the extension says {} but --format says {}",
+            args.output.display(),
+            name(e),
+            name(f)
+        ),
+        (Some(f), _) | (None, Some(f)) => Ok(f),
+        (None, None) => bail!(
             "{}: cannot tell the picture from the extension (use .html or .svg, or --format)",
             args.output.display()
         ),
+    }
+}
+
+fn name(f: Format) -> &'static str {
+    match f {
+        Format::Html => "html",
+        Format::Svg => "svg",
     }
 }
 
@@ -55,6 +69,12 @@ fn write(path: &Path, text: &str) -> Result<()> {
 
 pub(crate) fn run(args: &ShowArgs) -> Result<Outcome> {
     let format = format_of(args)?;
+    if args.plan.extension().is_some_and(|e| e == "toml") {
+        bail!(
+            "{}: this is a task or script (TOML); `show` draws the plan file (JSON) that `plan` or `run` writes",
+            args.plan.display()
+        );
+    }
     let plan = load_plan(&args.plan)?;
     let view = View::of(&plan).map_err(|e| e.in_file(&args.plan))?;
     let text = match format {
@@ -62,9 +82,17 @@ pub(crate) fn run(args: &ShowArgs) -> Result<Outcome> {
         Format::Svg => storyboard(&view),
     };
     write(&args.output, &text)?;
-    let failing = view
-        .failing_step()
-        .map_or(String::new(), |i| format!("; step {i} fails (marked)"));
+    let failing: Vec<String> = view
+        .steps
+        .iter()
+        .filter(|s| s.stability.is_none())
+        .map(|s| s.index.to_string())
+        .collect();
+    let failing = match failing.len() {
+        0 => String::new(),
+        1 => format!("; step {} fails (marked)", failing[0]),
+        _ => format!("; steps {} fail (marked)", failing.join(", ")),
+    };
     eprintln!(
         "{}: {} steps drawn ({:.0} KB){failing}",
         args.output.display(),

@@ -1,11 +1,13 @@
 //! The storyboard: one SVG with a panel per motion of a plan, in the fixed oblique view of
 //! [`Projection`]. In each panel the object is drawn solid at the motion's first instant (only the
-//! faces turned to the viewer, so hidden faces never show), the later instants and the end pose as
-//! ghosted outlines; fingers are coloured by mode (a finger on a face turned away is a dashed ring), force
-//! fingers carry an arrow proportional to the commanded normal force with its value; support
-//! contacts show sticking or sliding; the motion's direction or turning edge is marked. Under each
-//! panel: the primitive, the steps, the stability range against the required one, the modes along
-//! the motion (one colour chip per instant) and the mode switches. Panels wrap three to a row.
+//! faces turned to the viewer, so hidden faces never show), up to a dozen later instants and the end
+//! pose as ghosted outlines; fingers are coloured by mode (a finger on a face turned away is a dashed
+//! ring), force fingers carry an arrow proportional to the commanded normal force with its value;
+//! support contacts show sticking or sliding; the motion's direction or turning edge is marked. Labels
+//! are placed where they overlap nothing already drawn and stay inside their panel. Under each panel:
+//! the motion (numbered from 0, as in the plan file), the steps, the stability range against the
+//! required one, the modes along the motion (one colour strip per instant) and the mode switches.
+//! Panels wrap three to a row.
 
 use std::fmt::Write;
 
@@ -24,11 +26,16 @@ const TEXT_H: f64 = 100.0;
 const MARGIN: f64 = 16.0;
 const HEADER_H: f64 = 92.0;
 const FONT: &str = "DejaVu Sans, Helvetica, Arial, sans-serif";
+/// Later instants drawn as outlines per panel, at most (evenly spread over the motion).
+const MAX_GHOSTS: usize = 12;
+/// Width (px) of one character of the 11 px labels, a little more than DejaVu Sans needs.
+const CHAR_W: f64 = 6.6;
 
 /// The storyboard of `view` as an SVG document.
 pub fn storyboard(view: &View) -> String {
     let motions = group_motions(&view.steps);
-    let columns = motions.len().clamp(1, COLUMNS);
+    // At least two panels wide, so that the title, the legend and a lone panel fit.
+    let columns = motions.len().clamp(2, COLUMNS);
     let rows = motions.len().div_ceil(COLUMNS).max(1);
     let width = MARGIN * 2.0 + PANEL_W * columns as f64;
     let height = HEADER_H + rows as f64 * (DRAW_H + TEXT_H) + MARGIN;
@@ -42,8 +49,8 @@ pub fn storyboard(view: &View) -> String {
     if motions.is_empty() {
         let _ = writeln!(
             svg,
-            r#"<text x="{MARGIN}" y="{:.0}" fill="{}">This plan has no steps: no plan was found.</text>"#,
-            HEADER_H + 30.0,
+            r#"<text x="{MARGIN}" y="{:.0}" fill="{}">This plan has no steps: no plan was found, so there is nothing to draw.</text>"#,
+            HEADER_H + 24.0,
             FAIL.hex()
         );
     }
@@ -91,6 +98,7 @@ fn header(svg: &mut String, view: &View, width: f64) {
     let items = [
         (POSITION, "position finger"),
         (FORCE, "force finger, arrow = commanded force"),
+        (NONE, "no admissible modes"),
         (STICKING, "sticking support"),
         (SLIDING, "sliding support"),
         (MOTION, "motion / turning edge"),
@@ -139,11 +147,77 @@ fn path(points: &[(f64, f64)], close: bool) -> String {
     d
 }
 
+/// Boxes (px) already taken in a panel, and the panel's drawing area: labels go where they overlap
+/// neither, or are left out.
+struct Labels {
+    area: (f64, f64, f64, f64),
+    taken: Vec<(f64, f64, f64, f64)>,
+}
+
+impl Labels {
+    fn new(x: f64, y: f64, w: f64, h: f64) -> Labels {
+        Labels {
+            area: (x, y, x + w, y + h),
+            taken: Vec::new(),
+        }
+    }
+
+    /// Mark a box (centre, half sizes) as taken.
+    fn take(&mut self, (cx, cy): (f64, f64), hw: f64, hh: f64) {
+        self.taken.push((cx - hw, cy - hh, cx + hw, cy + hh));
+    }
+
+    /// Where a `text` of `size` px fits near `at`: the top-left of the first free spot (above,
+    /// below, right, left, then farther out), which is taken.
+    fn place(&mut self, at: (f64, f64), text: &str, size: f64) -> Option<(f64, f64)> {
+        let w = CHAR_W * size / 11.0 * text.chars().count() as f64;
+        let h = size + 1.0;
+        let offsets = [(0.0, -1.0), (0.0, 1.0), (1.0, 0.0), (-1.0, 0.0)];
+        for ring in [8.0, 18.0, 30.0] {
+            for (dx, dy) in offsets {
+                let x0 = at.0 + dx * ring - w / 2.0 + dx * w / 2.0;
+                let y0 = at.1 + dy * ring - h / 2.0 + dy * h / 2.0;
+                let b = (x0, y0, x0 + w, y0 + h);
+                let inside = b.0 >= self.area.0
+                    && b.1 >= self.area.1
+                    && b.2 <= self.area.2
+                    && b.3 <= self.area.3;
+                let free = self
+                    .taken
+                    .iter()
+                    .all(|t| b.2 <= t.0 || t.2 <= b.0 || b.3 <= t.1 || t.3 <= b.1);
+                if inside && free {
+                    self.taken.push(b);
+                    return Some((x0, y0));
+                }
+            }
+        }
+        None
+    }
+}
+
+/// Force arrows are this many object sizes long at the force limit (as in the viewer).
+const ARROW_AT_LIMIT: f64 = 0.6;
+
+/// Where a force finger's arrow starts (world): `len` before the contact along the inward normal.
+fn arrow_tail(view: &View, s: &ViewStep, k: usize) -> Option<Vector3<f64>> {
+    let f = &s.fingers[k];
+    let force = f.force.filter(|_| f.mode == Some(Mode::Force))?;
+    let len = (ARROW_AT_LIMIT * view.size * force / view.max_normal_force).max(0.08 * view.size);
+    Some(s.world(&f.point) - s.world_dir(&f.normal) * len)
+}
+
 fn panel(svg: &mut String, view: &View, range: std::ops::Range<usize>, x: f64, y: f64) {
     let steps = &view.steps[range.clone()];
     let first = &steps[0];
-    // The poses drawn: every instant of the motion and the pose it ends in (the next step).
-    let mut poses: Vec<&ViewStep> = steps.iter().collect();
+    // The poses drawn: the first instant, up to MAX_GHOSTS later ones, and the end pose (the next
+    // step).
+    let later = steps.len() - 1;
+    let stride = later.div_ceil(MAX_GHOSTS).max(1);
+    let mut poses: Vec<&ViewStep> = steps.iter().step_by(stride).collect();
+    if stride > 1 && later % stride != 0 {
+        poses.push(&steps[later]);
+    }
     if let Some(end) = view.steps.get(range.end) {
         poses.push(end);
     }
@@ -167,9 +241,12 @@ fn panel(svg: &mut String, view: &View, range: std::ops::Range<usize>, x: f64, y
         Vector3::new(hi.0 + pad, hi.1 + pad, 0.0),
         Vector3::new(lo.0 - pad, hi.1 + pad, 0.0),
     ];
+    // Fit every pose, the table and the force arrows of the solid instant.
     let mut extent: Vec<Vector3<f64>> = world.iter().flatten().copied().collect();
     extent.extend(table);
-    let proj = Projection::fit(&extent, (x + 14.0, y + 10.0, PANEL_W - 28.0, DRAW_H - 40.0));
+    extent.extend((0..first.fingers.len()).filter_map(|k| arrow_tail(view, first, k)));
+    let frame = (x + 24.0, y + 22.0, PANEL_W - 48.0, DRAW_H - 60.0);
+    let proj = Projection::fit(&extent, frame);
     let failing = steps.iter().any(|s| s.stability.is_none());
     let _ = writeln!(
         svg,
@@ -191,7 +268,7 @@ fn panel(svg: &mut String, view: &View, range: std::ops::Range<usize>, x: f64, y
         r##"<path d="{}" fill="#eef1f4" stroke="#b9c2cc"/>"##,
         path(&t, true)
     );
-    scale_bar(svg, &proj, view.size, x + 14.0, y + DRAW_H - 20.0);
+    scale_bar(svg, &proj, x + 14.0, y + DRAW_H - 20.0);
     // Ghosts: later instants and the end pose, outlines of their visible faces.
     for (k, w) in world.iter().enumerate().skip(1) {
         let last = k + 1 == world.len();
@@ -206,7 +283,8 @@ fn panel(svg: &mut String, view: &View, range: std::ops::Range<usize>, x: f64, y
         );
     }
     faces(svg, view, &proj, &world[0], true, 1.0, false);
-    marks(svg, view, &proj, first);
+    let mut labels = Labels::new(x + 8.0, y + 6.0, PANEL_W - 16.0, DRAW_H - 30.0);
+    marks(svg, view, &proj, first, &mut labels);
     caption(svg, view, steps, x, y + DRAW_H);
     svg.push_str("</g>\n");
 }
@@ -274,8 +352,9 @@ fn visible_faces(
         .collect()
 }
 
-/// Fingers, force arrows, supports and the motion's direction or edge at step `s`.
-fn marks(svg: &mut String, view: &View, proj: &Projection, s: &ViewStep) {
+/// Fingers, force arrows, supports and the motion's direction or edge at step `s`; then the labels
+/// (force values first, finger names after) where `labels` finds room.
+fn marks(svg: &mut String, view: &View, proj: &Projection, s: &ViewStep, labels: &mut Labels) {
     let r = 5.0;
     for c in &s.supports {
         let (px, py) = proj.screen(&s.world(&c.point));
@@ -319,6 +398,7 @@ fn marks(svg: &mut String, view: &View, proj: &Projection, s: &ViewStep) {
         let to = proj.screen(&(c + Vector3::from(d) * 0.75 * view.size));
         arrow(svg, from, to, &MOTION.hex(), 3.0);
     }
+    let mut texts: Vec<((f64, f64), String, Option<String>)> = Vec::new();
     if let (Some(centre), Some(turn)) = (s.center, s.turn_deg) {
         let pts: Vec<(f64, f64)> = turn_arc(centre, s.position, turn, 0.8 * view.size)
             .iter()
@@ -337,24 +417,23 @@ fn marks(svg: &mut String, view: &View, proj: &Projection, s: &ViewStep) {
             &MOTION.hex(),
             2.5,
         );
+        texts.push((
+            pts[pts.len() / 2],
+            format!("{turn:+.1} deg"),
+            Some(MOTION.hex()),
+        ));
     }
+    let mut names = Vec::new();
     for (k, f) in s.fingers.iter().enumerate() {
         let p = s.world(&f.point);
-        let inward = s.world_dir(&f.normal);
-        let hidden = !proj.faces_viewer(&-inward);
+        let hidden = !proj.faces_viewer(&-s.world_dir(&f.normal));
         let (px, py) = proj.screen(&p);
         let colour = f.mode.map_or(NONE, mode_colour).hex();
-        if let (Some(Mode::Force), Some(force)) = (f.mode, f.force) {
-            let len = (0.6 * view.size * force / view.max_normal_force).max(0.08 * view.size);
-            let tail = proj.screen(&(p - inward * len));
+        if let (Some(tail), Some(force)) = (arrow_tail(view, s, k), f.force) {
+            let tail = proj.screen(&tail);
             arrow(svg, tail, (px, py), &FORCE.hex(), 2.5);
-            let _ = writeln!(
-                svg,
-                r#"<text x="{:.1}" y="{:.1}" font-size="11" fill="{}" text-anchor="middle" stroke="white" stroke-width="3" paint-order="stroke">{force:.2} N</text>"#,
-                tail.0,
-                tail.1 - 5.0,
-                FORCE.hex()
-            );
+            labels.take(tail, 3.0, 3.0);
+            texts.push((tail, format!("{force:.3} N"), Some(FORCE.hex())));
         }
         // A finger on a face turned away is a dashed ring in its colour; a visible one a filled dot.
         let _ = if hidden {
@@ -368,13 +447,20 @@ fn marks(svg: &mut String, view: &View, proj: &Projection, s: &ViewStep) {
                 r#"<circle cx="{px:.1}" cy="{py:.1}" r="{r}" fill="{colour}" stroke="white" stroke-width="1.5"/>"#
             )
         };
-        let _ = writeln!(
-            svg,
-            r##"<text x="{:.1}" y="{:.1}" font-size="10" fill="#223">f{}</text>"##,
-            px + 6.0,
-            py + 11.0,
-            k + 1
-        );
+        labels.take((px, py), r + 1.0, r + 1.0);
+        names.push(((px, py), format!("f{k}"), None));
+    }
+    for (at, text, colour) in texts.into_iter().chain(names) {
+        let size = if colour.is_some() { 11.0 } else { 10.0 };
+        if let Some((tx, ty)) = labels.place(at, &text, size) {
+            let _ = writeln!(
+                svg,
+                r##"<text x="{tx:.1}" y="{:.1}" font-size="{size}" fill="{}" stroke="white" stroke-width="3" paint-order="stroke">{}</text>"##,
+                ty + size - 1.0,
+                colour.as_deref().unwrap_or("#223"),
+                escape_html(&text)
+            );
+        }
     }
 }
 
@@ -422,19 +508,22 @@ fn arrow(svg: &mut String, from: (f64, f64), to: (f64, f64), colour: &str, width
     );
 }
 
-/// A horizontal bar of a round length near a third of the object's size, with its length.
-fn scale_bar(svg: &mut String, proj: &Projection, size: f64, x: f64, y: f64) {
-    let raw = size / 3.0;
+/// A horizontal bar of a round length about 60 px long on this panel, with its length.
+fn scale_bar(svg: &mut String, proj: &Projection, x: f64, y: f64) {
+    // Pixels per metre along the world x axis, which is what the bar measures.
+    let a = proj.screen(&Vector3::zeros());
+    let b = proj.screen(&Vector3::new(1.0, 0.0, 0.0));
+    let per_m = ((b.0 - a.0).powi(2) + (b.1 - a.1).powi(2))
+        .sqrt()
+        .max(1e-12);
+    let raw = 60.0 / per_m;
     let p10 = 10f64.powf(raw.log10().floor());
     let len = [1.0, 2.0, 5.0, 10.0]
         .iter()
         .map(|m| m * p10)
         .rfind(|&l| l <= raw)
         .unwrap_or(p10);
-    // Measured along the world x axis, whose screen length is what the bar shows.
-    let a = proj.screen(&Vector3::zeros());
-    let b = proj.screen(&Vector3::new(len, 0.0, 0.0));
-    let px = ((b.0 - a.0).powi(2) + (b.1 - a.1).powi(2)).sqrt();
+    let px = len * per_m;
     let text = if len >= 1.0 {
         format!("{len} m along x")
     } else if len >= 0.01 {
@@ -454,7 +543,7 @@ fn scale_bar(svg: &mut String, proj: &Projection, size: f64, x: f64, y: f64) {
 fn caption(svg: &mut String, view: &View, steps: &[ViewStep], x: f64, y: f64) {
     let first = &steps[0];
     let last = &steps[steps.len() - 1];
-    let title = format!("{}. {}", first.motion + 1, first.primitive);
+    let title = format!("motion {} · {}", first.motion, first.primitive);
     let range = if steps.len() == 1 {
         format!("step {}", first.index)
     } else {
@@ -490,18 +579,21 @@ fn caption(svg: &mut String, view: &View, steps: &[ViewStep], x: f64, y: f64) {
             escape_html(text)
         );
     }
-    // Modes along the motion: one chip per instant, its vector's colour and letters when they change.
-    let mut cx = x + 14.0;
+    // Modes along the motion: a strip per instant in its vector's colour, the letters of each new
+    // vector over its first strip when they fit.
+    let strip_w = (PANEL_W - 28.0) / steps.len() as f64;
     let cy = y + 46.0;
-    let chip_w = ((PANEL_W - 40.0) / steps.len() as f64).clamp(4.0, 44.0);
-    let mut previous: Option<&str> = None;
-    for s in steps {
+    let letters_w = |m: &str| CHAR_W * 10.0 / 11.0 * m.chars().count() as f64 + 4.0;
+    let mut free_from = f64::NEG_INFINITY;
+    for (i, s) in steps.iter().enumerate() {
+        let cx = x + 14.0 + i as f64 * strip_w;
         let _ = writeln!(
             svg,
-            r##"<rect x="{cx:.1}" y="{cy:.1}" width="{:.1}" height="14" fill="{}" stroke="white"/>"##,
-            chip_w, s.colour
+            r##"<rect x="{cx:.2}" y="{cy:.1}" width="{:.2}" height="14" fill="{}"/>"##,
+            strip_w, s.colour
         );
-        if previous != Some(s.modes.as_str()) && chip_w >= 20.0 {
+        let new = i == 0 || steps[i - 1].modes != s.modes;
+        if new && cx >= free_from && cx + letters_w(&s.modes) <= x + PANEL_W - 14.0 {
             let _ = writeln!(
                 svg,
                 r##"<text x="{:.1}" y="{:.1}" font-size="10" font-family="DejaVu Sans Mono, monospace">{}</text>"##,
@@ -509,37 +601,48 @@ fn caption(svg: &mut String, view: &View, steps: &[ViewStep], x: f64, y: f64) {
                 cy + 11.0,
                 escape_html(&s.modes)
             );
+            free_from = cx + letters_w(&s.modes);
         }
-        previous = Some(s.modes.as_str());
-        cx += chip_w;
     }
     let switches: Vec<String> = steps
         .iter()
         .filter(|s| !s.switched.is_empty())
         .map(|s| {
-            let who: Vec<String> = s.switched.iter().map(|k| format!("f{}", k + 1)).collect();
+            let who: Vec<String> = s.switched.iter().map(|k| format!("f{k}")).collect();
             format!("{} at step {}", who.join(" "), s.index)
         })
         .collect();
-    let (text, colour) = match steps.iter().find(|s| s.stability.is_none()) {
-        Some(s) => (
-            format!("fails at step {}: no admissible mode vector", s.index),
+    let failing: Vec<String> = steps
+        .iter()
+        .filter(|s| s.stability.is_none())
+        .map(|s| s.index.to_string())
+        .collect();
+    let (text, colour) = if !failing.is_empty() {
+        (
+            format!(
+                "fails at step{} {}: no admissible mode vector",
+                if failing.len() == 1 { "" } else { "s" },
+                failing.join(", ")
+            ),
             FAIL.hex(),
-        ),
-        None if switches.is_empty() => (
+        )
+    } else if switches.is_empty() {
+        (
             format!("modes {} · no mode switch", first.modes),
             "#334".to_string(),
-        ),
-        None => (
+        )
+    } else {
+        (
             format!("mode switches: {}", switches.join(", ")),
             "#334".to_string(),
-        ),
+        )
     };
     let _ = writeln!(
         svg,
-        r#"<text x="{:.1}" y="{:.1}" fill="{colour}">{}</text>"#,
+        r#"<text x="{:.1}" y="{:.1}" fill="{colour}" font-size="{}">{}</text>"#,
         x + 14.0,
         cy + 30.0,
+        if text.chars().count() > 50 { 10 } else { 12 },
         escape_html(&text)
     );
 }

@@ -13,6 +13,7 @@ use crate::error::{Error, Result};
 use crate::modes::{Mode, mode_string};
 use crate::numeric::clean;
 use crate::plan::{MotionParams, Plan, PlanStatus, Step};
+use crate::states::SupportKind;
 
 /// A speed (m/s) below which a support contact counts as sticking.
 const STICKING_SPEED: f64 = 1e-9;
@@ -62,6 +63,13 @@ pub struct ViewStep {
     pub primitive: &'static str,
     /// The motion's parameters in words (as the step table prints them).
     pub label: String,
+    /// The instant's angle in its motion (deg; a tumble's or tilt's rolling angle so far).
+    pub angle_deg: f64,
+    /// The kind of contacts of the instant (the step table's primitive column: a pivot's and a
+    /// lowering's tilt instants are `tumble`).
+    pub contacts: &'static str,
+    /// What touches the table: `face`, `edge` or `vertex`.
+    pub support: &'static str,
     /// Centre of mass in the world (m).
     pub position: [f64; 3],
     /// Orientation `[w, x, y, z]`.
@@ -160,11 +168,6 @@ impl View {
             steps,
         })
     }
-
-    /// Index of the first step with no admissible mode vector (a failing scripted instant).
-    pub fn failing_step(&self) -> Option<usize> {
-        self.steps.iter().position(|s| s.stability.is_none())
-    }
 }
 
 impl ViewStep {
@@ -213,6 +216,44 @@ fn check_drawable(plan: &Plan) -> Result<()> {
         coordinates(format!("object.vertices[{i}]"), v)?;
     }
     for (i, s) in plan.steps.iter().enumerate() {
+        let field = |f: &str| format!("steps[{i}].{f}");
+        if s.index != i {
+            return Err(Error::invalid(
+                field("index"),
+                format!("is {} (expected {i})", s.index),
+            ));
+        }
+        if s.motion.instant >= s.motion.instants {
+            return Err(Error::invalid(
+                field("motion.instant"),
+                format!(
+                    "instant {} of {} does not exist",
+                    s.motion.instant, s.motion.instants
+                ),
+            ));
+        }
+        let n = s.fingers.len();
+        let lengths = [
+            ("modes", s.modes.as_ref().map(Vec::len)),
+            (
+                "commanded_normal_forces",
+                s.commanded_normal_forces.as_ref().map(Vec::len),
+            ),
+        ];
+        for (name, len) in lengths {
+            if let Some(len) = len.filter(|&l| l != n) {
+                return Err(Error::invalid(
+                    field(name),
+                    format!("has {len} entries for {n} fingers"),
+                ));
+            }
+        }
+        if s.modes.is_some() != s.stability.is_some() {
+            return Err(Error::invalid(
+                field("stability"),
+                "is given without modes, or modes without it",
+            ));
+        }
         coordinates(format!("steps[{i}].pose.position"), &s.pose.position)?;
         let q = s.pose.quaternion;
         let norm = q.iter().map(|c| c * c).sum::<f64>().sqrt();
@@ -285,6 +326,13 @@ fn view_step(s: &Step, previous: Option<&Vec<Mode>>, next: Option<&Step>) -> Vie
         instants: s.motion.instants,
         primitive: s.motion.params.name(),
         label: s.motion.params.summary(),
+        angle_deg: s.motion.angle_deg,
+        contacts: s.primitive.name(),
+        support: match s.support.kind {
+            SupportKind::Face => "face",
+            SupportKind::Edge => "edge",
+            SupportKind::Vertex => "vertex",
+        },
         position: s.pose.position,
         quaternion: s.pose.quaternion,
         fingers,

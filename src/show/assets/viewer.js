@@ -1,7 +1,9 @@
 // graspless plan viewer. Reads the plan view (JSON in #plan-data) and draws it with three.js:
 // the table, the object in its pose, fingers coloured by mode with force arrows, support contacts,
 // the motion; a step slider, play/pause, a stability chart and a table of steps. `#step=N` selects
-// step N. World frame: z up, the table is z = 0, lengths in metres.
+// step N (without it: the first failing step, else step 0). World frame: z up, the table is z = 0,
+// lengths in metres. Steps, motions and fingers are numbered from 0, as in the plan file and the
+// step table of `graspless plan` / `run`.
 (function () {
   'use strict';
   const errors = [];
@@ -24,14 +26,24 @@
   const n = steps.length;
   const $ = (id) => document.getElementById(id);
   const fmt = (v, d) => (v === null || v === undefined ? '-' : v.toFixed(d));
+  // Largest and smallest of long arrays without spreading them into arguments (a plan may have
+  // more steps than a call may have arguments).
+  const maxOf = (xs, init) => xs.reduce((m, x) => (x > m ? x : m), init);
+  const minOf = (xs, init) => xs.reduce((m, x) => (x < m ? x : m), init);
+  const firstFail = steps.findIndex((s) => s.stability === null);
 
   // ---------- side panel: status, table of steps ----------
   $('title').textContent = D.task;
-  $('summary').textContent =
-    (D.found ? 'plan found' : 'no plan') + ' · ' + n + ' steps · cost ' + fmt(D.cost, 3) +
-    ' · ' + D.mode_switches + ' mode switches · min stability ' + fmt(D.min_stability, 3);
+  const achieved = steps.some((s) => s.stability === null) ? null : minOf(steps.map((s) => s.stability), Infinity);
+  $('summary').textContent = n === 0
+    ? 'no plan: the planner found none, so there are no steps to show (the object is drawn alone)'
+    : (D.found ? 'plan found' : 'no plan') + ' · ' + n + ' steps · cost ' + fmt(D.cost, 3) + ' · ' +
+      D.mode_switches + ' mode switches · stability ' + (achieved === null ? 'none at ' +
+      steps.filter((s) => s.stability === null).length + ' steps' : 'at least ' + achieved.toFixed(3)) +
+      ' (required ' + D.min_stability + ')';
   if (!D.found) $('summary').classList.add('fail');
   $('slider').max = String(Math.max(0, n - 1));
+  for (const id of ['prev', 'next', 'play', 'slider']) $(id).disabled = n === 0;
 
   const chip = (s) => {
     const span = document.createElement('span');
@@ -41,24 +53,27 @@
     return span;
   };
   const forcesText = (s) =>
-    s.fingers.map((f) => (f.force === null ? '-' : f.force.toFixed(2))).join(' ');
+    s.fingers.map((f) => (f.force === null ? '-' : f.force.toFixed(3))).join(' ');
+  // The motion as the step table prints it: index, primitive, parameters, angle, (k+1/K).
+  const motionText = (s) =>
+    s.motion + ' ' + s.primitive + (s.label ? ' ' + s.label : '') +
+    (Math.abs(s.angle_deg) > 1e-9 && s.instant > 0 && s.instant + 1 < s.instants ? ', at ' + s.angle_deg.toFixed(1) + ' deg' : '') +
+    ' (' + (s.instant + 1) + '/' + s.instants + ')';
   const tbody = $('steps').querySelector('tbody');
   const rows = steps.map((s, i) => {
     const tr = document.createElement('tr');
-    const cells = [String(i), String(s.motion + 1), s.primitive, s.instant + '/' + s.instants];
-    for (const c of cells) {
+    const cell = (text) => {
       const td = document.createElement('td');
-      td.textContent = c;
+      if (typeof text === 'string') td.textContent = text; else td.appendChild(text);
       tr.appendChild(td);
-    }
-    const tm = document.createElement('td');
-    tm.appendChild(chip(s));
-    tr.appendChild(tm);
-    for (const c of [forcesText(s), fmt(s.stability, 3), s.switched.length ? String(s.switched.length) : '']) {
-      const td = document.createElement('td');
-      td.textContent = c;
-      tr.appendChild(td);
-    }
+      return td;
+    };
+    cell(String(i));
+    cell(s.motion + ' ' + s.primitive + ' ' + (s.instant + 1) + '/' + s.instants).title = motionText(s);
+    cell(chip(s));
+    cell(forcesText(s));
+    cell(fmt(s.stability, 3));
+    cell(s.switched.length ? String(s.switched.length) : '');
     if (s.stability === null) tr.classList.add('fail');
     tr.addEventListener('click', () => go(i));
     tbody.appendChild(tr);
@@ -67,12 +82,18 @@
 
   // ---------- stability chart ----------
   const chart = $('chart');
-  const zTop = Math.max(D.min_stability, ...steps.map((s) => s.stability || 0)) * 1.15 || 1;
-  const chartX = (i) => 34 + (n > 1 ? (i / (n - 1)) : 0.5) * (chart.width - 44);
-  const chartY = (z) => chart.height - 18 - (z / zTop) * (chart.height - 30);
+  const dpr = window.devicePixelRatio || 1;
+  const CW = chart.clientWidth || 400, CH = chart.clientHeight || 140;
+  chart.width = Math.round(CW * dpr);
+  chart.height = Math.round(CH * dpr);
+  const zTop = maxOf(steps.map((s) => s.stability || 0), D.min_stability) * 1.15 || 1;
+  const X0 = 34, X1 = CW - 8;
+  const chartX = (i) => X0 + (n > 1 ? i / (n - 1) : 0.5) * (X1 - X0);
+  const chartY = (z) => CH - 18 - (z / zTop) * (CH - 30);
   function drawChart(current) {
     const g = chart.getContext('2d');
-    g.clearRect(0, 0, chart.width, chart.height);
+    g.setTransform(dpr, 0, 0, dpr, 0, 0);
+    g.clearRect(0, 0, CW, CH);
     const half = n > 1 ? (chartX(1) - chartX(0)) / 2 : 10;
     steps.forEach((s, i) => {
       g.globalAlpha = 0.35;
@@ -83,26 +104,38 @@
     g.strokeStyle = '#444';
     g.lineWidth = 1;
     g.beginPath();
-    g.moveTo(34, chartY(zTop));
-    g.lineTo(34, chartY(0));
-    g.lineTo(chart.width - 6, chartY(0));
+    g.moveTo(X0, chartY(zTop));
+    g.lineTo(X0, chartY(0));
+    g.lineTo(X1, chartY(0));
     g.stroke();
     g.fillStyle = '#333';
     g.font = '10px sans-serif';
     g.fillText(zTop.toFixed(2), 2, chartY(zTop) + 8);
     g.fillText('0', 22, chartY(0) + 3);
-    g.fillText('step', chart.width - 30, chart.height - 4);
+    // Ticks where a motion starts, numbered when there is room.
+    let lastLabel = -Infinity;
+    steps.forEach((s, i) => {
+      if (s.instant !== 0) return;
+      const x = chartX(i);
+      g.fillStyle = '#333';
+      g.fillRect(x - 0.5, chartY(0), 1, 4);
+      if (x - lastLabel > 18) { g.fillText(String(s.motion), x - 3, CH - 4); lastLabel = x; }
+    });
+    g.fillText('motion', 2, CH - 4);
     // Required stability.
     g.strokeStyle = C.fail;
     g.setLineDash([5, 4]);
     g.beginPath();
-    g.moveTo(34, chartY(D.min_stability));
-    g.lineTo(chart.width - 6, chartY(D.min_stability));
+    g.moveTo(X0, chartY(D.min_stability));
+    g.lineTo(X1, chartY(D.min_stability));
     g.stroke();
     g.setLineDash([]);
     g.fillStyle = C.fail;
-    g.fillText('min ' + D.min_stability.toFixed(2), 38, chartY(D.min_stability) - 3);
-    // Stability line, failing steps as crosses.
+    g.textAlign = 'right';
+    const below = chartY(D.min_stability) + 11;
+    g.fillText('required ' + D.min_stability, X1, below < chartY(0) - 2 ? below : chartY(D.min_stability) - 3);
+    g.textAlign = 'left';
+    // Stability line, failing steps as crosses, mode switches as triangles on top.
     g.strokeStyle = '#111';
     g.lineWidth = 2;
     g.beginPath();
@@ -113,32 +146,34 @@
       pen = true;
     });
     g.stroke();
-    g.lineWidth = 2;
     steps.forEach((s, i) => {
+      const x = chartX(i);
       if (s.stability === null) {
         g.strokeStyle = C.fail;
-        const x = chartX(i), y = chartY(0) - 6;
+        const y = chartY(0) - 6;
         g.beginPath(); g.moveTo(x - 4, y - 4); g.lineTo(x + 4, y + 4); g.moveTo(x + 4, y - 4); g.lineTo(x - 4, y + 4); g.stroke();
       }
       if (s.switched.length) {
         g.fillStyle = '#000';
-        const x = chartX(i), y = chartY(zTop) + 1;
+        const y = chartY(zTop) + 1;
         g.beginPath(); g.moveTo(x - 4, y); g.lineTo(x + 4, y); g.lineTo(x, y + 7); g.fill();
       }
     });
-    g.strokeStyle = '#0a0';
-    g.lineWidth = 1.5;
-    g.beginPath();
-    g.moveTo(chartX(current), chartY(zTop));
-    g.lineTo(chartX(current), chartY(0));
-    g.stroke();
+    if (n > 0) {
+      g.strokeStyle = '#0a0';
+      g.lineWidth = 1.5;
+      g.beginPath();
+      g.moveTo(chartX(current), chartY(zTop));
+      g.lineTo(chartX(current), chartY(0));
+      g.stroke();
+    }
   }
   chart.addEventListener('click', (e) => {
+    if (n === 0) return;
     const r = chart.getBoundingClientRect();
-    const x = (e.clientX - r.left) * (chart.width / r.width);
-    let best = 0;
-    steps.forEach((_, i) => { if (Math.abs(chartX(i) - x) < Math.abs(chartX(best) - x)) best = i; });
-    go(best);
+    const x = (e.clientX - r.left) * (CW / r.width);
+    const i = Math.round((x - X0) / (X1 - X0) * (n - 1));
+    go(Math.max(0, Math.min(n - 1, i)));
   });
 
   // ---------- 3D view ----------
@@ -153,16 +188,14 @@
   }
   const scene = new T.Scene();
   scene.background = new T.Color(0xf4f6f8);
-  const camera = new T.PerspectiveCamera(40, 1, D.size / 100, D.size * 500);
-  camera.up.set(0, 0, 1);
   scene.add(new T.HemisphereLight(0xffffff, 0x8899aa, 1.6));
   const sun = new T.DirectionalLight(0xffffff, 1.4);
   sun.position.set(1, -2, 3);
   scene.add(sun);
 
   // Table grid sized to every pose of the plan, cell a round number of metres.
-  const lo = [Infinity, Infinity], hi = [-Infinity, -Infinity];
-  for (const s of steps) for (const k of [0, 1]) { lo[k] = Math.min(lo[k], s.position[k]); hi[k] = Math.max(hi[k], s.position[k]); }
+  const xs = steps.map((s) => s.position[0]), ys = steps.map((s) => s.position[1]);
+  const lo = [minOf(xs, Infinity), minOf(ys, Infinity)], hi = [maxOf(xs, -Infinity), maxOf(ys, -Infinity)];
   if (n === 0) { lo[0] = lo[1] = hi[0] = hi[1] = 0; }
   const span = Math.max(hi[0] - lo[0], hi[1] - lo[1]) + 3 * D.size;
   const raw = span / 12;
@@ -174,8 +207,18 @@
   const mid = [(lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2];
   grid.position.set(Math.round(mid[0] / cell) * cell, Math.round(mid[1] / cell) * cell, 0);
   scene.add(grid);
-  const cellText = cell >= 1 ? cell + ' m' : cell >= 0.01 ? Math.round(cell * 1000) / 10 + ' cm' : Math.round(cell * 1e4) / 10 + ' mm';
-  $('scale').textContent = 'grid cell ' + cellText;
+  // A fine grid under the object when the camera follows it (the plan's grid may be far coarser).
+  const fineRaw = D.size / 2;
+  const fineP10 = Math.pow(10, Math.floor(Math.log10(fineRaw)));
+  const fineCell = [1, 2, 5, 10].map((m) => m * fineP10).find((c) => c >= fineRaw);
+  const fineGrid = new T.GridHelper(fineCell * 16, 16, 0x9aa5b1, 0xd5dbe1);
+  fineGrid.rotation.x = Math.PI / 2;
+  fineGrid.position.z = 0.0005 * D.size;
+  scene.add(fineGrid);
+  const length = (m) => (m >= 1 ? +m.toPrecision(3) + ' m' : m >= 0.01 ? +(m * 100).toPrecision(3) + ' cm' : +(m * 1000).toPrecision(3) + ' mm');
+  const scaleText = () => 'grid cell ' + length(follow ? fineCell : cell) + ', object ' + length(D.size);
+  const camera = new T.PerspectiveCamera(40, 1, D.size / 100, Math.max(D.size * 500, span * 20));
+  camera.up.set(0, 0, 1);
 
   // The object: translucent faces, hull edges; fingers, arrows and supports ride in its frame.
   const body = new T.Group();
@@ -197,12 +240,13 @@
   const ball = new T.SphereGeometry(1, 20, 14);
   const stick = new T.CylinderGeometry(1, 1, 1, 12);
   const mat = (c, o) => new T.MeshLambertMaterial(Object.assign({ color: new T.Color(c) }, o || {}));
-  const M = { position: mat(C.position), force: mat(C.force), none: mat(C.none), stick: mat(C.sticking), slide: mat(C.sliding), halo: new T.MeshBasicMaterial({ color: 0xffd400, wireframe: true }), edge: mat(C.motion) };
+  const M = { position: mat(C.position), force: mat(C.force), none: mat(C.none), stick: mat(C.sticking), slide: mat(C.sliding), halo: new T.MeshBasicMaterial({ color: 0xffd400, wireframe: true, transparent: true, opacity: 0.6 }), edge: mat(C.motion) };
   const transient = new T.Group(); // per-step parts in the object frame
   body.add(transient);
   const worldParts = new T.Group(); // per-step parts in the world frame
   scene.add(worldParts);
   const V = (a) => new T.Vector3(a[0], a[1], a[2]);
+  const Q = (a) => new T.Quaternion(a[1], a[2], a[3], a[0]); // plan files write [w, x, y, z]
   const sphere = (p, radius, m) => { const s = new T.Mesh(ball, m); s.position.copy(p); s.scale.setScalar(radius); return s; };
   const rod = (a, b, radius, m) => {
     const s = new T.Mesh(stick, m);
@@ -231,7 +275,6 @@
 
   function buildStep(s) {
     transient.clear();
-    worldParts.clear();
     labels.textContent = '';
     tags = [];
     const arrowMax = D.size * 0.6;
@@ -242,7 +285,7 @@
       if (s.switched.includes(k)) transient.add(sphere(p, r * 1.9, M.halo));
       const tag = document.createElement('div');
       tag.className = 'tag ' + (f.mode || 'none');
-      tag.textContent = 'f' + (k + 1) + (f.force !== null ? ' ' + f.force.toFixed(2) + ' N' : f.mode === 'position' ? ' P' : '');
+      tag.textContent = 'f' + k + (f.force !== null ? ' ' + f.force.toFixed(3) + ' N' : f.mode === 'position' ? ' P' : '');
       labels.appendChild(tag);
       if (f.mode === 'force' && f.force !== null) {
         const len = Math.max(r * 1.5, arrowMax * f.force / D.max_normal_force);
@@ -254,27 +297,21 @@
         tags.push([p.clone().addScaledVector(V(f.normal), -2.5 * r), tag]);
       }
     });
-    for (const c of s.supports) {
-      const p = V(c.point);
-      transient.add(sphere(p, r * 0.8, c.sliding ? M.slide : M.stick));
-    }
-    if (s.edge) {
-      transient.add(rod(V(D.vertices[s.edge[0]]), V(D.vertices[s.edge[1]]), r * 0.45, M.edge));
-    }
+    for (const c of s.supports) transient.add(sphere(V(c.point), r * 0.8, c.sliding ? M.slide : M.stick));
+    if (s.edge) transient.add(rod(V(D.vertices[s.edge[0]]), V(D.vertices[s.edge[1]]), r * 0.45, M.edge));
     if (s.about !== null) transient.add(sphere(V(D.vertices[s.about]), r * 1.3, M.edge));
   }
 
-  function placeWorldParts(s, pos) {
+  function placeWorldParts(s) {
     worldParts.clear();
-    const pose = (p) => p.clone().applyQuaternion(body.quaternion).add(body.position);
+    const world = (p) => p.clone().applyQuaternion(body.quaternion).add(body.position);
     if (s.direction) {
       const d = V(s.direction);
-      worldParts.add(arrow(pos.clone().addScaledVector(d, D.size * 0.1), d, D.size * 0.7, r * 0.6, M.edge));
+      worldParts.add(arrow(body.position.clone().addScaledVector(d, D.size * 0.1), d, D.size * 0.7, r * 0.6, M.edge));
     }
     for (const c of s.supports) {
       if (!c.sliding || !c.velocity) continue;
-      const p = pose(V(c.point));
-      worldParts.add(arrow(p, V(c.velocity), D.size * 0.3, r * 0.3, M.slide));
+      worldParts.add(arrow(world(V(c.point)), V(c.velocity), D.size * 0.3, r * 0.3, M.slide));
     }
     if (s.center && s.turn_deg !== null) {
       // An arc about the rotation axis through the motion's angle, starting beside the object.
@@ -292,23 +329,66 @@
     }
   }
 
-  // Camera: looking at the plan's middle from an oblique corner.
-  const controls = new T.OrbitControls(camera, canvas);
-  const target = new T.Vector3(mid[0], mid[1], D.size * 0.3);
-  const distance = Math.max(span * 0.75, D.size * 2.6);
-  camera.position.set(mid[0] + distance * 0.55, mid[1] - distance * 0.75, distance * 0.55);
-  controls.target.copy(target);
-  controls.update();
-
-  const q0 = new T.Quaternion(), q1 = new T.Quaternion();
+  // Between two poses the object moves along the screw that takes one to the other (Chasles): a
+  // rotation about a fixed line plus a shift along it. A tumble or tilt is then a rotation about its
+  // edge and a pivot one about the vertical through its vertex, so the object never dips into the
+  // table; a slide is a straight shift.
+  function screw(a, b, s, outQ, outP) {
+    const qa = Q(a.quaternion), qb = Q(b.quaternion);
+    const pa = V(a.position), pb = V(b.position);
+    const dq = qb.clone().multiply(qa.clone().invert());
+    if (dq.w < 0) dq.set(-dq.x, -dq.y, -dq.z, -dq.w);
+    const sinHalf = Math.hypot(dq.x, dq.y, dq.z);
+    const theta = 2 * Math.atan2(sinHalf, dq.w);
+    if (theta < 1e-9) {
+      outQ.slerpQuaternions(qa, qb, s);
+      outP.lerpVectors(pa, pb, s);
+      return;
+    }
+    const u = new T.Vector3(dq.x, dq.y, dq.z).divideScalar(sinHalf);
+    const t = pb.clone().sub(pa.clone().applyQuaternion(dq)); // x -> R x + t takes a to b
+    const along = u.clone().multiplyScalar(t.dot(u));
+    const across = t.clone().sub(along);
+    // The axis' point c with (I - R) c = across and c perpendicular to u.
+    const c = across.clone().add(u.clone().cross(across).multiplyScalar(1 / Math.tan(theta / 2))).multiplyScalar(0.5);
+    const qs = new T.Quaternion().setFromAxisAngle(u, s * theta);
+    outQ.copy(qs).multiply(qa);
+    outP.copy(pa).sub(c).applyQuaternion(qs).add(c).addScaledVector(along, s);
+  }
   function setPose(i, frac) {
-    const a = steps[i], b = steps[Math.min(i + 1, n - 1)];
-    q0.set(a.quaternion[1], a.quaternion[2], a.quaternion[3], a.quaternion[0]);
-    q1.set(b.quaternion[1], b.quaternion[2], b.quaternion[3], b.quaternion[0]);
-    body.quaternion.slerpQuaternions(q0, q1, frac);
-    body.position.lerpVectors(V(a.position), V(b.position), frac);
+    screw(steps[i], steps[Math.min(i + 1, n - 1)], frac, body.quaternion, body.position);
     body.updateMatrixWorld(true);
-    placeWorldParts(a, body.position);
+    placeWorldParts(steps[i]);
+  }
+
+  // Camera: an oblique corner view of the whole plan, or following the object (the default when
+  // the plan travels far compared with the object's size).
+  const controls = new T.OrbitControls(camera, canvas);
+  let follow = span > 8 * D.size;
+  function frameCamera() {
+    const target = follow && n > 0 ? body.position.clone() : new T.Vector3(mid[0], mid[1], D.size * 0.4);
+    const distance = follow ? D.size * 3.2 : Math.max(span * 0.9, D.size * 3);
+    camera.position.set(target.x + distance * 0.55, target.y - distance * 0.75, target.z + distance * 0.5);
+    controls.target.copy(target);
+    controls.update();
+    $('follow').textContent = follow ? 'whole plan' : 'follow object';
+    fineGrid.visible = follow;
+    grid.visible = !follow;
+    $('scale').textContent = scaleText();
+  }
+  $('follow').addEventListener('click', () => { follow = !follow; frameCamera(); });
+  let lastTarget = null;
+  function followObject() {
+    if (!follow || n === 0) return;
+    // Keep the camera's offset from the object as the object moves.
+    if (lastTarget) {
+      const delta = body.position.clone().sub(lastTarget);
+      camera.position.add(delta);
+      controls.target.add(delta);
+    }
+    lastTarget = body.position.clone();
+    fineGrid.position.x = Math.round(body.position.x / fineCell) * fineCell;
+    fineGrid.position.y = Math.round(body.position.y / fineCell) * fineCell;
   }
 
   function resize() {
@@ -321,6 +401,7 @@
 
   function render() {
     if (!renderer) return;
+    followObject();
     controls.update();
     renderer.render(scene, camera);
     const w = view.clientWidth, h = view.clientHeight;
@@ -343,19 +424,18 @@
     const line = (k, v) => {
       const row = document.createElement('div');
       const b = document.createElement('b');
-      b.textContent = k + ' ';
+      b.textContent = k;
       row.appendChild(b);
       if (typeof v === 'string') row.appendChild(document.createTextNode(v)); else row.appendChild(v);
       info.appendChild(row);
     };
-    line('step', s.index + ' of ' + (n - 1) + ' · motion ' + (s.motion + 1) + ' · instant ' + s.instant + '/' + s.instants);
-    line('primitive', s.primitive + (s.label ? ' (' + s.label + ')' : ''));
+    line('step', s.index + ' of ' + (n - 1));
+    line('motion', motionText(s));
+    line('contacts', s.contacts + ' (support: ' + s.support + ', ' + s.supports.length + ' contacts, ' + s.supports.filter((c) => c.sliding).length + ' sliding)');
     line('modes', chip(s));
     line('forces (N)', forcesText(s));
     line('stability', s.stability === null ? 'none: no admissible mode vector (this instant fails)' : s.stability.toFixed(3) + (s.stability < D.min_stability ? ' (below the required ' + D.min_stability + ')' : ''));
-    line('mode switches', s.switched.length ? s.switched.map((k) => 'f' + (k + 1)).join(', ') : 'none');
-    const sliding = s.supports.filter((c) => c.sliding).length;
-    line('support', s.supports.length + ' contacts, ' + sliding + ' sliding');
+    line('mode switches', s.switched.length ? s.switched.map((k) => 'f' + k).join(', ') : 'none');
     info.classList.toggle('fail', s.stability === null);
   }
   function go(i, fromPlay) {
@@ -380,7 +460,7 @@
   }
   const fromHash = () => {
     const m = /step=(\d+)/.exec(location.hash);
-    return m ? parseInt(m[1], 10) : 0;
+    return m ? parseInt(m[1], 10) : Math.max(0, firstFail);
   };
   $('prev').addEventListener('click', () => go(current - 1));
   $('next').addEventListener('click', () => go(current + 1));
@@ -392,6 +472,10 @@
   });
   window.addEventListener('hashchange', () => go(fromHash()));
   window.addEventListener('keydown', (e) => {
+    const tag = e.target && e.target.tagName;
+    // The slider moves itself with the arrow keys, and a focused button clicks itself on space.
+    if ((e.key === 'ArrowRight' || e.key === 'ArrowLeft') && tag === 'INPUT') return;
+    if (e.key === ' ' && (tag === 'BUTTON' || tag === 'INPUT')) return;
     if (e.key === 'ArrowRight') go(current + 1);
     else if (e.key === 'ArrowLeft') go(current - 1);
     else if (e.key === ' ') { e.preventDefault(); $('play').click(); }
@@ -413,12 +497,23 @@
   }
   resize();
   if (n === 0) {
-    // No steps (the planner found no plan): the object in its model frame, resting on its lowest point.
-    body.position.set(0, 0, -Math.min(...D.vertices.map((v) => v[2])));
+    // No steps: the object in its model frame, resting on its lowest point.
+    body.position.set(0, 0, -minOf(D.vertices.map((v) => v[2]), Infinity));
     $('info').textContent = 'This plan has no steps: no plan was found.';
     $('info').classList.add('fail');
     drawChart(0);
   }
   go(fromHash());
+  frameCamera();
   requestAnimationFrame(frame);
+  // For tests: the height (m) of the lowest hull vertex in the pose a fraction `s` of the way from
+  // step `i` to step `i + 1`, as playing draws it.
+  window.grasplessViewer = {
+    steps: n,
+    size: D.size,
+    lowestAt(i, s) {
+      setPose(i, s);
+      return minOf(D.vertices.map((v) => V(v).applyQuaternion(body.quaternion).add(body.position).z), Infinity);
+    },
+  };
 })();
