@@ -1,7 +1,7 @@
 //! Stress run of the mode engine: `cargo run --release --example stress [N]` (default 100,000)
 //! determines the modes of N seeded random valid scenes over extreme ranges (see
 //! `tests/common/mod.rs`, `extreme_box_scene`) and prints the solver failures (0 expected), the
-//! stable count and the time.
+//! stable count and the time, and how the LPs were answered (`graspless::lp::stats`).
 
 #[path = "../tests/common/mod.rs"]
 mod common;
@@ -29,5 +29,16 @@ fn main() {
     println!(
         "{n} scenes: {failures} solver failures, {stable} stable, {:.1} s",
         t.elapsed().as_secs_f64()
+    );
+    let s = graspless::lp::stats();
+    println!(
+        "{} Clarabel LPs: first attempt stopped short on {}, {} answered by a retry, {} left to the \
+         mode engine's fallbacks ({} to the dense simplex, {} answered there)",
+        s.solves,
+        s.first_attempt_short,
+        s.answered_by_retry,
+        s.solver_gave_up,
+        s.dense_tried,
+        s.dense_answered
     );
 }

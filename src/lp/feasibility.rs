@@ -10,12 +10,35 @@
 
 use nalgebra::{DMatrix, DVector};
 
-use super::problem::{LinearProgram, Row};
+use super::problem::{LinearProgram, LpOutcome, Row};
+use crate::error::{self, Error};
 
 const PIVOT_EPS: f64 = 1e-11;
-const MAX_PIVOTS: usize = 1000;
-/// Pivots chosen by Dantzig's rule before switching to Bland's.
-const DANTZIG_PIVOTS: usize = 100;
+/// The pivot tolerance of the large LPs of [`solve_dense`]: a tiny pivot element in a tableau of
+/// hundreds of rows amplifies the rounding of every later pivot.
+const LARGE_PIVOT_EPS: f64 = 1e-9;
+
+/// Pivot limits of one simplex run.
+#[derive(Debug, Clone, Copy)]
+struct Pivots {
+    /// Pivots in all (each phase).
+    max: usize,
+    /// Pivots chosen by Dantzig's rule before switching to Bland's.
+    dantzig: usize,
+    /// Smallest pivot element (and most negative reduced cost still counted as zero).
+    eps: f64,
+}
+
+/// The limits of the tiny systems (a handful of rows).
+const SMALL: Pivots = Pivots {
+    max: 1000,
+    dantzig: 100,
+    eps: PIVOT_EPS,
+};
+
+/// The largest dense tableau (entries) [`solve_dense`] builds: 32 MB, a full 76-direction stability
+/// LP of a scene with a few fingers and 6-edge cones.
+pub const DENSE_LIMIT: usize = 4_000_000;
 
 /// The constraint matrix of `A_eq x = b_eq, A_le x <= b_le, x >= 0` (right-hand sides are given per
 /// call, so one system serves many of them).
@@ -171,6 +194,91 @@ impl DenseProgram {
     }
 }
 
+impl DenseProgram {
+    /// Minimise the LP's objective with the dense simplex, with pivot limits for a large LP
+    /// (Dantzig's rule for the first half, then Bland's), and evidence for the verdict: an optimum
+    /// whose point satisfies the rows (checked from the data; optimality is the simplex's own
+    /// criterion, every reduced cost `>= -1e-9` in the scaled units), or "infeasible" with a
+    /// checked Farkas vector.
+    /// `None` when neither could be shown.
+    fn solve_checked(&self) -> Option<LpOutcome> {
+        let size = self.system.rows() + self.system.n;
+        let pivots = Pivots {
+            max: 50 * size,
+            dantzig: 25 * size,
+            eps: LARGE_PIVOT_EPS,
+        };
+        let negated: Vec<f64> = self.objective.iter().map(|c| -c).collect();
+        let mut dual = None;
+        let (b_eq, b_le) = (&self.b_eq, &self.b_le);
+        let point = |x: Vec<f64>| -> Vec<f64> {
+            self.columns
+                .iter()
+                .map(|&(pos, neg)| x[pos] - neg.map_or(0.0, |n| x[n]))
+                .collect()
+        };
+        match self
+            .system
+            .simplex(b_eq, b_le, Some(&negated), &mut dual, pivots)
+        {
+            Ok((x, false, basis)) => {
+                // The tableau's point carries the rounding of every pivot; the final basis solved
+                // afresh (with one step of refinement) is the accurate one.
+                let refined = basis.and_then(|b| self.system.refined_point(&b, b_eq, b_le));
+                [refined, Some(x)]
+                    .into_iter()
+                    .flatten()
+                    .find(|x| self.system.satisfies(x, b_eq, b_le))
+                    .map(|x| LpOutcome::Optimal {
+                        x: point(x),
+                        objective: 0.0,
+                    })
+            }
+            Ok((_, true, _)) => Some(LpOutcome::Unbounded),
+            Err(Failure::PivotLimit) => None,
+            Err(Failure::Infeasible(_)) => dual
+                .filter(|y| self.system.is_farkas(y, b_eq, b_le))
+                .map(|_| LpOutcome::Infeasible),
+        }
+    }
+}
+
+/// Solve `lp` with the dense simplex instead of the LP solver: the last fallback when Clarabel
+/// stops short even after its retries. Posed in the scaled units of [`LinearProgram::normalised`];
+/// refused (an [`Error::Solver`] naming the size) when the tableau would exceed [`DENSE_LIMIT`]
+/// entries, and an error too when the simplex reaches no checked verdict.
+pub fn solve_dense(lp: &LinearProgram, task: &str) -> error::Result<LpOutcome> {
+    let (scaled, beta) = lp.normalised();
+    let dense = DenseProgram::new(&scaled);
+    let rows = dense.system.rows();
+    let entries = rows.saturating_mul(dense.system.n + 2 * rows + 1);
+    let fail = |status: String| Error::Solver {
+        task: task.to_string(),
+        status,
+    };
+    if entries > DENSE_LIMIT {
+        return Err(fail(format!(
+            "the dense simplex fallback would need {entries} tableau entries (limit {DENSE_LIMIT})"
+        )));
+    }
+    super::count(super::Event::DenseTried);
+    let outcome = dense.solve_checked();
+    if outcome.is_some() {
+        super::count(super::Event::DenseAnswered);
+    }
+    match outcome {
+        Some(LpOutcome::Optimal { x, .. }) => {
+            let x: Vec<f64> = x.iter().map(|v| v * beta).collect();
+            let objective = x.iter().zip(&lp.objective).map(|(a, b)| a * b).sum();
+            Ok(LpOutcome::Optimal { x, objective })
+        }
+        Some(other) => Ok(other),
+        None => Err(fail(
+            "the dense simplex fallback reached no checked verdict either".into(),
+        )),
+    }
+}
+
 impl DenseSystem {
     fn rows(&self) -> usize {
         self.a_eq.len() + self.a_le.len()
@@ -194,7 +302,7 @@ impl DenseSystem {
         b_eq: &[f64],
         b_le: &[f64],
     ) -> Result<(Vec<f64>, Option<Basis>), Failure> {
-        self.simplex(b_eq, b_le, None, &mut None)
+        self.simplex(b_eq, b_le, None, &mut None, SMALL)
             .map(|(x, _, basis)| (x, basis))
     }
 
@@ -209,7 +317,7 @@ impl DenseSystem {
         b_le: &[f64],
     ) -> Result<(Vec<f64>, Option<Basis>), Option<Vec<f64>>> {
         let mut dual = None;
-        match self.simplex(b_eq, b_le, None, &mut dual) {
+        match self.simplex(b_eq, b_le, None, &mut dual, SMALL) {
             Ok((x, _, basis)) if self.satisfies(&x, b_eq, b_le) => Ok((x, basis)),
             Ok(_) => Err(None),
             Err(_) => Err(dual.filter(|y| self.is_farkas(y, b_eq, b_le))),
@@ -261,7 +369,7 @@ impl DenseSystem {
 
     /// Maximise `objective . x` over the system (heuristic: the optimum is not certified).
     pub fn maximise(&self, objective: &[f64], b_eq: &[f64], b_le: &[f64]) -> SmallLpResult {
-        match self.simplex(b_eq, b_le, Some(objective), &mut None) {
+        match self.simplex(b_eq, b_le, Some(objective), &mut None, SMALL) {
             Ok((x, false, _)) => SmallLpResult::Point(x),
             Ok((_, true, _)) => SmallLpResult::Unbounded,
             Err(_) => SmallLpResult::NotFound,
@@ -274,6 +382,28 @@ impl DenseSystem {
         let xb = &basis.inverse * b;
         let scale = 1.0 + xb.amax();
         if xb.iter().any(|v| *v < -1e-12 * scale) {
+            return None;
+        }
+        let mut x = vec![0.0; self.n];
+        for (&c, v) in basis.columns.iter().zip(xb.iter()) {
+            if c < self.n {
+                x[c] = v.max(0.0);
+            }
+        }
+        Some(x)
+    }
+
+    /// The basic solution of `basis`, refined once (`x += B^-1 (b - B x)`), if it is non-negative
+    /// to rounding (tiny negatives are set to zero).
+    fn refined_point(&self, basis: &Basis, b_eq: &[f64], b_le: &[f64]) -> Option<Vec<f64>> {
+        let m = self.rows();
+        let b = DVector::from_iterator(m, b_eq.iter().chain(b_le).copied());
+        let mat = DMatrix::from_fn(m, m, |r, k| self.standard(r, basis.columns[k]));
+        let mut xb = &basis.inverse * &b;
+        let residual = &b - &mat * &xb;
+        xb += &basis.inverse * residual;
+        let scale = 1.0 + xb.amax();
+        if xb.iter().any(|v| *v < -1e-9 * scale) {
             return None;
         }
         let mut x = vec![0.0; self.n];
@@ -299,6 +429,7 @@ impl DenseSystem {
         b_le: &[f64],
         objective: Option<&[f64]>,
         dual: &mut Option<Vec<f64>>,
+        pivots: Pivots,
     ) -> Result<(Vec<f64>, bool, Option<Basis>), Failure> {
         let n = self.n;
         let me = self.a_eq.len();
@@ -345,7 +476,7 @@ impl DenseSystem {
                 }
             }
         }
-        if run(&mut t, &mut cost, &mut basis, n + ml + n_art).is_err() {
+        if run(&mut t, &mut cost, &mut basis, n + ml + n_art, pivots).is_err() {
             return Err(Failure::PivotLimit);
         }
         let infeasibility = -cost[rhs];
@@ -384,7 +515,7 @@ impl DenseSystem {
                     }
                 }
             }
-            match run(&mut t, &mut cost2, &mut basis, n + ml) {
+            match run(&mut t, &mut cost2, &mut basis, n + ml, pivots) {
                 Ok(()) => {}
                 Err(Stop::Unbounded) => unbounded = true,
                 Err(Stop::Limit) => return Err(Failure::PivotLimit),
@@ -411,19 +542,20 @@ fn run(
     cost: &mut [f64],
     basis: &mut [usize],
     enter_limit: usize,
+    pivots: Pivots,
 ) -> Result<(), Stop> {
     let m = t.rows();
     let rhs = cost.len() - 1;
     let mut pivot_row = vec![0.0; cost.len()];
-    for pivot in 0..MAX_PIVOTS {
+    for pivot in 0..pivots.max {
         // Dantzig's rule (most negative reduced cost) for speed, then Bland's rule (first negative),
         // which cannot cycle.
-        let enter = if pivot < DANTZIG_PIVOTS {
+        let enter = if pivot < pivots.dantzig {
             (0..enter_limit)
-                .filter(|&j| cost[j] < -PIVOT_EPS)
+                .filter(|&j| cost[j] < -pivots.eps)
                 .min_by(|&a, &b| cost[a].total_cmp(&cost[b]).then(a.cmp(&b)))
         } else {
-            (0..enter_limit).find(|&j| cost[j] < -PIVOT_EPS)
+            (0..enter_limit).find(|&j| cost[j] < -pivots.eps)
         };
         let Some(enter) = enter else {
             return Ok(());
@@ -432,8 +564,8 @@ fn run(
         let mut best = f64::INFINITY;
         for i in 0..m {
             // A basic artificial (phase 2) sits at zero and must stay there: it blocks any move.
-            let blocked = basis[i] >= enter_limit && t[i][enter].abs() > PIVOT_EPS;
-            if t[i][enter] > PIVOT_EPS || blocked {
+            let blocked = basis[i] >= enter_limit && t[i][enter].abs() > pivots.eps;
+            if t[i][enter] > pivots.eps || blocked {
                 let ratio = if blocked {
                     0.0
                 } else {

@@ -5,8 +5,11 @@ use serde::Serialize;
 
 use super::internal_force::excessive_internal_force;
 use super::mode::{Mode, enumerate_mode_vectors, mode_string};
-use super::stability::{Objective, StabilityOutcome, StabilityPoint, solve_stability};
+use super::stability::{
+    Objective, StabilityOutcome, StabilityPoint, solve_stability, solve_stability_dense,
+};
 use crate::error::{Error, Result};
+use crate::lp::SolveLimits;
 use crate::mechanics::{Scene, Statics, directions};
 use crate::numeric::tidy as round;
 
@@ -123,6 +126,7 @@ pub struct Analyzer {
     statics: Statics,
     directions: Vec<Vector6<f64>>,
     strategy: Strategy,
+    limits: SolveLimits,
 }
 
 impl Analyzer {
@@ -134,12 +138,20 @@ impl Analyzer {
             statics,
             directions: directions(),
             strategy: Strategy::default(),
+            limits: SolveLimits::default(),
         }
     }
 
     /// Choose how the stability LP is posed (the answer is the same; only speed differs).
     pub fn with_strategy(mut self, strategy: Strategy) -> Analyzer {
         self.strategy = strategy;
+        self
+    }
+
+    /// Limit the LP solver's effort (for tests of the fallbacks: a crippled solver must still give
+    /// the normal answer through them). The default is what every tool uses.
+    pub fn with_solve_limits(mut self, limits: SolveLimits) -> Analyzer {
+        self.limits = limits;
         self
     }
 
@@ -168,7 +180,14 @@ impl Analyzer {
         let solve = |strategy: Strategy, solves: &mut usize| match strategy {
             Strategy::Full => {
                 *solves += 1;
-                solve_stability(&self.statics, modes, &self.directions, objective, fixed)
+                solve_stability(
+                    &self.statics,
+                    modes,
+                    &self.directions,
+                    objective,
+                    fixed,
+                    self.limits,
+                )
             }
             Strategy::Lazy => super::lazy::solve_lazy(
                 &self.statics,
@@ -176,20 +195,54 @@ impl Analyzer {
                 &self.directions,
                 objective,
                 fixed,
+                self.limits,
                 solves,
             ),
         };
-        // When the solver stops short, decide "no equilibrium" by a checked certificate (any mode
-        // vector's LP is infeasible then), else fall back to the full formulation before giving up.
         let outcome = match solve(self.strategy, solves) {
             Ok(o) => o,
-            Err(e @ Error::Solver { .. }) => {
+            Err(Error::Solver { task, status }) => {
+                // Clarabel stopped short even after its retries (see `crate::lp`). In order: "no
+                // equilibrium" by a Farkas certificate checked from the scene data (then every mode
+                // vector's LP is infeasible), the full 76-direction formulation, the dense simplex
+                // on the full LP; only then an error.
                 if super::equilibrium::no_equilibrium(&self.statics) {
                     StabilityOutcome::Infeasible
-                } else if self.strategy == Strategy::Lazy {
-                    solve(Strategy::Full, solves).map_err(|_| e)?
                 } else {
-                    return Err(e);
+                    let full = match self.strategy {
+                        Strategy::Lazy => solve(Strategy::Full, solves),
+                        Strategy::Full => Err(Error::Solver {
+                            task: task.clone(),
+                            status: status.clone(),
+                        }),
+                    };
+                    match full {
+                        Ok(o) => o,
+                        Err(Error::Solver { .. }) => {
+                            *solves += 1;
+                            solve_stability_dense(
+                                &self.statics,
+                                modes,
+                                &self.directions,
+                                objective,
+                                fixed,
+                            )
+                            .map_err(|dense| {
+                                let dense = match dense {
+                                    Error::Solver { status, .. } => status,
+                                    other => other.to_string(),
+                                };
+                                Error::Solver {
+                                    task,
+                                    status: format!(
+                                        "{status}; no certificate of no equilibrium, the full \
+                                         formulation stopped short too, and {dense}"
+                                    ),
+                                }
+                            })?
+                        }
+                        Err(e) => return Err(e),
+                    }
                 }
             }
             Err(e) => return Err(e),
@@ -205,7 +258,7 @@ impl Analyzer {
 
     /// Does this mode vector allow excessive internal force (eq. 8)?
     pub fn excessive_internal_force(&self, modes: &[Mode]) -> Result<bool> {
-        excessive_internal_force(&self.statics, modes)
+        excessive_internal_force(&self.statics, modes, self.limits)
     }
 
     /// Stability LP (eq. 5) only, ignoring internal force: the largest `z` and, among the optimal
@@ -248,7 +301,7 @@ impl Analyzer {
         solves: &mut usize,
     ) -> Result<Evaluation> {
         *solves += 1;
-        if excessive_internal_force(&self.statics, modes)? {
+        if excessive_internal_force(&self.statics, modes, self.limits)? {
             return Ok(Evaluation::ExcessiveInternalForce);
         }
         self.solve_criterion(modes, criterion, solves)

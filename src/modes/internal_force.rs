@@ -12,7 +12,7 @@ use super::mode::Mode;
 use crate::error::{Error, Result};
 use nalgebra::Vector6;
 
-use crate::lp::{self, DenseSystem, LinearProgram, LpOutcome, Row};
+use crate::lp::{self, DenseSystem, LinearProgram, LpOutcome, Row, SolveLimits};
 use crate::mechanics::Statics;
 
 /// Optimum of the bounded eq. 8 above which internal force is called excessive (the exact optimum is
@@ -71,7 +71,11 @@ fn certificate(columns: &[Vector6<f64>]) -> Option<bool> {
 }
 
 /// True when the position fingers and the environment of `modes` allow unbounded internal force.
-pub(crate) fn excessive_internal_force(statics: &Statics, modes: &[Mode]) -> Result<bool> {
+pub(crate) fn excessive_internal_force(
+    statics: &Statics,
+    modes: &[Mode],
+    limits: SolveLimits,
+) -> Result<bool> {
     let columns: Vec<Vector6<f64>> = statics
         .environment_columns
         .iter()
@@ -91,11 +95,11 @@ pub(crate) fn excessive_internal_force(statics: &Statics, modes: &[Mode]) -> Res
     if let Some(verdict) = certificate(&columns) {
         return Ok(verdict);
     }
-    excessive_by_lp(&columns, modes)
+    excessive_by_lp(&columns, modes, limits)
 }
 
-/// Eq. 8 solved by the LP solver.
-fn excessive_by_lp(columns: &[Vector6<f64>], modes: &[Mode]) -> Result<bool> {
+/// Eq. 8 solved by the LP solver, or by the dense simplex when the solver stops short.
+fn excessive_by_lp(columns: &[Vector6<f64>], modes: &[Mode], limits: SolveLimits) -> Result<bool> {
     let mut lp = LinearProgram::default();
     let mut rows: [Row; 6] = Default::default();
     let mut sum: Row = Vec::new();
@@ -116,7 +120,11 @@ fn excessive_by_lp(columns: &[Vector6<f64>], modes: &[Mode]) -> Result<bool> {
         "internal-force LP for modes {}",
         super::mode::mode_string(modes)
     );
-    match lp::solve(&lp, &task)? {
+    let outcome = match lp::solve_with(&lp, &task, limits) {
+        Err(Error::Solver { .. }) => lp::solve_dense(&lp, &task)?,
+        other => other?,
+    };
+    match outcome {
         LpOutcome::Optimal { objective, .. } => Ok(-objective > EXCESS_THRESHOLD),
         status => Err(Error::Solver {
             task,
@@ -151,7 +159,7 @@ mod tests {
                     v.normalize()
                 })
                 .collect();
-            let by_lp = excessive_by_lp(&columns, &[]).unwrap();
+            let by_lp = excessive_by_lp(&columns, &[], SolveLimits::default()).unwrap();
             if let Some(c) = certificate(&columns) {
                 assert_eq!(c, by_lp, "trial {trial}");
             }

@@ -21,7 +21,7 @@ use nalgebra::Vector6;
 use super::mode::Mode;
 use super::stability::{Objective, StabilityOutcome, StabilityPoint, build, solve_stability};
 use crate::error::Result;
-use crate::lp::{Basis, DenseProgram, DenseSystem, Failure, SmallLpResult};
+use crate::lp::{Basis, DenseProgram, DenseSystem, Failure, SmallLpResult, SolveLimits};
 use crate::mechanics::Statics;
 
 /// Relative slack of the verification: the lazy optimum is within this fraction of the full one.
@@ -263,6 +263,7 @@ pub(crate) fn solve_lazy(
     dirs: &[Vector6<f64>],
     objective: Objective,
     fixed: &[Option<f64>],
+    limits: SolveLimits,
     solves: &mut usize,
 ) -> Result<StabilityOutcome> {
     let checker = Checker::new(statics, modes);
@@ -287,7 +288,7 @@ pub(crate) fn solve_lazy(
     for _ in 0..MAX_ROUNDS {
         let subset: Vec<Vector6<f64>> = active.iter().map(|&j| dirs[j]).collect();
         *solves += 1;
-        let point = match solve_stability(statics, modes, &subset, objective, fixed)? {
+        let point = match solve_stability(statics, modes, &subset, objective, fixed, limits)? {
             StabilityOutcome::Optimal(p) => p,
             StabilityOutcome::Infeasible => return Ok(StabilityOutcome::Infeasible),
             StabilityOutcome::Unbounded => {
@@ -314,7 +315,7 @@ pub(crate) fn solve_lazy(
         active.extend(violated.into_iter().take(ADD_MAX));
     }
     *solves += 1;
-    solve_stability(statics, modes, dirs, objective, fixed)
+    solve_stability(statics, modes, dirs, objective, fixed, limits)
 }
 
 /// Heuristic phase: solve the relaxed LP with the dense simplex (cheap while `active` is small) and

@@ -4,7 +4,7 @@ use nalgebra::Vector6;
 
 use super::mode::Mode;
 use crate::error::Result;
-use crate::lp::{self, LinearProgram, LpOutcome, Row};
+use crate::lp::{self, LinearProgram, LpOutcome, Row, SolveLimits};
 use crate::mechanics::Statics;
 
 /// Weight (per newton of commanded force) of the tie-break term in [`Objective::MaxStability`]:
@@ -132,8 +132,23 @@ pub(crate) fn build(
     (lp, Layout { z, force })
 }
 
-/// Solve eq. 5 (or one of its variants) over the directions `dirs`.
+/// Solve eq. 5 (or one of its variants) over the directions `dirs` with Clarabel (in the scaled
+/// units and with the checked verdicts and retries of [`crate::lp::solve_with`]).
 pub(crate) fn solve_stability(
+    statics: &Statics,
+    modes: &[Mode],
+    dirs: &[Vector6<f64>],
+    objective: Objective,
+    fixed: &[Option<f64>],
+    limits: SolveLimits,
+) -> Result<StabilityOutcome> {
+    let (lp, layout) = build(statics, modes, dirs, objective, fixed);
+    let task = task(modes);
+    Ok(outcome(lp::solve_with(&lp, &task, limits)?, &layout))
+}
+
+/// The same LP solved by the dense simplex ([`crate::lp::solve_dense`]): the last fallback.
+pub(crate) fn solve_stability_dense(
     statics: &Statics,
     modes: &[Mode],
     dirs: &[Vector6<f64>],
@@ -141,13 +156,20 @@ pub(crate) fn solve_stability(
     fixed: &[Option<f64>],
 ) -> Result<StabilityOutcome> {
     let (lp, layout) = build(statics, modes, dirs, objective, fixed);
-    let task = format!("stability LP for modes {}", super::mode::mode_string(modes));
-    match lp::solve(&lp, &task)? {
-        LpOutcome::Optimal { x, .. } => Ok(StabilityOutcome::Optimal(StabilityPoint {
+    Ok(outcome(lp::solve_dense(&lp, &task(modes))?, &layout))
+}
+
+fn task(modes: &[Mode]) -> String {
+    format!("stability LP for modes {}", super::mode::mode_string(modes))
+}
+
+fn outcome(lp: LpOutcome, layout: &Layout) -> StabilityOutcome {
+    match lp {
+        LpOutcome::Optimal { x, .. } => StabilityOutcome::Optimal(StabilityPoint {
             z: x[layout.z],
             forces: layout.force.iter().map(|f| f.map(|v| x[v])).collect(),
-        })),
-        LpOutcome::Infeasible => Ok(StabilityOutcome::Infeasible),
-        LpOutcome::Unbounded => Ok(StabilityOutcome::Unbounded),
+        }),
+        LpOutcome::Infeasible => StabilityOutcome::Infeasible,
+        LpOutcome::Unbounded => StabilityOutcome::Unbounded,
     }
 }
