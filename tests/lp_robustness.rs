@@ -79,16 +79,17 @@ fn check_same(
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 48, failure_persistence: None, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: 64, failure_persistence: None, ..ProptestConfig::default() })]
 
     /// Units of force and length do not change the answer: modes, statuses and stability (times
-    /// `k`) agree to a relative 1e-6 for force units from 1e-4 to 1e4 and length units from 1e-3 to
-    /// 1e3, with both strategies.
+    /// `k`) agree to a relative 1e-6 for force units from 1e-6 to 1e6 and length units from 1e-3 to
+    /// 1e3, with both strategies. (Before the LPs were scaled this failed: a `F F` stability of
+    /// 5.526506847 in newtons came out 4.6e-6 (relative) off in a unit 7.1e5 times smaller.)
     #[test]
     fn units_do_not_change_the_answer(
         seed in any::<u64>(),
         fingers in 1usize..4,
-        log_k in -4.0f64..4.0,
+        log_k in -6.0f64..6.0,
         log_s in -3.0f64..3.0,
     ) {
         let scene = random_box_scene(&mut Rng(seed | 1), fingers);

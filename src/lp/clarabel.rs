@@ -4,13 +4,16 @@
 //! `A = [A_eq; A_le; -I_nonneg]`, `K = Zero(m_eq) x Nonneg(m_le + n_nonneg)`. Solver printing is off.
 //!
 //! **Scaled units.** Every LP is solved in the scaled units of [`LinearProgram::normalised`]:
-//! right-hand sides divided by the largest of them, the objective by its largest coefficient, and the
-//! solution multiplied back. The mode engine's LPs have dimensionless matrices (unit cone edges, with
-//! moments made force-like by the R-norm scaling `U`, i.e. divided by the object's radius of
-//! gyration) and right-hand sides that are all forces (`U Q`, force limits, commanded forces, a
-//! required stability), so what Clarabel sees, and its tolerances mean, is the same for a scene in
-//! any units of length or force: only dimensionless ratios (force limits to weight, friction, shape)
-//! are left. Clarabel's own row and column equilibration then works on data in `[-1, 1]`.
+//! right-hand sides divided by `sqrt(E L)` (the largest equality and `<=` right-hand sides: in the
+//! stability LP the object's weight `|U Q|` and the largest force limit), the objective by its
+//! largest coefficient, and the solution multiplied back, so every number reported (stability,
+//! forces in N) means what it did. The mode engine's LPs have dimensionless matrices (unit cone
+//! edges, with moments made force-like by the R-norm scaling `U`, i.e. divided by the object's
+//! radius of gyration) and right-hand sides that are all forces (`U Q`, force limits, commanded
+//! forces, a required stability), so what Clarabel sees, and what its tolerances mean, is the same
+//! for a scene in any units of length or force: only dimensionless ratios (force limits to weight,
+//! friction, shape) are left, and the solution is centred on 1. Clarabel's own row and column
+//! equilibration then works on that.
 //!
 //! **Verdicts are checked from the data.** A status alone decides nothing: an optimum is accepted
 //! when its point satisfies the rows and Clarabel's dual point certifies it (reduced costs of the

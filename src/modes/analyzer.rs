@@ -204,21 +204,26 @@ impl Analyzer {
             Err(Error::Solver { task, status }) => {
                 // Clarabel stopped short even after its retries (see `crate::lp`). In order: "no
                 // equilibrium" by a Farkas certificate checked from the scene data (then every mode
-                // vector's LP is infeasible), the full 76-direction formulation, the dense simplex
-                // on the full LP; only then an error.
+                // vector's LP is infeasible), the full 76-direction formulation (if that was not
+                // the one tried), the dense simplex on the full LP; only then an error.
                 if super::equilibrium::no_equilibrium(&self.statics) {
                     StabilityOutcome::Infeasible
                 } else {
+                    let mut tried = "no certificate of no equilibrium";
                     let full = match self.strategy {
-                        Strategy::Lazy => solve(Strategy::Full, solves),
-                        Strategy::Full => Err(Error::Solver {
-                            task: task.clone(),
-                            status: status.clone(),
-                        }),
+                        Strategy::Lazy => match solve(Strategy::Full, solves) {
+                            Err(Error::Solver { .. }) => {
+                                tried = "no certificate of no equilibrium, the full formulation \
+                                         stopped short too";
+                                None
+                            }
+                            other => Some(other?),
+                        },
+                        Strategy::Full => None,
                     };
                     match full {
-                        Ok(o) => o,
-                        Err(Error::Solver { .. }) => {
+                        Some(o) => o,
+                        None => {
                             *solves += 1;
                             solve_stability_dense(
                                 &self.statics,
@@ -227,21 +232,17 @@ impl Analyzer {
                                 objective,
                                 fixed,
                             )
-                            .map_err(|dense| {
-                                let dense = match dense {
-                                    Error::Solver { status, .. } => status,
-                                    other => other.to_string(),
-                                };
-                                Error::Solver {
-                                    task,
-                                    status: format!(
-                                        "{status}; no certificate of no equilibrium, the full \
-                                         formulation stopped short too, and {dense}"
-                                    ),
-                                }
+                            .map_err(|dense| Error::Solver {
+                                task,
+                                status: format!(
+                                    "{status}; {tried}; {}",
+                                    match dense {
+                                        Error::Solver { status, .. } => status,
+                                        other => other.to_string(),
+                                    }
+                                ),
                             })?
                         }
-                        Err(e) => return Err(e),
                     }
                 }
             }
