@@ -1,12 +1,17 @@
 //! Fingers and modes along a found path of object motions: a dynamic programme over the instants
 //! that picks, per segment between relocations, one finger set among the admitted ones and, per
 //! instant, one admissible mode vector, with the least mode-switch cost (ties, and every choice when
-//! switches are free: the largest sum of stability values).
+//! switches are free: the largest sum of stability values, sums within a relative 1e-7 being equal;
+//! then the fewest switches).
 
 use crate::modes::Mode;
 use crate::placement::{Choice, FingerSet};
 use crate::states::Motion;
 use crate::states::{Instant, Placement};
+
+/// Stability sums closer than this (relative) are equal to the assignment: the LPs decide stability to
+/// about 1e-9 relative, so a smaller difference is solver noise, not a better plan.
+const STABILITY_TIE: f64 = 1e-7;
 
 /// One motion of a plan with its fingers and, per instant, its modes.
 #[derive(Debug, Clone)]
@@ -96,11 +101,21 @@ pub fn assign(segments: &[Segment], switch_cost: f64) -> Option<PlannedPath> {
     if layers.is_empty() || layers.iter().any(|l| l.options.is_empty()) {
         return None;
     }
-    // value[l][o] = (switches, -sum of stability), parent option; compared by switch cost first.
+    // value[l][o] = (switches, -sum of stability), parent option; compared by switch cost first,
+    // then by the stability sum, where sums within a relative STABILITY_TIE are equal (they differ by
+    // solver precision only, e.g. for mirror-image mode vectors) and fewer switches win; a full tie
+    // keeps the earlier option (`min_by` returns the first minimum).
     let better = |a: &(usize, f64, usize), b: &(usize, f64, usize)| {
+        let tie = STABILITY_TIE * a.1.abs().max(b.1.abs()).max(1.0);
+        let by_stability = if (a.1 - b.1).abs() <= tie {
+            std::cmp::Ordering::Equal
+        } else {
+            a.1.total_cmp(&b.1)
+        };
         (switch_cost * a.0 as f64)
             .total_cmp(&(switch_cost * b.0 as f64))
-            .then(a.1.total_cmp(&b.1))
+            .then(by_stability)
+            .then(a.0.cmp(&b.0))
     };
     let mut value: Vec<Vec<Option<(usize, f64, usize)>>> = Vec::with_capacity(layers.len());
     value.push(
