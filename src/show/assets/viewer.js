@@ -121,7 +121,6 @@
       g.fillRect(x - 0.5, chartY(0), 1, 4);
       if (x - lastLabel > 18) { g.fillText(String(s.motion), x - 3, CH - 4); lastLabel = x; }
     });
-    g.fillText('motion', 2, CH - 4);
     // Required stability.
     g.strokeStyle = C.fail;
     g.setLineDash([5, 4]);
