@@ -364,19 +364,20 @@
   // the plan travels far compared with the object's size).
   const controls = new T.OrbitControls(camera, canvas);
   let follow = span > 8 * D.size;
+  let lastTarget = null;
   function frameCamera() {
     const target = follow && n > 0 ? body.position.clone() : new T.Vector3(mid[0], mid[1], D.size * 0.4);
     const distance = follow ? D.size * 3.2 : Math.max(span * 0.9, D.size * 3);
     camera.position.set(target.x + distance * 0.55, target.y - distance * 0.75, target.z + distance * 0.5);
     controls.target.copy(target);
     controls.update();
+    lastTarget = null;
     $('follow').textContent = follow ? 'whole plan' : 'follow object';
     fineGrid.visible = follow;
     grid.visible = !follow;
     $('scale').textContent = scaleText();
   }
   $('follow').addEventListener('click', () => { follow = !follow; frameCamera(); });
-  let lastTarget = null;
   function followObject() {
     if (!follow || n === 0) return;
     // Keep the camera's offset from the object as the object moves.
