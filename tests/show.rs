@@ -51,6 +51,37 @@ fn all_plans() -> Vec<PathBuf> {
         assert!(matches!(o.status.code(), Some(0 | 1)), "run {name}");
         plans.push(out);
     }
+    // A script whose instants are stable but below its required stability: a `no_plan` whose failing
+    // steps have stability values.
+    let script = std::fs::read_to_string(format!(
+        "{}/examples/scripts/slide_pinch.toml",
+        env!("CARGO_MANIFEST_DIR")
+    ))
+    .unwrap()
+    .replace(
+        "../../models/",
+        &format!("{}/models/", env!("CARGO_MANIFEST_DIR")),
+    );
+    let demanding = tmp("demanding.toml");
+    std::fs::write(
+        &demanding,
+        format!("{script}\n[analysis]\nmin_stability = 50.0\n"),
+    )
+    .unwrap();
+    let out = tmp("demanding.plan.json");
+    let o = graspless(&[
+        "run",
+        demanding.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(
+        o.status.code(),
+        Some(1),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    plans.push(out);
     plans
 }
 
@@ -281,7 +312,13 @@ fn storyboards_render_with_objects_and_mode_colours() {
             position > 30,
             "{name}: {position} position-coloured pixels"
         );
-        let fails = steps.iter().any(|s| s["stability"].is_null());
+        // A step fails without admissible modes or below the required stability (and at 0).
+        let min = json["analysis"]["min_stability"].as_f64().unwrap();
+        let fails = steps.iter().any(|s| {
+            s["stability"]
+                .as_f64()
+                .is_none_or(|z| !(z > 0.0 && z >= min - 1e-9))
+        });
         let red = count(&pix, w, (top, u32::MAX), |p| {
             p[0] > 180 && p[1] < 60 && p[2] < 60
         });

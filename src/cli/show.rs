@@ -85,13 +85,17 @@ pub(crate) fn run(args: &ShowArgs) -> Result<Outcome> {
     let failing: Vec<String> = view
         .steps
         .iter()
-        .filter(|s| s.stability.is_none())
+        .filter(|s| !s.meets)
         .map(|s| s.index.to_string())
         .collect();
     let failing = match failing.len() {
         0 => String::new(),
         1 => format!("; step {} fails (marked)", failing[0]),
-        _ => format!("; steps {} fail (marked)", failing.join(", ")),
+        n if n <= 4 => format!("; steps {} fail (marked)", failing.join(", ")),
+        n => format!(
+            "; {n} steps fail (marked; the first {})",
+            failing[..3].join(", ")
+        ),
     };
     eprintln!(
         "{}: {} steps drawn ({:.0} KB){failing}",

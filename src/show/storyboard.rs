@@ -167,6 +167,15 @@ impl Labels {
         self.taken.push((cx - hw, cy - hh, cx + hw, cy + hh));
     }
 
+    /// Mark the boxes along a line (an arrow) as taken.
+    fn take_line(&mut self, a: (f64, f64), b: (f64, f64)) {
+        let n = (((b.0 - a.0).hypot(b.1 - a.1)) / 6.0).ceil().max(1.0) as usize;
+        for i in 0..=n {
+            let t = i as f64 / n as f64;
+            self.take((a.0 + (b.0 - a.0) * t, a.1 + (b.1 - a.1) * t), 3.0, 3.0);
+        }
+    }
+
     /// Where a `text` of `size` px fits near `at`: the top-left of the first free spot (above,
     /// below, right, left, then farther out), which is taken.
     fn place(&mut self, at: (f64, f64), text: &str, size: f64) -> Option<(f64, f64)> {
@@ -247,7 +256,7 @@ fn panel(svg: &mut String, view: &View, range: std::ops::Range<usize>, x: f64, y
     extent.extend((0..first.fingers.len()).filter_map(|k| arrow_tail(view, first, k)));
     let frame = (x + 24.0, y + 22.0, PANEL_W - 48.0, DRAW_H - 60.0);
     let proj = Projection::fit(&extent, frame);
-    let failing = steps.iter().any(|s| s.stability.is_none());
+    let failing = steps.iter().any(|s| !s.meets);
     let _ = writeln!(
         svg,
         r#"<g><rect x="{:.1}" y="{:.1}" width="{:.1}" height="{:.1}" rx="6" fill="none" stroke="{}" stroke-width="{}"/>"#,
@@ -397,6 +406,7 @@ fn marks(svg: &mut String, view: &View, proj: &Projection, s: &ViewStep, labels:
         let from = proj.screen(&(c + Vector3::from(d) * 0.1 * view.size));
         let to = proj.screen(&(c + Vector3::from(d) * 0.75 * view.size));
         arrow(svg, from, to, &MOTION.hex(), 3.0);
+        labels.take_line(from, to);
     }
     let mut texts: Vec<((f64, f64), String, Option<String>)> = Vec::new();
     if let (Some(centre), Some(turn)) = (s.center, s.turn_deg) {
@@ -432,7 +442,7 @@ fn marks(svg: &mut String, view: &View, proj: &Projection, s: &ViewStep, labels:
         if let (Some(tail), Some(force)) = (arrow_tail(view, s, k), f.force) {
             let tail = proj.screen(&tail);
             arrow(svg, tail, (px, py), &FORCE.hex(), 2.5);
-            labels.take(tail, 3.0, 3.0);
+            labels.take_line(tail, (px, py));
             texts.push((tail, format!("{force:.3} N"), Some(FORCE.hex())));
         }
         // A finger on a face turned away is a dashed ring in its colour; a visible one a filled dot.
@@ -612,17 +622,39 @@ fn caption(svg: &mut String, view: &View, steps: &[ViewStep], x: f64, y: f64) {
             format!("{} at step {}", who.join(" "), s.index)
         })
         .collect();
-    let failing: Vec<String> = steps
+    let list = |v: &[String]| -> String {
+        // At most four entries, then how many more: a caption line fits its panel.
+        if v.len() <= 4 {
+            v.join(", ")
+        } else {
+            format!("{} and {} more", v[..3].join(", "), v.len() - 3)
+        }
+    };
+    let no_modes: Vec<String> = steps
         .iter()
         .filter(|s| s.stability.is_none())
         .map(|s| s.index.to_string())
         .collect();
-    let (text, colour) = if !failing.is_empty() {
+    let below: Vec<String> = steps
+        .iter()
+        .filter(|s| s.stability.is_some() && !s.meets)
+        .map(|s| s.index.to_string())
+        .collect();
+    let (text, colour) = if !no_modes.is_empty() {
         (
             format!(
-                "fails at step{} {}: no admissible mode vector",
-                if failing.len() == 1 { "" } else { "s" },
-                failing.join(", ")
+                "fails: no admissible modes at step{} {}",
+                if no_modes.len() == 1 { "" } else { "s" },
+                list(&no_modes)
+            ),
+            FAIL.hex(),
+        )
+    } else if !below.is_empty() {
+        (
+            format!(
+                "fails: below the required stability at step{} {}",
+                if below.len() == 1 { "" } else { "s" },
+                list(&below)
             ),
             FAIL.hex(),
         )
@@ -633,7 +665,7 @@ fn caption(svg: &mut String, view: &View, steps: &[ViewStep], x: f64, y: f64) {
         )
     } else {
         (
-            format!("mode switches: {}", switches.join(", ")),
+            format!("mode switches: {}", list(&switches)),
             "#334".to_string(),
         )
     };

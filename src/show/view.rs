@@ -10,7 +10,7 @@ use serde::Serialize;
 
 use super::colour::vector_colour;
 use crate::error::{Error, Result};
-use crate::modes::{Mode, mode_string};
+use crate::modes::{Mode, meets_stability, mode_string};
 use crate::numeric::clean;
 use crate::plan::{MotionParams, Plan, PlanStatus, Step};
 use crate::states::SupportKind;
@@ -90,8 +90,11 @@ pub struct ViewStep {
     /// centre of mass moves to the next instant of the same motion (`None` at a motion's last
     /// instant, or when the centre of mass does not move).
     pub direction: Option<[f64; 3]>,
-    /// Stability reached (`None`: no admissible mode vector, the instant that fails).
+    /// Stability reached (`None`: no admissible mode vector).
     pub stability: Option<f64>,
+    /// Whether the step meets the plan's required stability (`modes::meets_stability`); a step
+    /// that does not is a failing instant of a `no_plan` plan.
+    pub meets: bool,
     /// Mode vector as letters (`F P`), or `none`.
     pub modes: String,
     /// The mode vector's colour (`#rrggbb`), the same in every picture.
@@ -152,7 +155,7 @@ impl View {
                 .steps
                 .get(i + 1)
                 .filter(|n| n.motion.index == s.motion.index);
-            steps.push(view_step(s, previous, next));
+            steps.push(view_step(s, previous, next, plan.analysis.min_stability));
         }
         Ok(View {
             task: plan.task.clone(),
@@ -248,6 +251,20 @@ fn check_drawable(plan: &Plan) -> Result<()> {
                 ));
             }
         }
+        if let (Some(modes), Some(forces)) = (&s.modes, &s.commanded_normal_forces)
+            && let Some(k) = (0..n).find(|&k| (modes[k] == Mode::Force) != forces[k].is_some())
+        {
+            return Err(Error::invalid(
+                format!("steps[{i}].commanded_normal_forces[{k}]"),
+                "a force finger needs a commanded force and a position finger has none",
+            ));
+        }
+        if let Some(z) = s.stability.filter(|z| z.is_nan() || *z < 0.0) {
+            return Err(Error::invalid(
+                field("stability"),
+                format!("{z} is negative"),
+            ));
+        }
         if s.modes.is_some() != s.stability.is_some() {
             return Err(Error::invalid(
                 field("stability"),
@@ -296,7 +313,12 @@ fn unit(v: Vector3<f64>) -> Option<[f64; 3]> {
     (n > 1e-12 && n.is_finite()).then(|| (v / n).map(clean).into())
 }
 
-fn view_step(s: &Step, previous: Option<&Vec<Mode>>, next: Option<&Step>) -> ViewStep {
+fn view_step(
+    s: &Step,
+    previous: Option<&Vec<Mode>>,
+    next: Option<&Step>,
+    min_stability: f64,
+) -> ViewStep {
     let modes = s.modes.as_ref().filter(|m| m.len() == s.fingers.len());
     let forces = s
         .commanded_normal_forces
@@ -343,6 +365,9 @@ fn view_step(s: &Step, previous: Option<&Vec<Mode>>, next: Option<&Step>) -> Vie
         turn_deg: None,
         direction: None,
         stability: s.stability.filter(|z| z.is_finite()),
+        meets: s
+            .stability
+            .is_some_and(|z| meets_stability(z, min_stability)),
         modes: modes.map_or("none".to_string(), |m| mode_string(m)),
         colour: vector_colour(modes.map(Vec::as_slice)).hex(),
         switched,

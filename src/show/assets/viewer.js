@@ -30,17 +30,18 @@
   // more steps than a call may have arguments).
   const maxOf = (xs, init) => xs.reduce((m, x) => (x > m ? x : m), init);
   const minOf = (xs, init) => xs.reduce((m, x) => (x < m ? x : m), init);
-  const firstFail = steps.findIndex((s) => s.stability === null);
+  const firstFail = steps.findIndex((s) => !s.meets);
 
   // ---------- side panel: status, table of steps ----------
   $('title').textContent = D.task;
   const achieved = steps.some((s) => s.stability === null) ? null : minOf(steps.map((s) => s.stability), Infinity);
+  const failing = steps.filter((s) => !s.meets).length;
   $('summary').textContent = n === 0
     ? 'no plan: the planner found none, so there are no steps to show (the object is drawn alone)'
     : (D.found ? 'plan found' : 'no plan') + ' · ' + n + ' steps · cost ' + fmt(D.cost, 3) + ' · ' +
-      D.mode_switches + ' mode switches · stability ' + (achieved === null ? 'none at ' +
-      steps.filter((s) => s.stability === null).length + ' steps' : 'at least ' + achieved.toFixed(3)) +
-      ' (required ' + D.min_stability + ')';
+      D.mode_switches + ' mode switches · ' + (achieved === null ? 'no admissible modes at some steps'
+      : 'stability at least ' + achieved.toFixed(3)) + ' (required ' + D.min_stability + ')' +
+      (failing ? ' · ' + failing + (failing === 1 ? ' step fails' : ' steps fail') : '');
   if (!D.found) $('summary').classList.add('fail');
   $('slider').max = String(Math.max(0, n - 1));
   for (const id of ['prev', 'next', 'play', 'slider']) $(id).disabled = n === 0;
@@ -74,7 +75,7 @@
     cell(forcesText(s));
     cell(fmt(s.stability, 3));
     cell(s.switched.length ? String(s.switched.length) : '');
-    if (s.stability === null) tr.classList.add('fail');
+    if (!s.meets) tr.classList.add('fail');
     tr.addEventListener('click', () => go(i));
     tbody.appendChild(tr);
     return tr;
@@ -90,10 +91,32 @@
   const X0 = 34, X1 = CW - 8;
   const chartX = (i) => X0 + (n > 1 ? i / (n - 1) : 0.5) * (X1 - X0);
   const chartY = (z) => CH - 18 - (z / zTop) * (CH - 30);
+  // Everything but the cursor is painted once into an offscreen canvas (a step change then costs
+  // the same on a plan of any length).
+  let chartStatic = null;
   function drawChart(current) {
     const g = chart.getContext('2d');
+    if (!chartStatic) {
+      chartStatic = document.createElement('canvas');
+      chartStatic.width = chart.width;
+      chartStatic.height = chart.height;
+      paintChart(chartStatic.getContext('2d'));
+    }
+    g.setTransform(1, 0, 0, 1, 0, 0);
+    g.clearRect(0, 0, chart.width, chart.height);
+    g.drawImage(chartStatic, 0, 0);
     g.setTransform(dpr, 0, 0, dpr, 0, 0);
-    g.clearRect(0, 0, CW, CH);
+    if (n > 0) {
+      g.strokeStyle = '#0a0';
+      g.lineWidth = 1.5;
+      g.beginPath();
+      g.moveTo(chartX(current), chartY(zTop));
+      g.lineTo(chartX(current), chartY(0));
+      g.stroke();
+    }
+  }
+  function paintChart(g) {
+    g.setTransform(dpr, 0, 0, dpr, 0, 0);
     const half = n > 1 ? (chartX(1) - chartX(0)) / 2 : 10;
     steps.forEach((s, i) => {
       g.globalAlpha = 0.35;
@@ -147,9 +170,9 @@
     g.stroke();
     steps.forEach((s, i) => {
       const x = chartX(i);
-      if (s.stability === null) {
+      if (!s.meets) {
         g.strokeStyle = C.fail;
-        const y = chartY(0) - 6;
+        const y = s.stability === null ? chartY(0) - 6 : chartY(s.stability);
         g.beginPath(); g.moveTo(x - 4, y - 4); g.lineTo(x + 4, y + 4); g.moveTo(x + 4, y - 4); g.lineTo(x - 4, y + 4); g.stroke();
       }
       if (s.switched.length) {
@@ -158,14 +181,6 @@
         g.beginPath(); g.moveTo(x - 4, y); g.lineTo(x + 4, y); g.lineTo(x, y + 7); g.fill();
       }
     });
-    if (n > 0) {
-      g.strokeStyle = '#0a0';
-      g.lineWidth = 1.5;
-      g.beginPath();
-      g.moveTo(chartX(current), chartY(zTop));
-      g.lineTo(chartX(current), chartY(0));
-      g.stroke();
-    }
   }
   chart.addEventListener('click', (e) => {
     if (n === 0) return;
@@ -429,14 +444,14 @@
       if (typeof v === 'string') row.appendChild(document.createTextNode(v)); else row.appendChild(v);
       info.appendChild(row);
     };
-    line('step', s.index + ' of ' + (n - 1));
+    line('step', s.index + ' (steps 0-' + (n - 1) + ')');
     line('motion', motionText(s));
     line('contacts', s.contacts + ' (support: ' + s.support + ', ' + s.supports.length + ' contacts, ' + s.supports.filter((c) => c.sliding).length + ' sliding)');
     line('modes', chip(s));
     line('forces (N)', forcesText(s));
-    line('stability', s.stability === null ? 'none: no admissible mode vector (this instant fails)' : s.stability.toFixed(3) + (s.stability < D.min_stability ? ' (below the required ' + D.min_stability + ')' : ''));
+    line('stability', s.stability === null ? 'none: no admissible mode vector (this instant fails)' : s.stability.toFixed(3) + (s.meets ? '' : ' (fails: the plan requires ' + (D.min_stability > 0 ? D.min_stability : 'more than 0') + ')'));
     line('mode switches', s.switched.length ? s.switched.map((k) => 'f' + k).join(', ') : 'none');
-    info.classList.toggle('fail', s.stability === null);
+    info.classList.toggle('fail', !s.meets);
   }
   function go(i, fromPlay) {
     if (n === 0) return;
@@ -459,7 +474,7 @@
     if (!fromPlay) setPose(i, 0);
   }
   const fromHash = () => {
-    const m = /step=(\d+)/.exec(location.hash);
+    const m = /step=(-?\d+)/.exec(location.hash);
     return m ? parseInt(m[1], 10) : Math.max(0, firstFail);
   };
   $('prev').addEventListener('click', () => go(current - 1));
