@@ -194,7 +194,7 @@ fn malformed_plans_exit_2_with_one_line() {
     // Numbers a picture cannot draw.
     let json: serde_json::Value = serde_json::from_str(&good).unwrap();
     type Edit = fn(&mut serde_json::Value);
-    let edits: [(&str, Edit, &str); 4] = [
+    let edits: [(&str, Edit, &str); 5] = [
         (
             "far",
             |j| {
@@ -215,6 +215,11 @@ fn malformed_plans_exit_2_with_one_line() {
             "rotation",
             |j| j["steps"][2]["pose"]["quaternion"] = serde_json::json!([0, 0, 0, 0]),
             "steps[2].pose.quaternion",
+        ),
+        (
+            "over",
+            |j| j["steps"][1]["commanded_normal_forces"][0] = 99.0.into(),
+            "above the force limit 10 N",
         ),
         (
             "force",

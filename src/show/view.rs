@@ -196,8 +196,10 @@ impl ViewStep {
     }
 }
 
-/// Refuse numbers that a picture cannot draw: every coordinate within `MAX_COORDINATE`, every
-/// quaternion non-zero, forces finite and non-negative, the force limit positive.
+/// Refuse what a picture cannot draw truthfully: steps out of order or with arrays that disagree
+/// (modes, forces, fingers, instants), coordinates beyond `MAX_COORDINATE`, quaternions far from
+/// unit length, forces negative, non-finite, above the limit or on position fingers, negative
+/// stabilities, a force limit that is not positive.
 fn check_drawable(plan: &Plan) -> Result<()> {
     let coordinates = |field: String, v: &[f64]| -> Result<()> {
         match v.iter().find(|x| x.is_nan() || x.abs() > MAX_COORDINATE) {
@@ -295,6 +297,13 @@ fn check_drawable(plan: &Plan) -> Result<()> {
             return Err(Error::invalid(
                 format!("steps[{i}].commanded_normal_forces"),
                 format!("{f} N is not a force"),
+            ));
+        }
+        let over = s.commanded_normal_forces.iter().flatten().flatten();
+        if let Some(f) = over.into_iter().find(|f| **f > m * (1.0 + 1e-6)) {
+            return Err(Error::invalid(
+                format!("steps[{i}].commanded_normal_forces"),
+                format!("{f} N is above the force limit {m} N"),
             ));
         }
         if let MotionParams::Rotate { center, .. } = &s.motion.params {
