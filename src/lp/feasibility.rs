@@ -379,9 +379,14 @@ impl DenseSystem {
     /// The basic solution of `basis` for these right-hand sides, if it is non-negative.
     pub fn point_from_basis(&self, basis: &Basis, b_eq: &[f64], b_le: &[f64]) -> Option<Vec<f64>> {
         let b = DVector::from_iterator(self.rows(), b_eq.iter().chain(b_le).copied());
-        let xb = &basis.inverse * b;
+        self.basic_point(basis, &(&basis.inverse * b), 1e-12)
+    }
+
+    /// The structural variables of basic values `xb` (slacks dropped), if every value is
+    /// non-negative to `tol` relative to the largest (tiny negatives are set to zero).
+    fn basic_point(&self, basis: &Basis, xb: &DVector<f64>, tol: f64) -> Option<Vec<f64>> {
         let scale = 1.0 + xb.amax();
-        if xb.iter().any(|v| *v < -1e-12 * scale) {
+        if xb.iter().any(|v| *v < -tol * scale) {
             return None;
         }
         let mut x = vec![0.0; self.n];
@@ -402,17 +407,7 @@ impl DenseSystem {
         let mut xb = &basis.inverse * &b;
         let residual = &b - &mat * &xb;
         xb += &basis.inverse * residual;
-        let scale = 1.0 + xb.amax();
-        if xb.iter().any(|v| *v < -1e-9 * scale) {
-            return None;
-        }
-        let mut x = vec![0.0; self.n];
-        for (&c, v) in basis.columns.iter().zip(xb.iter()) {
-            if c < self.n {
-                x[c] = v.max(0.0);
-            }
-        }
-        Some(x)
+        self.basic_point(basis, &xb, 1e-9)
     }
 
     fn make_basis(&self, columns: Vec<usize>) -> Option<Basis> {
