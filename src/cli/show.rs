@@ -56,11 +56,10 @@ fn format_of(args: &ShowArgs) -> Result<Format> {
     }
 }
 
-fn name(f: Format) -> &'static str {
-    match f {
-        Format::Html => "html",
-        Format::Svg => "svg",
-    }
+/// The format's name as `--format` spells it.
+fn name(f: Format) -> String {
+    f.to_possible_value()
+        .map_or_else(String::new, |v| v.get_name().to_string())
 }
 
 fn write(path: &Path, text: &str) -> Result<()> {

@@ -257,7 +257,7 @@ fn check_drawable(plan: &Plan) -> Result<()> {
             && let Some(k) = (0..n).find(|&k| (modes[k] == Mode::Force) != forces[k].is_some())
         {
             return Err(Error::invalid(
-                format!("steps[{i}].commanded_normal_forces[{k}]"),
+                field(&format!("commanded_normal_forces[{k}]")),
                 "a force finger needs a commanded force and a position finger has none",
             ));
         }
@@ -273,41 +273,37 @@ fn check_drawable(plan: &Plan) -> Result<()> {
                 "is given without modes, or modes without it",
             ));
         }
-        coordinates(format!("steps[{i}].pose.position"), &s.pose.position)?;
+        coordinates(field("pose.position"), &s.pose.position)?;
         let q = s.pose.quaternion;
         let norm = q.iter().map(|c| c * c).sum::<f64>().sqrt();
         if !(0.5..=2.0).contains(&norm) {
             return Err(Error::invalid(
-                format!("steps[{i}].pose.quaternion"),
+                field("pose.quaternion"),
                 format!("norm {norm} is not a rotation (expected 1)"),
             ));
         }
         for (k, f) in s.fingers.iter().enumerate() {
-            coordinates(format!("steps[{i}].fingers[{k}].point"), &f.point)?;
-            coordinates(format!("steps[{i}].fingers[{k}].normal"), &f.normal)?;
+            coordinates(field(&format!("fingers[{k}].point")), &f.point)?;
+            coordinates(field(&format!("fingers[{k}].normal")), &f.normal)?;
         }
         for (k, e) in s.scene.environment.iter().enumerate() {
-            coordinates(format!("steps[{i}].scene.environment[{k}].point"), &e.point)?;
+            coordinates(field(&format!("scene.environment[{k}].point")), &e.point)?;
             if let Some(v) = &e.velocity {
-                coordinates(format!("steps[{i}].scene.environment[{k}].velocity"), v)?;
+                coordinates(field(&format!("scene.environment[{k}].velocity")), v)?;
             }
         }
-        let forces = s.commanded_normal_forces.iter().flatten().flatten();
-        if let Some(f) = forces.into_iter().find(|f| !(**f >= 0.0 && f.is_finite())) {
-            return Err(Error::invalid(
-                format!("steps[{i}].commanded_normal_forces"),
-                format!("{f} N is not a force"),
-            ));
-        }
-        let over = s.commanded_normal_forces.iter().flatten().flatten();
-        if let Some(f) = over.into_iter().find(|f| **f > m * (1.0 + 1e-6)) {
-            return Err(Error::invalid(
-                format!("steps[{i}].commanded_normal_forces"),
-                format!("{f} N is above the force limit {m} N"),
-            ));
+        for &f in s.commanded_normal_forces.iter().flatten().flatten() {
+            let problem = if !(f >= 0.0 && f.is_finite()) {
+                format!("{f} N is not a force")
+            } else if f > m * (1.0 + 1e-6) {
+                format!("{f} N is above the force limit {m} N")
+            } else {
+                continue;
+            };
+            return Err(Error::invalid(field("commanded_normal_forces"), problem));
         }
         if let MotionParams::Rotate { center, .. } = &s.motion.params {
-            coordinates(format!("steps[{i}].motion.params.center"), center)?;
+            coordinates(field("motion.params.center"), center)?;
         }
     }
     Ok(())
@@ -328,11 +324,9 @@ fn view_step(
     next: Option<&Step>,
     min_stability: f64,
 ) -> ViewStep {
-    let modes = s.modes.as_ref().filter(|m| m.len() == s.fingers.len());
-    let forces = s
-        .commanded_normal_forces
-        .as_ref()
-        .filter(|f| f.len() == s.fingers.len());
+    // `check_drawable` has made modes and forces one per finger, and forces finite.
+    let modes = s.modes.as_ref();
+    let forces = s.commanded_normal_forces.as_ref();
     let fingers = s
         .fingers
         .iter()
@@ -341,7 +335,7 @@ fn view_step(
             point: f.point,
             normal: f.normal,
             mode: modes.map(|m| m[k]),
-            force: forces.and_then(|f| f[k]).filter(|v| v.is_finite()),
+            force: forces.and_then(|f| f[k]),
         })
         .collect();
     let switched = match (previous, modes) {
@@ -373,7 +367,7 @@ fn view_step(
         center: None,
         turn_deg: None,
         direction: None,
-        stability: s.stability.filter(|z| z.is_finite()),
+        stability: s.stability,
         meets: s
             .stability
             .is_some_and(|z| meets_stability(z, min_stability)),
