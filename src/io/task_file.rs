@@ -136,6 +136,9 @@ pub struct PlannerSection {
     /// Time limit (s) of the search; when it is hit the result depends on the machine's speed.
     #[serde(default = "default_time_limit")]
     pub time_limit_s: f64,
+    /// Per-primitive weights of the motion cost (all 1 by default).
+    #[serde(default)]
+    pub cost_weights: crate::states::CostWeights,
 }
 
 impl Default for PlannerSection {
@@ -153,6 +156,7 @@ impl Default for PlannerSection {
             max_expansions: default_max_expansions(),
             max_set_checks: default_max_set_checks(),
             time_limit_s: default_time_limit(),
+            cost_weights: Default::default(),
         }
     }
 }

@@ -7,7 +7,7 @@ use crate::geometry::RigidObject;
 use crate::io::SceneSpec;
 use crate::modes::Mode;
 use crate::numeric::{clean, clean3};
-use crate::states::{ContactParams, FingerPlacement, Instant, Primitive, SupportKind};
+use crate::states::{ContactParams, CostWeights, FingerPlacement, Instant, Primitive, SupportKind};
 
 /// Format tag of plan files.
 pub const PLAN_FORMAT: &str = "graspless-plan/2";
@@ -102,10 +102,13 @@ pub struct AnalysisRecord {
     pub mode_switch_cost: f64,
     /// Cost per relocation.
     pub relocation_cost: f64,
+    /// Per-primitive weights of the motion cost (written only when one differs from 1).
+    #[serde(default, skip_serializing_if = "CostWeights::is_default")]
+    pub cost_weights: CostWeights,
 }
 
 impl AnalysisRecord {
-    /// From the contact parameters and the costs.
+    /// From the contact parameters and the costs (cost weights all 1; set the field for others).
     pub fn new(
         p: &ContactParams,
         min_stability: f64,
@@ -121,6 +124,7 @@ impl AnalysisRecord {
             min_stability,
             mode_switch_cost,
             relocation_cost,
+            cost_weights: CostWeights::default(),
         }
     }
 }

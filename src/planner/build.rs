@@ -54,12 +54,15 @@ pub fn plan_of(
         &task.name,
         status,
         &task.object,
-        AnalysisRecord::new(
-            &task.params,
-            task.min_stability,
-            task.mode_switch_cost,
-            task.relocation_cost,
-        ),
+        AnalysisRecord {
+            cost_weights: task.weights,
+            ..AnalysisRecord::new(
+                &task.params,
+                task.min_stability,
+                task.mode_switch_cost,
+                task.relocation_cost,
+            )
+        },
         cost,
         expanded,
         lp_solves,

@@ -4,6 +4,8 @@
 
 use nalgebra::Vector3;
 
+use super::face_graph::FaceGraph;
+use super::heuristic::{Coverage, Heuristic};
 use super::rejection::{Rejection, SearchStats};
 use super::task::Task;
 use crate::error::Result;
@@ -67,48 +69,57 @@ pub struct MotionEdge {
 /// The lattice of a task.
 pub struct Lattice<'a> {
     task: &'a Task,
-    phi_min: f64,
-    rate_min: f64,
-    yaw_rate_min: f64,
+    /// The geometric face graph: every tumble of the hull.
+    faces: FaceGraph,
+    /// Least total rolling angle from each face to the goal face over `faces` (the routes the
+    /// direct motions aim along; finger-independent, so every planner searches the same graph).
+    routes_to_goal: Vec<f64>,
+    heuristic: Heuristic,
 }
 
 impl<'a> Lattice<'a> {
-    /// The lattice of `task`.
+    /// The lattice of `task`, with the heuristic of its geometric face graph.
     pub fn new(task: &'a Task) -> Lattice<'a> {
-        let o = &task.object;
-        let phi_min = o
-            .hull
-            .edges
-            .iter()
-            .map(|e| e.rolling_angle)
-            .fold(f64::INFINITY, f64::min);
-        let r = o.radius().max(1e-9);
-        let p = task.primitives;
-        let mut rate_min = f64::INFINITY;
-        if p.slide {
-            rate_min = rate_min.min(1.0);
-        }
-        if p.tumble {
-            rate_min = rate_min.min(phi_min / (2.0 * r));
-        }
-        if p.pivot {
-            rate_min = rate_min.min(1.0 / r);
-        }
-        // Cost per radian of yaw change: rotations and pivots at least 1, a tumble at least
-        // phi_min per (at most) half a turn.
-        let mut yaw_rate_min = f64::INFINITY;
-        if p.rotate || p.pivot {
-            yaw_rate_min = 1.0;
-        }
-        if p.tumble {
-            yaw_rate_min = yaw_rate_min.min(phi_min / std::f64::consts::PI);
-        }
+        let faces = FaceGraph::of(&task.object.hull);
+        let heuristic = Lattice::heuristic_over(task, &faces);
+        Lattice::with_heuristic(task, faces, heuristic)
+    }
+
+    fn heuristic_over(task: &Task, faces: &FaceGraph) -> Heuristic {
+        Heuristic::new(
+            task.goal,
+            faces,
+            task.primitives,
+            task.weights,
+            Coverage::of(&task.object.hull, task.pivot_angle, task.pivot_tilt),
+        )
+    }
+
+    fn with_heuristic(task: &'a Task, faces: FaceGraph, heuristic: Heuristic) -> Lattice<'a> {
+        let routes_to_goal = faces.angles_to(task.goal.face);
         Lattice {
             task,
-            phi_min,
-            rate_min,
-            yaw_rate_min,
+            faces,
+            routes_to_goal,
+            heuristic,
         }
+    }
+
+    /// The same lattice with the heuristic's face-change term taken over `feasible` (the face graph
+    /// without the tumbles no finger set can do): larger, still admissible and consistent.
+    pub fn with_feasible_faces(self, feasible: &FaceGraph) -> Lattice<'a> {
+        let heuristic = Lattice::heuristic_over(self.task, feasible);
+        Lattice::with_heuristic(self.task, self.faces, heuristic)
+    }
+
+    /// The geometric face graph.
+    pub fn face_graph(&self) -> &FaceGraph {
+        &self.faces
+    }
+
+    /// The heuristic.
+    pub fn bound(&self) -> &Heuristic {
+        &self.heuristic
     }
 
     /// Why the goal yaw cannot be reached with the allowed primitives, if it provably cannot:
@@ -163,30 +174,10 @@ impl<'a> Lattice<'a> {
                 .is_none_or(|(y, tol)| wrap(s.yaw - y).abs() <= tol + 1e-9)
     }
 
-    /// Admissible lower bound of the remaining motion cost: the largest of (distance beyond the
-    /// tolerance) x (cheapest cost per metre of the allowed primitives), the smallest rolling angle
-    /// when the face must change, and (yaw error beyond the tolerance) x (cheapest cost per radian
-    /// of yaw).
+    /// Admissible, consistent lower bound of the remaining motion cost (see
+    /// [`Heuristic`]); infinite when the goal cannot be reached from `s`.
     pub fn heuristic(&self, s: &ObjectState) -> f64 {
-        let g = &self.task.goal;
-        let d = ((s.pos[0] - g.position[0]).powi(2) + (s.pos[1] - g.position[1]).powi(2)).sqrt();
-        let dist = (d - g.tolerance).max(0.0);
-        let h1 = if dist > 0.0 {
-            dist * self.rate_min
-        } else {
-            0.0
-        };
-        let h2 = if s.face != g.face { self.phi_min } else { 0.0 };
-        let h3 = g.yaw.map_or(0.0, |(y, tol)| {
-            let dy = (wrap(s.yaw - y).abs() - tol).max(0.0);
-            if dy > 0.0 {
-                dy * self.yaw_rate_min
-            } else {
-                0.0
-            }
-        });
-        let h = h1.max(h2).max(h3);
-        if h.is_finite() { h } else { 1e12 }
+        self.heuristic.bound(s)
     }
 
     fn placement(&self, s: &ObjectState) -> Placement {
@@ -270,6 +261,11 @@ impl<'a> Lattice<'a> {
                 ));
             }
         }
+        for m in self.direct_motions(s) {
+            if !motions.iter().any(|(x, _)| *x == m) {
+                motions.push((m, 0.0));
+            }
+        }
         let face_edges: Vec<usize> = (0..obj.hull.edges.len())
             .filter(|&e| obj.hull.edges[e].faces.contains(&s.face))
             .collect();
@@ -319,14 +315,87 @@ impl<'a> Lattice<'a> {
                         continue;
                     }
                     out.push(MotionEdge {
+                        motion_cost: o.cost * task.weights.of(&motion),
                         motion,
                         instants: o.instants,
                         end,
-                        motion_cost: o.cost,
                         extra_cost: extra,
                     });
                 }
                 Err(_) => stats.reject(motion.name(), Rejection::Geometry),
+            }
+        }
+        out
+    }
+
+    /// Direct connections out of `s` when the face must change: for each tumble out of its face,
+    /// followed by the cheapest tumble route of the geometric face graph to the goal face (ties to
+    /// the lowest edge index), the slide that makes the route end on the goal position and the
+    /// rotation that makes it end at the goal yaw. Tumbles commute with translations and turn with
+    /// the yaw, so after the slide (or rotation) the route lands on the goal (or at its yaw). They
+    /// depend on the geometry alone (never on the fingers) and are deterministic.
+    fn direct_motions(&self, s: &ObjectState) -> Vec<Motion> {
+        let task = self.task;
+        let obj = &task.object;
+        let goal = &task.goal;
+        let mut out: Vec<Motion> = Vec::new();
+        if s.face == goal.face || !task.primitives.tumble {
+            return out;
+        }
+        for (edge, next, _) in self.faces.tumbles_from(s.face) {
+            if !self.routes_to_goal[next].is_finite() {
+                continue;
+            }
+            let mut route = vec![edge];
+            route.extend(self.faces.route(next, &self.routes_to_goal));
+            let mut at = Placement::resting(obj, s.face, s.yaw, [0.0, 0.0]);
+            let mut landed = true;
+            for &e in &route {
+                let tumble = Motion::Tumble {
+                    edge: EdgeRef::Index(e),
+                    substeps: 1,
+                };
+                match tumble.apply(obj, &at) {
+                    Ok(o) => at = o.to,
+                    Err(_) => {
+                        landed = false;
+                        break;
+                    }
+                }
+            }
+            let end = self.end_state(s, &at);
+            if !landed || end.face != goal.face {
+                continue;
+            }
+            let mut candidates = Vec::new();
+            if task.primitives.slide {
+                let v = [
+                    goal.position[0] - end.pos[0] - s.pos[0],
+                    goal.position[1] - end.pos[1] - s.pos[1],
+                ];
+                let dist = v[0].hypot(v[1]);
+                if dist > goal.tolerance && dist > 1e-9 {
+                    candidates.push(Motion::Slide {
+                        direction: [v[0] / dist, v[1] / dist],
+                        distance: dist,
+                    });
+                }
+            }
+            if task.primitives.rotate
+                && let Some((y, tol)) = goal.yaw
+            {
+                let angle = wrap(y - end.yaw);
+                if angle.abs() > tol {
+                    candidates.push(Motion::Rotate {
+                        angle,
+                        center: None,
+                    });
+                }
+            }
+            for m in candidates {
+                if !out.contains(&m) {
+                    out.push(m);
+                }
             }
         }
         out

@@ -82,16 +82,26 @@ struct Tentative {
 #[derive(PartialEq)]
 struct Entry {
     f: f64,
+    g: f64,
     tick: u64,
     tentative: bool,
     index: usize,
 }
 
+/// `f` to 1e-9: values that differ only by rounding are ties.
+fn tie_key(f: f64) -> i64 {
+    (f * 1e9).round() as i64
+}
+
 impl Eq for Entry {}
 impl Ord for Entry {
     fn cmp(&self, o: &Self) -> Ordering {
-        // BinaryHeap is a max-heap: smallest f first, then FIFO.
-        o.f.total_cmp(&self.f).then(o.tick.cmp(&self.tick))
+        // BinaryHeap is a max-heap: smallest f first, then the deepest (largest g: among plans of
+        // equal estimated cost, the one nearest completion), then FIFO.
+        tie_key(o.f)
+            .cmp(&tie_key(self.f))
+            .then(self.g.total_cmp(&o.g))
+            .then(o.tick.cmp(&self.tick))
     }
 }
 impl PartialOrd for Entry {
@@ -405,6 +415,7 @@ impl<'a> Search<'a> {
         });
         heap.push(Entry {
             f: h0,
+            g: 0.0,
             tick,
             tentative: false,
             index: 0,
@@ -436,6 +447,9 @@ impl<'a> Search<'a> {
                 }
                 best_g.insert(key, g);
                 let h = if terminal { 0.0 } else { self.h(&end) };
+                if !h.is_finite() {
+                    continue;
+                }
                 nodes.push(Node {
                     state: end,
                     g,
@@ -447,6 +461,7 @@ impl<'a> Search<'a> {
                 });
                 heap.push(Entry {
                     f: g + h,
+                    g,
                     tick,
                     tentative: false,
                     index: nodes.len() - 1,
@@ -495,8 +510,11 @@ impl<'a> Search<'a> {
                 .lattice
                 .successors(&nodes[index].state, placed, &mut stats)
             {
-                let motion_id = self.placer.motion(&e.instants);
                 let f = g + e.motion_cost + e.extra_cost + self.h(&e.end);
+                if !f.is_finite() {
+                    continue;
+                }
+                let motion_id = self.placer.motion(&e.instants);
                 tentatives.push(Tentative {
                     parent: index,
                     end: e.end,
@@ -509,6 +527,7 @@ impl<'a> Search<'a> {
                 });
                 heap.push(Entry {
                     f,
+                    g: g + e.motion_cost + e.extra_cost,
                     tick,
                     tentative: true,
                     index: tentatives.len() - 1,

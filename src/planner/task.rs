@@ -7,7 +7,7 @@ use crate::geometry::RigidObject;
 use crate::io::{TaskPlacement, TaskSpec, load_object, parse, read_text};
 use crate::placement::{PlacementLimits, Placer};
 use crate::plan::{place_fingers, resolve_face};
-use crate::states::{ContactParams, FingerPlacement, finger_candidates};
+use crate::states::{ContactParams, CostWeights, FingerPlacement, finger_candidates};
 use crate::validate::{in_range, nonneg};
 
 /// Most finger sets (`C(candidates, fingers)`) a task may imply.
@@ -86,6 +86,8 @@ pub struct Task {
     pub mode_switch_cost: f64,
     /// Cost per relocation.
     pub relocation_cost: f64,
+    /// Per-primitive weights of the motion cost.
+    pub weights: CostWeights,
     /// Expansion limit.
     pub max_expansions: usize,
     /// Limit on (motion, finger set) pairs decided by the placement module.
@@ -344,6 +346,7 @@ impl Task {
             min_stability: nonneg("planner.min_stability", p.min_stability)?,
             mode_switch_cost: nonneg("planner.mode_switch_cost", p.mode_switch_cost)?,
             relocation_cost: nonneg("planner.relocation_cost", p.relocation_cost)?,
+            weights: p.cost_weights.validated("planner.cost_weights")?,
             max_expansions: limit("planner.max_expansions", p.max_expansions, MAX_EXPANSIONS)?,
             max_set_checks: limit("planner.max_set_checks", p.max_set_checks, MAX_SET_CHECKS)?,
             time_limit: in_range(

@@ -359,7 +359,7 @@ fn check_motions(plan: &Plan, object: &RigidObject, p: &mut Problems) -> Option<
                 );
             }
         }
-        cost += outcome.cost;
+        cost += plan.analysis.cost_weights.of(&motion) * outcome.cost;
         placement = outcome.to;
         i += n;
     }
@@ -940,6 +940,10 @@ pub fn verify_with_task(plan: &Plan, task: &Task) -> Vec<String> {
             task.mode_switch_cost,
         ),
         ("relocation_cost", a.relocation_cost, task.relocation_cost),
+        ("cost_weights.slide", a.cost_weights.slide, task.weights.slide),
+        ("cost_weights.rotate", a.cost_weights.rotate, task.weights.rotate),
+        ("cost_weights.tumble", a.cost_weights.tumble, task.weights.tumble),
+        ("cost_weights.pivot", a.cost_weights.pivot, task.weights.pivot),
     ];
     for (name, got, want) in settings {
         if !close(got, want) {

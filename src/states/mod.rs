@@ -6,12 +6,14 @@
 //! matter to the mechanics.
 
 mod candidates;
+mod cost;
 mod instant;
 mod motion;
 mod pose;
 mod primitives;
 
 pub use candidates::finger_candidates;
+pub use cost::{CostWeights, MAX_COST_WEIGHT, MIN_COST_WEIGHT};
 pub use instant::{
     ContactParams, FingerPlacement, Instant, Primitive, SupportKind, TABLE_CLEARANCE,
 };

@@ -1,0 +1,277 @@
+#!/usr/bin/env python3
+"""Generate the benchmark models in this folder (standard library only, deterministic).
+
+Run from anywhere: ``python3 models/generate.py``; it rewrites exactly the files listed below,
+byte-identically on every run. All meshes are in metres, closed, convex, and written as
+triangles wound counter-clockwise seen from outside; every model is centred on its centre of
+mass (uniform density), so the model frame is the object frame.
+
+Models written:
+
+- ``rock_12.obj``, ``rock_20.obj``, ``rock_30.obj``: irregular "rocks", the convex hulls of 12, 20
+  and 30 seeded random points on the surface of an ellipsoid with semi-axes 0.125 x 0.1 x 0.075 m
+  (about 0.25 x 0.2 x 0.15 m), squashed a little further on top (z > 0 scaled by 0.9). Points on
+  a strictly convex surface are all hull vertices; a draw is rejected (and the next seed tried)
+  while any point lies within 3 mm of the plane of a hull triangle it is not part of, or two
+  points are closer than 2 cm, so every hull face is a genuine triangle.
+- ``cylinder_12.obj`` (radius 0.06 m, length 0.25 m, 12 sides), ``cylinder_16.obj`` (0.05 m,
+  0.2 m, 16 sides), ``cylinder_24.obj`` (0.08 m, 0.3 m, 24 sides): regular prisms along z, the caps
+  triangulated as fans; the polygon is turned by half a side so that side faces have outward
+  normals along +-x and +-y.
+- ``plate_300x200x20.obj``: a thin 0.3 x 0.2 x 0.02 m box (plate).
+- ``bar_1000x50x50.obj``: a 1 m long bar, 0.05 x 0.05 m section, along x.
+- ``tetrahedron.obj``: a regular tetrahedron of edge 0.2 m, base face down (outward normal -z).
+- ``cube_50mm.obj``, ``cube_300mm.obj``, ``cube_2m.obj``: cubes of edge 0.05, 0.3 and 2 m.
+- ``cylinder.urdf``: one link whose collision geometry is ``<cylinder radius="0.05"
+  length="0.2"/>``, with an ``<inertial>`` of 0.5 kg and the solid cylinder's inertia
+  (ixx = iyy = m (3 r^2 + l^2) / 12, izz = m r^2 / 2).
+"""
+
+import itertools
+import math
+import os
+import random
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+
+
+# ---------------------------------------------------------------------------------------------
+# small vector helpers
+
+def sub(a, b):
+    return (a[0] - b[0], a[1] - b[1], a[2] - b[2])
+
+
+def cross(a, b):
+    return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
+
+
+def dot(a, b):
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+
+
+def norm(a):
+    return math.sqrt(dot(a, a))
+
+
+# ---------------------------------------------------------------------------------------------
+# mesh utilities
+
+def centre_of_mass(verts, tris):
+    """Volume and centre of mass of a closed, outward-wound triangle mesh (uniform density)."""
+    vol = 0.0
+    c = [0.0, 0.0, 0.0]
+    for (i, j, k) in tris:
+        a, b, d = verts[i], verts[j], verts[k]
+        v6 = dot(a, cross(b, d))  # 6 x signed volume of the tetrahedron (0, a, b, d)
+        vol += v6
+        for t in range(3):
+            c[t] += v6 * (a[t] + b[t] + d[t])
+    vol /= 6.0
+    return vol, tuple(x / (24.0 * vol) for x in c)
+
+
+def recentre(verts, tris):
+    vol, com = centre_of_mass(verts, tris)
+    assert vol > 0, "mesh is wound inside out"
+    return [sub(v, com) for v in verts]
+
+
+def check_closed(tris):
+    """Every directed edge appears once and its reverse once: closed and consistently wound."""
+    edges = {}
+    for (i, j, k) in tris:
+        for e in ((i, j), (j, k), (k, i)):
+            assert e not in edges, "edge used twice in one direction"
+            edges[e] = True
+    for (a, b) in edges:
+        assert (b, a) in edges, "open edge"
+
+
+def fmt(x):
+    s = "%.9f" % x
+    s = s.rstrip("0").rstrip(".")
+    if s in ("-0", ""):
+        s = "0"
+    return s
+
+
+def write_obj(name, comment, verts, tris):
+    check_closed(tris)
+    vol, com = centre_of_mass(verts, tris)
+    assert vol > 0
+    path = os.path.join(HERE, name)
+    with open(path, "w") as f:
+        for line in comment.strip().splitlines():
+            f.write("# %s\n" % line)
+        f.write("# Written by models/generate.py; %d vertices, %d triangles.\n" % (len(verts), len(tris)))
+        for v in verts:
+            f.write("v %s %s %s\n" % tuple(fmt(x) for x in v))
+        for t in tris:
+            f.write("f %d %d %d\n" % (t[0] + 1, t[1] + 1, t[2] + 1))
+    print("wrote %s: %d vertices, %d triangles, volume %.6g m^3" % (name, len(verts), len(tris), vol))
+
+
+# ---------------------------------------------------------------------------------------------
+# convex hull (brute force over triples; fine for a few dozen points)
+
+def convex_hull(points, plane_eps):
+    """Triangles (outward, counter-clockwise) of the hull of points in general position.
+
+    Returns None when the points are not in general position: some point other than a
+    triangle's three lies within plane_eps of that hull triangle's plane (4 nearly coplanar
+    points), so the caller can draw again.
+    """
+    n = len(points)
+    tris = []
+    for i, j, k in itertools.combinations(range(n), 3):
+        nrm = cross(sub(points[j], points[i]), sub(points[k], points[i]))
+        ln = norm(nrm)
+        if ln < 1e-12:
+            return None
+        nrm = (nrm[0] / ln, nrm[1] / ln, nrm[2] / ln)
+        d = [dot(nrm, sub(points[m], points[i])) for m in range(n) if m not in (i, j, k)]
+        if all(x < 0 for x in d):
+            face = (i, j, k)
+        elif all(x > 0 for x in d):
+            face = (i, k, j)
+        else:
+            continue
+        if min(abs(x) for x in d) < plane_eps:
+            return None
+        tris.append(face)
+    return tris
+
+
+def rock(count, seed):
+    ax, ay, az = 0.125, 0.1, 0.075
+    rng = random.Random(seed)
+    while True:
+        pts = []
+        for _ in range(count):
+            while True:  # uniform direction
+                g = (rng.gauss(0, 1), rng.gauss(0, 1), rng.gauss(0, 1))
+                if norm(g) > 1e-6:
+                    break
+            g = tuple(x / norm(g) for x in g)
+            p = (ax * g[0], ay * g[1], az * g[2] * (0.9 if g[2] > 0 else 1.0))
+            pts.append(p)
+        if min(norm(sub(a, b)) for a, b in itertools.combinations(pts, 2)) < 0.02:
+            continue
+        tris = convex_hull(pts, 0.003)
+        if tris is None:
+            continue
+        used = sorted({v for t in tris for v in t})
+        if len(used) != count:
+            continue
+        return recentre(pts, tris), tris
+
+
+# ---------------------------------------------------------------------------------------------
+# primitive solids
+
+def prism(radius, length, sides):
+    verts = []
+    for z in (-length / 2, length / 2):
+        for k in range(sides):
+            a = 2 * math.pi * (k + 0.5) / sides
+            verts.append((radius * math.cos(a), radius * math.sin(a), z))
+    tris = []
+    n = sides
+    for k in range(n):
+        a, b = k, (k + 1) % n            # bottom ring
+        c, d = n + (k + 1) % n, n + k    # top ring
+        tris.append((a, b, c))
+        tris.append((a, c, d))
+    for k in range(1, n - 1):
+        tris.append((0, k + 1, k))               # bottom cap, seen from below
+        tris.append((n, n + k, n + k + 1))       # top cap, seen from above
+    return verts, tris
+
+
+def box(sx, sy, sz):
+    verts = [((i - 0.5) * sx, (j - 0.5) * sy, (k - 0.5) * sz)
+             for i in (0, 1) for j in (0, 1) for k in (0, 1)]
+
+    def vid(i, j, k):
+        return 4 * i + 2 * j + k
+
+    quads = [
+        (vid(0, 0, 0), vid(0, 1, 0), vid(1, 1, 0), vid(1, 0, 0)),  # -z
+        (vid(0, 0, 1), vid(1, 0, 1), vid(1, 1, 1), vid(0, 1, 1)),  # +z
+        (vid(0, 0, 0), vid(1, 0, 0), vid(1, 0, 1), vid(0, 0, 1)),  # -y
+        (vid(0, 1, 0), vid(0, 1, 1), vid(1, 1, 1), vid(1, 1, 0)),  # +y
+        (vid(0, 0, 0), vid(0, 0, 1), vid(0, 1, 1), vid(0, 1, 0)),  # -x
+        (vid(1, 0, 0), vid(1, 1, 0), vid(1, 1, 1), vid(1, 0, 1)),  # +x
+    ]
+    tris = []
+    for (a, b, c, d) in quads:
+        tris.append((a, b, c))
+        tris.append((a, c, d))
+    return verts, tris
+
+
+def tetrahedron(edge):
+    h = edge * math.sqrt(2.0 / 3.0)
+    r = edge / math.sqrt(3.0)
+    verts = [(r * math.cos(a), r * math.sin(a), -h / 4)
+             for a in (0.0, 2 * math.pi / 3, 4 * math.pi / 3)]
+    verts.append((0.0, 0.0, 3 * h / 4))
+    tris = [(0, 2, 1), (0, 1, 3), (1, 2, 3), (2, 0, 3)]
+    return verts, tris
+
+
+def cylinder_urdf(radius, length, mass):
+    ixx = mass * (3 * radius ** 2 + length ** 2) / 12.0
+    izz = mass * radius ** 2 / 2.0
+    return """<?xml version="1.0"?>
+<!-- A solid cylinder, radius {r} m, length {l} m, axis along z, of {m} kg with its inertial
+     (uniform density): ixx = iyy = m (3 r^2 + l^2) / 12, izz = m r^2 / 2.
+     Written by models/generate.py. -->
+<robot name="cylinder">
+  <link name="cylinder">
+    <inertial>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="{m}"/>
+      <inertia ixx="{ixx}" ixy="0" ixz="0" iyy="{ixx}" iyz="0" izz="{izz}"/>
+    </inertial>
+    <collision>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><cylinder radius="{r}" length="{l}"/></geometry>
+    </collision>
+  </link>
+</robot>
+""".format(r=radius, l=length, m=mass, ixx=repr(ixx), izz=repr(izz))
+
+
+def main():
+    for count, seed in ((12, 1012), (20, 1020), (30, 1030)):
+        v, t = rock(count, seed)
+        write_obj("rock_%d.obj" % count,
+                  "An irregular rock: convex hull of %d random points (seed %d) on an ellipsoid of\n"
+                  "about 0.25 x 0.2 x 0.15 m, squashed on top; centred on its centre of mass." % (count, seed),
+                  v, t)
+    for (r, l, n) in ((0.06, 0.25, 12), (0.05, 0.2, 16), (0.08, 0.3, 24)):
+        v, t = prism(r, l, n)
+        write_obj("cylinder_%d.obj" % n,
+                  "A %d-sided cylinder (prism), radius %g m, length %g m, axis along z; side faces\n"
+                  "face +-x and +-y; centred on its centre of mass." % (n, r, l), v, t)
+    for name, (sx, sy, sz), what in (
+            ("plate_300x200x20.obj", (0.3, 0.2, 0.02), "A thin plate"),
+            ("bar_1000x50x50.obj", (1.0, 0.05, 0.05), "A 1 m bar along x"),
+            ("cube_50mm.obj", (0.05, 0.05, 0.05), "A small cube"),
+            ("cube_300mm.obj", (0.3, 0.3, 0.3), "A cube"),
+            ("cube_2m.obj", (2.0, 2.0, 2.0), "A big cube")):
+        v, t = box(sx, sy, sz)
+        write_obj(name, "%s, %g x %g x %g m, centred on its centre of mass." % (what, sx, sy, sz), v, t)
+    v, t = tetrahedron(0.2)
+    write_obj("tetrahedron.obj",
+              "A regular tetrahedron of edge 0.2 m, base face down (outward normal -z), centred on\n"
+              "its centre of mass.", v, t)
+    with open(os.path.join(HERE, "cylinder.urdf"), "w") as f:
+        f.write(cylinder_urdf(0.05, 0.2, 0.5))
+    print("wrote cylinder.urdf")
+
+
+if __name__ == "__main__":
+    main()
