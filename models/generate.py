@@ -11,9 +11,10 @@ Models written:
 - ``rock_12.obj``, ``rock_20.obj``, ``rock_30.obj``: irregular "rocks", the convex hulls of 12, 20
   and 30 seeded random points on the surface of an ellipsoid with semi-axes 0.125 x 0.1 x 0.075 m
   (about 0.25 x 0.2 x 0.15 m), squashed a little further on top (z > 0 scaled by 0.9). Points on
-  a strictly convex surface are all hull vertices; a draw is rejected (and the next seed tried)
-  while any point lies within 3 mm of the plane of a hull triangle it is not part of, or two
-  points are closer than 2 cm, so every hull face is a genuine triangle.
+  a strictly convex surface are all hull vertices. The points are drawn one at a time and a draw
+  is skipped when it is closer than half the mean spacing to a point already kept, or when with
+  it some point would lie within 2 mm of the plane of a hull triangle it is not part of; so no 4
+  points are nearly coplanar and every hull face is a genuine triangle.
 - ``cylinder_12.obj`` (radius 0.06 m, length 0.25 m, 12 sides), ``cylinder_16.obj`` (0.05 m,
   0.2 m, 16 sides), ``cylinder_24.obj`` (0.08 m, 0.3 m, 24 sides): regular prisms along z, the caps
   triangulated as fans; the polygon is turned by half a side so that side faces have outward
@@ -144,27 +145,30 @@ def convex_hull(points, plane_eps):
 
 
 def rock(count, seed):
+    """Points drawn one at a time (uniform directions on the ellipsoid); a point is kept only when
+    it is at least `sep` from the others and the hull with it stays in general position."""
     ax, ay, az = 0.125, 0.1, 0.075
+    area = 4 * math.pi * ((ax * ay) ** 1.6 + (ax * az) ** 1.6 + (ay * az) ** 1.6) ** (1 / 1.6) / 3 ** (1 / 1.6)
+    sep = 0.5 * math.sqrt(area / count)
     rng = random.Random(seed)
-    while True:
-        pts = []
-        for _ in range(count):
-            while True:  # uniform direction
-                g = (rng.gauss(0, 1), rng.gauss(0, 1), rng.gauss(0, 1))
-                if norm(g) > 1e-6:
-                    break
-            g = tuple(x / norm(g) for x in g)
-            p = (ax * g[0], ay * g[1], az * g[2] * (0.9 if g[2] > 0 else 1.0))
-            pts.append(p)
-        if min(norm(sub(a, b)) for a, b in itertools.combinations(pts, 2)) < 0.02:
+    pts = []
+    while len(pts) < count:
+        while True:  # uniform direction
+            g = (rng.gauss(0, 1), rng.gauss(0, 1), rng.gauss(0, 1))
+            if norm(g) > 1e-6:
+                break
+        g = tuple(x / norm(g) for x in g)
+        p = (ax * g[0], ay * g[1], az * g[2] * (0.9 if g[2] > 0 else 1.0))
+        if any(norm(sub(p, q)) < sep for q in pts):
             continue
-        tris = convex_hull(pts, 0.003)
-        if tris is None:
-            continue
-        used = sorted({v for t in tris for v in t})
-        if len(used) != count:
-            continue
-        return recentre(pts, tris), tris
+        cand = pts + [p]
+        if len(cand) >= 4:
+            tris = convex_hull(cand, 0.002)
+            if tris is None or len({v for t in tris for v in t}) != len(cand):
+                continue
+        pts = cand
+    tris = convex_hull(pts, 0.002)
+    return recentre(pts, tris), tris
 
 
 # ---------------------------------------------------------------------------------------------

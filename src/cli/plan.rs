@@ -9,7 +9,7 @@ use clap::Args;
 
 use super::Outcome;
 use graspless::plan::PlanStatus;
-use graspless::planner::{Task, load_plan, plan, to_dot, verify_plan, verify_with_task};
+use graspless::planner::{StopReason, Task, load_plan, plan, to_dot, verify_plan, verify_with_task};
 
 #[derive(Debug, Args)]
 pub(crate) struct PlanArgs {
@@ -99,10 +99,10 @@ pub(crate) fn run(args: &PlanArgs) -> Result<Outcome> {
             writeln!(
                 table,
                 "  optimal cost lies in [{lb:.4}, {:.4}]",
-                plan_file.summary.cost
+                plan_file.summary.cost.unwrap_or(lb)
             )?;
         }
-        if let Some(why) = &result.gave_up {
+        if let Some(why) = &result.stop {
             writeln!(
                 table,
                 "  search stopped early: {why}; the plan may not be the best"
@@ -111,8 +111,26 @@ pub(crate) fn run(args: &PlanArgs) -> Result<Outcome> {
         writeln!(table, "  {counts}")?;
         Ok(Outcome::Success)
     } else {
-        let why = result.gave_up.as_deref().unwrap_or("search ended");
-        eprintln!("no plan for {}: {why}", task.name);
+        match &result.stop {
+            Some(s @ StopReason::Budget(_)) => eprintln!(
+                "no plan for {}: {s}; a larger limit may find one",
+                task.name
+            ),
+            Some(s) => eprintln!("no plan for {}: {s}", task.name),
+            None => eprintln!("no plan for {}", task.name),
+        }
+        if let Some(c) = &result.closest {
+            eprintln!(
+                "  closest to the goal: face {} at ({:.3}, {:.3}) m, yaw {:.1} deg, {:.3} m from the goal position, {:.1} deg of tumbles from the goal face (cost to go at least {:.4})",
+                c.face,
+                c.position[0],
+                c.position[1],
+                c.yaw_deg,
+                c.distance,
+                c.face_change_deg,
+                c.cost_to_go_bound
+            );
+        }
         if let Some(d) = &result.diagnosis {
             eprintln!("  {}", d.message());
         } else if let Some(((name, r), n)) = st.most_common_rejection() {

@@ -101,8 +101,8 @@ pub(crate) fn write_steps(out: &mut dyn Write, plan: &Plan) -> std::io::Result<(
     let m = &plan.summary;
     writeln!(
         out,
-        "  cost {:.3}, mode switches {}, relocations {}, min stability {}, LP solves {}: {}",
-        m.cost,
+        "  cost {}, mode switches {}, relocations {}, min stability {}, LP solves {}: {}",
+        m.cost.map_or("-".to_string(), |c| format!("{c:.3}")),
         m.mode_switches,
         m.relocations,
         m.min_stability

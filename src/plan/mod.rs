@@ -8,8 +8,8 @@ mod sweep;
 
 pub use analyse::{analyse, analyse_instant};
 pub use model::{
-    AnalysisRecord, FingerRecord, PLAN_FORMAT, Plan, PlanObject, PlanStatus, PoseRecord, Step,
-    StepList, Summary, SupportRecord, clean_scene,
+    AnalysisRecord, ClosestRecord, FingerRecord, NoPlanRecord, PLAN_FORMAT, Plan, PlanObject,
+    PlanStatus, PoseRecord, Step, StepList, StopKind, Summary, SupportRecord, clean_scene,
 };
 pub use motion_record::{MotionParams, MotionRecord, motion_records};
 pub use script::{ExpandedInstant, Expansion, Script, place_fingers, resolve_face};

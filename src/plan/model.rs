@@ -157,12 +157,54 @@ pub struct Step {
     pub scene: SceneSpec,
 }
 
+/// The two kinds of "no plan".
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum StopKind {
+    /// Proved impossible (for the lattice and the candidates).
+    Infeasible,
+    /// Stopped by a limit; a larger one may find a plan.
+    Budget,
+}
+
+/// The state a search got closest to the goal (by its cost-to-go bound).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ClosestRecord {
+    /// Resting face.
+    pub face: usize,
+    /// Centre-of-mass position on the table (m, world).
+    pub position: [f64; 2],
+    /// Yaw (deg).
+    pub yaw_deg: f64,
+    /// Distance (m) from the goal position.
+    pub distance: f64,
+    /// Least total rolling angle (deg) of tumbles still needed to reach the goal face.
+    pub face_change_deg: f64,
+    /// The search's lower bound of the motion cost still needed from there.
+    pub cost_to_go_bound: f64,
+}
+
+/// Why a planner found no plan (present only in `no_plan` plans from `graspless plan`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct NoPlanRecord {
+    /// `infeasible` (proved) or `budget` (a limit stopped the search).
+    pub reason: StopKind,
+    /// The reason in words.
+    pub detail: String,
+    /// The best partial progress, when the search got past the start.
+    pub closest: Option<ClosestRecord>,
+    /// What blocked it: the first motion no finger set can do and what limits it.
+    pub diagnosis: Option<String>,
+}
+
 /// Totals of a plan.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Summary {
-    /// Motion cost + mode-switch cost + relocation cost.
-    pub cost: f64,
+    /// Motion cost + mode-switch cost + relocation cost (`null` for a `no_plan` plan).
+    pub cost: Option<f64>,
     /// Number of steps.
     pub steps: usize,
     /// Total mode switches.
@@ -181,6 +223,9 @@ pub struct Summary {
     /// optimum lies in `[cost_lower_bound, cost]`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub cost_lower_bound: Option<f64>,
+    /// Planner only, `no_plan` plans: why.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub no_plan: Option<NoPlanRecord>,
 }
 
 /// A plan file.
@@ -325,7 +370,7 @@ impl StepList {
             object: PlanObject::from(object),
             analysis,
             summary: Summary {
-                cost: crate::numeric::tidy(cost),
+                cost: (status == PlanStatus::Found).then(|| crate::numeric::tidy(cost)),
                 steps: steps.len(),
                 mode_switches: steps.iter().map(|s| s.mode_switches).sum(),
                 relocations: steps
@@ -337,6 +382,7 @@ impl StepList {
                 lp_solves,
                 seconds: (seconds * 1e3).round() / 1e3,
                 cost_lower_bound: None,
+                no_plan: None,
             },
             steps,
         }

@@ -7,7 +7,7 @@ use super::search::SearchResult;
 use super::task::Task;
 use crate::io::SceneSpec;
 use crate::plan::{
-    AnalysisRecord, MotionParams, Plan, PlanStatus, StepList, clean_scene, motion_records,
+    AnalysisRecord, MotionParams, NoPlanRecord, Plan, PlanStatus, StepList, clean_scene, motion_records,
 };
 use crate::states::FingerPlacement;
 
@@ -81,6 +81,13 @@ pub fn build_plan(task: &Task, result: &SearchResult, seconds: f64) -> crate::er
     )?;
     if result.path.is_some() {
         plan.summary.cost_lower_bound = result.lower_bound.map(crate::numeric::tidy);
+    } else if let Some(stop) = &result.stop {
+        plan.summary.no_plan = Some(NoPlanRecord {
+            reason: stop.kind(),
+            detail: stop.detail(),
+            closest: result.closest.clone(),
+            diagnosis: result.diagnosis.as_ref().map(|d| d.message()),
+        });
     }
     Ok(plan)
 }

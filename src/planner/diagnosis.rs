@@ -116,7 +116,9 @@ pub fn diagnose(
     instants: &[Instant],
 ) -> Result<Diagnosis> {
     let m = edge.motion_id;
-    placer.extend_limits(SAMPLE_SETS as u64, 30.0);
+    let seconds = task.diagnosis_seconds();
+    let deadline = std::time::Instant::now().checked_add(std::time::Duration::from_secs_f64(seconds));
+    placer.extend_limits(SAMPLE_SETS as u64, seconds);
     let placement = crate::states::Placement::resting(&task.object, from.face, from.yaw, from.pos);
     let mut report = Diagnosis {
         motion: edge.motion.describe(&task.object, &placement),
@@ -187,7 +189,7 @@ pub fn diagnose(
             params,
             PlacementLimits {
                 max_set_checks: 20_000,
-                deadline: std::time::Instant::now().checked_add(std::time::Duration::from_secs(20)),
+                deadline,
             },
         );
         let wm = what_if.motion(instants);

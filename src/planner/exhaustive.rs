@@ -8,6 +8,7 @@ use std::collections::{BinaryHeap, HashMap, HashSet};
 use super::assign::{PlannedMotion, PlannedPath, mode_switches};
 use super::lattice::{Lattice, ObjectState, StateKey};
 use super::rejection::SearchStats;
+use super::stop::{Budget, StopReason};
 use super::task::Task;
 use crate::error::Result;
 use crate::modes::Mode;
@@ -53,7 +54,7 @@ pub struct ExhaustiveResult {
     /// Counters.
     pub stats: SearchStats,
     /// Why it stopped without a plan.
-    pub gave_up: Option<String>,
+    pub stop: Option<StopReason>,
 }
 
 fn combinations(n: usize, k: usize) -> Vec<FingerSet> {
@@ -186,7 +187,7 @@ pub fn plan_exhaustive(
                     cost: node.g,
                 }),
                 stats,
-                gave_up: None,
+                stop: None,
             });
         }
         let key = (
@@ -202,8 +203,12 @@ pub fn plan_exhaustive(
             return Ok(ExhaustiveResult {
                 path: None,
                 stats,
-                gave_up: Some(format!(
-                    "limit reached ({max_expansions} states or {max_seconds} s)"
+                stop: Some(StopReason::Budget(
+                    if clock.elapsed().as_secs_f64() <= max_seconds {
+                        Budget::Expansions(max_expansions)
+                    } else {
+                        Budget::Time(max_seconds)
+                    },
                 )),
             });
         }
@@ -237,6 +242,9 @@ pub fn plan_exhaustive(
                     } else {
                         lattice.heuristic(&e.end)
                     };
+                    if !h.is_finite() {
+                        continue;
+                    }
                     nodes.push(Node {
                         state: e.end.clone(),
                         fingers: set.clone(),
@@ -263,7 +271,9 @@ pub fn plan_exhaustive(
     Ok(ExhaustiveResult {
         path: None,
         stats,
-        gave_up: Some("every reachable state was explored".into()),
+        stop: Some(StopReason::Infeasible(
+            "every reachable state was explored".into(),
+        )),
     })
 }
 

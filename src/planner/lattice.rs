@@ -107,9 +107,8 @@ impl<'a> Lattice<'a> {
 
     /// The same lattice with the heuristic's face-change term taken over `feasible` (the face graph
     /// without the tumbles no finger set can do): larger, still admissible and consistent.
-    pub fn with_feasible_faces(self, feasible: &FaceGraph) -> Lattice<'a> {
-        let heuristic = Lattice::heuristic_over(self.task, feasible);
-        Lattice::with_heuristic(self.task, self.faces, heuristic)
+    pub fn use_feasible_faces(&mut self, feasible: &FaceGraph) {
+        self.heuristic = Lattice::heuristic_over(self.task, feasible);
     }
 
     /// The geometric face graph.

@@ -4,12 +4,14 @@
 mod assign;
 mod build;
 mod diagnosis;
+mod dominance;
 mod exhaustive;
 mod face_graph;
 mod heuristic;
 mod lattice;
 mod rejection;
 mod search;
+mod stop;
 mod task;
 mod verify;
 
@@ -22,6 +24,7 @@ pub use heuristic::{Coverage, Heuristic};
 pub use lattice::{KEY_RESOLUTION, Lattice, MotionEdge, ObjectState, wrap};
 pub use rejection::{Rejection, SearchStats};
 pub use search::{ASSIGN_SETS, EdgeRecord, MAX_EDGES, Node, Search, SearchResult};
+pub use stop::{Budget, StopKind, StopReason};
 pub use task::{DEFAULT_WORKSPACE, Goal, Primitives, Task};
 pub use verify::{load_plan, plan_object, verify_plan, verify_with_task};
 

@@ -20,15 +20,18 @@
 //! path stable, every prefix of that path keeps a witness, so a plan is found (within the limits).
 
 use std::cmp::Ordering;
-use std::collections::{BinaryHeap, HashMap, HashSet};
+use std::collections::{BinaryHeap, HashSet};
 use std::rc::Rc;
 
 use super::assign::{PlannedPath, Segment, SegmentMotion, assign};
 use super::diagnosis::{Diagnosis, diagnose};
-use super::lattice::{Lattice, ObjectState, StateKey};
+use super::dominance::Dominance;
+use super::lattice::{Lattice, ObjectState, wrap};
 use super::rejection::{Rejection, SearchStats};
+use super::stop::{Budget, StopReason};
 use super::task::Task;
 use crate::error::Result;
+use crate::plan::ClosestRecord;
 use crate::placement::{FingerSet, MotionId, PlacementLimits, Placer};
 use crate::states::Instant;
 use crate::states::Motion;
@@ -124,7 +127,9 @@ pub struct SearchResult {
     /// Counters.
     pub stats: SearchStats,
     /// Why the search stopped without a plan (or stopped early with one).
-    pub gave_up: Option<String>,
+    pub stop: Option<StopReason>,
+    /// The checked state nearest the goal by the cost-to-go bound.
+    pub closest: Option<ClosestRecord>,
     /// What blocked the search, when there is no plan.
     pub diagnosis: Option<Diagnosis>,
 }
@@ -144,8 +149,6 @@ fn with(constraints: &[MotionId], m: MotionId) -> Vec<MotionId> {
     }
     c
 }
-
-type NodeKey = (StateKey, Rc<Vec<MotionId>>, bool);
 
 impl<'a> Search<'a> {
     /// Prepare the search of `task`.
@@ -222,13 +225,185 @@ impl<'a> Search<'a> {
         }
     }
 
+    /// The progress record of state `s` whose cost-to-go bound is `h`.
+    fn closest_record(&self, s: &ObjectState, h: f64) -> ClosestRecord {
+        let g = &self.task.goal;
+        ClosestRecord {
+            face: s.face,
+            position: s.pos.map(crate::numeric::tidy),
+            yaw_deg: crate::numeric::tidy(wrap(s.yaw).to_degrees()),
+            distance: crate::numeric::tidy(
+                (s.pos[0] - g.position[0]).hypot(s.pos[1] - g.position[1]),
+            ),
+            face_change_deg: crate::numeric::tidy(
+                self.lattice.bound().face_angle(s.face).to_degrees(),
+            ),
+            cost_to_go_bound: crate::numeric::tidy(h),
+        }
+    }
+
+    /// The placement module's budget that ran out, if one did.
+    fn placer_budget(&self) -> Option<Budget> {
+        self.placer.limit_reached().map(|why| {
+            if why.contains("time") {
+                Budget::Time(self.task.time_limit)
+            } else {
+                Budget::SetChecks
+            }
+        })
+    }
+
+    /// Can some finger set do `motion` out of `s` (alone)? `None`: a budget ran out first.
+    fn can_do(&mut self, s: &ObjectState, motion: &Motion) -> Result<Option<bool>> {
+        let instants = self.lattice.instants(s, motion)?;
+        let m = self.placer.motion(&instants);
+        if self.placer.too_few_candidates(m) {
+            return Ok(Some(false));
+        }
+        let w = self.placer.witness(&[m])?;
+        Ok(if w.is_none() && self.placer.limit_reached().is_some() {
+            None
+        } else {
+            Some(w.is_some())
+        })
+    }
+
+    /// The diagnosis of `motion` out of `s`, which no finger set can do.
+    fn diagnose_motion(&mut self, s: &ObjectState, motion: Motion) -> Result<Diagnosis> {
+        let instants = self.lattice.instants(s, &motion)?;
+        let edge = EdgeRecord {
+            motion_id: self.placer.motion(&instants),
+            motion,
+            motion_cost: 0.0,
+            extra_cost: 0.0,
+        };
+        diagnose(self.task, &mut self.placer, s, &edge, &instants)
+    }
+
+    /// Before any search, a proof that the goal cannot be reached, where a local one exists: the
+    /// face must change but no tumble is allowed; the goal yaw cannot be reached by the allowed
+    /// primitives; no finger set holds the object at rest on the goal face; or no finger set can
+    /// do any tumble route from the start face to the goal face (each tumble is the same
+    /// object-frame motion at every position and yaw, so one check per tumble decides it
+    /// everywhere). Found tumbles that no set can do leave the heuristic's face graph, which
+    /// keeps it admissible and makes it larger. Returns the proof in words and a diagnosis.
+    fn prove_unreachable(
+        &mut self,
+        stats: &mut SearchStats,
+    ) -> Result<Option<(String, Option<Diagnosis>)>> {
+        let task = self.task;
+        let start = self.lattice.start();
+        let goal = task.goal.face;
+        if start.face != goal && !task.primitives.tumble {
+            return Ok(Some((
+                format!(
+                    "the goal face {goal} differs from the start face {} and only tumbles change \
+                     the face, but planner.primitives has no `tumble`",
+                    start.face
+                ),
+                None,
+            )));
+        }
+        if let Some(why) = self.lattice.unreachable_yaw() {
+            return Ok(Some((why, None)));
+        }
+        let at_goal = ObjectState {
+            face: goal,
+            pos: task.goal.position,
+            yaw: task.goal.yaw.map_or(0.0, |y| y.0),
+        };
+        if self.can_do(&at_goal, &Motion::Rest)? == Some(false) {
+            let d = self.diagnose_motion(&at_goal, Motion::Rest)?;
+            return Ok(Some((
+                format!("no finger set holds the object at rest on the goal face {goal}"),
+                Some(d),
+            )));
+        }
+        if start.face == goal {
+            return Ok(None);
+        }
+        // Breadth first over the tumbles some finger set can do, until the goal face is reached.
+        let graph = self.lattice.face_graph().clone();
+        let mut reached = vec![false; graph.faces()];
+        reached[start.face] = true;
+        let mut queue = std::collections::VecDeque::from([start.face]);
+        let mut infeasible: Vec<(usize, usize)> = Vec::new();
+        let mut complete = true;
+        'faces: while let Some(f) = queue.pop_front() {
+            for (edge, next, _) in graph.tumbles_from(f) {
+                if reached[next] {
+                    continue;
+                }
+                let from = ObjectState {
+                    face: f,
+                    pos: [0.0, 0.0],
+                    yaw: 0.0,
+                };
+                let tumble = Motion::Tumble {
+                    edge: crate::states::EdgeRef::Index(edge),
+                    substeps: task.substeps,
+                };
+                match self.can_do(&from, &tumble)? {
+                    Some(true) => {
+                        reached[next] = true;
+                        if next == goal {
+                            break 'faces;
+                        }
+                        queue.push_back(next);
+                    }
+                    Some(false) => {
+                        stats.reject(tumble.name(), Rejection::NoFingerSet);
+                        infeasible.push((f, edge));
+                    }
+                    None => {
+                        complete = false;
+                        break 'faces;
+                    }
+                }
+            }
+        }
+        let feasible = graph.filtered(|f, e| !infeasible.contains(&(f, e)));
+        if complete && !reached[goal] {
+            let faces: Vec<String> = (0..graph.faces())
+                .filter(|&f| reached[f])
+                .map(|f| f.to_string())
+                .collect();
+            let diagnosis = match infeasible.first() {
+                Some(&(f, e)) => {
+                    let from = ObjectState {
+                        face: f,
+                        pos: if f == start.face { start.pos } else { [0.0, 0.0] },
+                        yaw: if f == start.face { start.yaw } else { 0.0 },
+                    };
+                    let tumble = Motion::Tumble {
+                        edge: crate::states::EdgeRef::Index(e),
+                        substeps: task.substeps,
+                    };
+                    Some(self.diagnose_motion(&from, tumble)?)
+                }
+                None => None,
+            };
+            return Ok(Some((
+                format!(
+                    "the goal face {goal} cannot be reached: no finger set can do any tumble \
+                     route to it from the start face {}; the faces that tumbles can reach are {}",
+                    start.face,
+                    faces.join(", ")
+                ),
+                diagnosis,
+            )));
+        }
+        self.lattice.use_feasible_faces(&feasible);
+        Ok(None)
+    }
+
     /// The first rejected motion (in search order) that no finger set can do even alone.
     fn blocked_motion<'t>(
         &mut self,
         tentatives: &'t [Tentative],
         rejected: &[usize],
     ) -> Result<Option<&'t Tentative>> {
-        self.placer.extend_limits(20_000, 30.0);
+        self.placer.extend_limits(20_000, self.task.diagnosis_seconds());
         let mut seen = HashSet::new();
         for &i in rejected {
             let t = &tentatives[i];
@@ -375,33 +550,39 @@ impl<'a> Search<'a> {
         let mut nodes: Vec<Node> = Vec::new();
         let mut tentatives: Vec<Tentative> = Vec::new();
         let mut heap = BinaryHeap::new();
-        let mut best_g: HashMap<NodeKey, f64> = HashMap::new();
-        let mut closed: HashSet<NodeKey> = HashSet::new();
+        let mut seen = Dominance::default();
+        let mut closed = Dominance::default();
         let mut tick = 0u64;
         let mut best: Option<(usize, PlannedPath)> = None;
         let mut lower_bound = None;
-        let mut gave_up = None;
+        let mut stop: Option<StopReason> = None;
         let mut rejected: Vec<usize> = Vec::new();
+        let mut closest: Option<(f64, usize)> = None;
         let start = self.lattice.start();
+        let proof = self.prove_unreachable(&mut stats)?;
         let h0 = self.h(&start);
-        let unreachable = if start.face != task.goal.face && !task.primitives.tumble {
-            Some(format!(
-                "the goal face {} differs from the start face {} and only tumbles change the \
-                 face, but planner.primitives has no `tumble`",
-                task.goal.face, start.face
-            ))
-        } else {
-            self.lattice.unreachable_yaw()
-        };
-        if let Some(why) = unreachable {
+        let proof = proof.or_else(|| {
+            (!h0.is_finite()).then(|| {
+                (
+                    "no allowed primitive covers what the goal needs from the start (distance, \
+                     yaw or face)"
+                        .to_string(),
+                    None,
+                )
+            })
+        });
+        if let Some((why, diagnosis)) = proof {
+            stats.placement = self.placer.stats().clone();
+            stats.lp_solves = stats.placement.lp_solves;
             return Ok(SearchResult {
                 nodes: Vec::new(),
                 goal: None,
                 path: None,
                 lower_bound: None,
                 stats,
-                gave_up: Some(why),
-                diagnosis: None,
+                stop: Some(StopReason::Infeasible(why)),
+                closest: None,
+                diagnosis,
             });
         }
         nodes.push(Node {
@@ -426,8 +607,8 @@ impl<'a> Search<'a> {
             {
                 break;
             }
-            if let Some(why) = self.placer.limit_reached() {
-                gave_up = Some(why.to_string());
+            if let Some(b) = self.placer_budget() {
+                stop = Some(StopReason::Budget(b));
                 break;
             }
             if entry.tentative {
@@ -441,14 +622,15 @@ impl<'a> Search<'a> {
                 let terminal = edge.motion == Motion::Rest;
                 let g = nodes[parent].g + edge.motion_cost + edge.extra_cost;
                 let constraints = Rc::new(constraints);
-                let key = (end.key(), constraints.clone(), terminal);
-                if best_g.get(&key).is_some_and(|&b| b <= g + 1e-12) {
+                if !seen.admit((end.key(), terminal), &constraints, g) {
                     continue;
                 }
-                best_g.insert(key, g);
                 let h = if terminal { 0.0 } else { self.h(&end) };
                 if !h.is_finite() {
                     continue;
+                }
+                if !terminal && closest.is_none_or(|(b, _)| h < b - 1e-12) {
+                    closest = Some((h, nodes.len()));
                 }
                 nodes.push(Node {
                     state: end,
@@ -479,27 +661,16 @@ impl<'a> Search<'a> {
                 }
                 continue;
             }
-            let key = (
-                nodes[index].state.key(),
-                nodes[index].constraints.clone(),
-                false,
-            );
-            if !closed.insert(key) {
+            let n = &nodes[index];
+            if !closed.admit((n.state.key(), false), &n.constraints, n.g) {
                 continue;
             }
             if stats.expanded >= task.max_expansions {
-                gave_up = Some(format!(
-                    "the expansion limit (planner.max_expansions = {}) was reached; raise it, or \
-                     check that the goal can be reached with the allowed primitives and step sizes",
-                    task.max_expansions
-                ));
+                stop = Some(StopReason::Budget(Budget::Expansions(task.max_expansions)));
                 break;
             }
             if tentatives.len() >= MAX_EDGES {
-                gave_up = Some(format!(
-                    "the search stored {MAX_EDGES} motions, its memory bound, after {} states",
-                    stats.expanded
-                ));
+                stop = Some(StopReason::Budget(Budget::Motions(MAX_EDGES)));
                 break;
             }
             stats.expanded += 1;
@@ -535,8 +706,12 @@ impl<'a> Search<'a> {
                 tick += 1;
             }
         }
-        if best.is_none() && gave_up.is_none() {
-            gave_up = Some("every reachable state was explored".into());
+        if best.is_none() && stop.is_none() {
+            stop = Some(StopReason::Infeasible(
+                "every reachable state was explored: no finger set (or sequence of sets with \
+                 relocations) makes any route to the goal stable"
+                    .into(),
+            ));
         }
         stats.placement = self.placer.stats().clone();
         stats.lp_solves = stats.placement.lp_solves;
@@ -558,6 +733,7 @@ impl<'a> Search<'a> {
         } else {
             None
         };
+        let closest = closest.map(|(h, i)| self.closest_record(&nodes[i].state, h));
         let (goal, path) = match best {
             Some((g, p)) => (Some(g), Some(p)),
             None => (None, None),
@@ -568,7 +744,8 @@ impl<'a> Search<'a> {
             path,
             lower_bound,
             stats,
-            gave_up,
+            stop,
+            closest,
             diagnosis,
         })
     }

@@ -874,20 +874,20 @@ fn check_summary(
     if let Some(c) = motion_cost {
         let cost =
             c + a.mode_switch_cost * switches as f64 + a.relocation_cost * relocations as f64;
-        if plan.status == PlanStatus::Found && !close(m.cost, cost) {
-            bad(format!(
-                "cost is {}, the motions, switches and relocations give {cost}",
-                m.cost
-            ));
+        match m.cost {
+            Some(got) if plan.status == PlanStatus::Found && !close(got, cost) => bad(format!(
+                "cost is {got}, the motions, switches and relocations give {cost}"
+            )),
+            None if plan.status == PlanStatus::Found => {
+                bad(format!("cost is null, the motions, switches and relocations give {cost}"))
+            }
+            _ => {}
         }
     }
-    if let Some(lb) = m.cost_lower_bound
-        && lb > m.cost * (1.0 + VALUE_TOLERANCE) + 1e-9
+    if let (Some(lb), Some(c)) = (m.cost_lower_bound, m.cost)
+        && lb > c * (1.0 + VALUE_TOLERANCE) + 1e-9
     {
-        bad(format!(
-            "cost_lower_bound {lb} is above the cost {}",
-            m.cost
-        ));
+        bad(format!("cost_lower_bound {lb} is above the cost {c}"));
     }
 }
 

@@ -84,14 +84,14 @@ fn header(svg: &mut String, view: &View, width: f64) {
     );
     let _ = writeln!(
         svg,
-        r#"<text x="{MARGIN}" y="43" fill="{}">{status} · {} steps · cost {:.3} · {} mode switches · required stability {}</text>"#,
+        r#"<text x="{MARGIN}" y="43" fill="{}">{status} · {} steps · cost {} · {} mode switches · required stability {}</text>"#,
         if view.found {
             "#445".to_string()
         } else {
             FAIL.hex()
         },
         view.steps.len(),
-        view.cost,
+        view.cost.map_or("-".to_string(), |c| format!("{c:.3}")),
         view.mode_switches,
         view.min_stability
     );

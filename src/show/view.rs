@@ -32,8 +32,8 @@ pub struct View {
     pub min_stability: f64,
     /// Normal-force limit of every finger (N): force arrows are drawn relative to it.
     pub max_normal_force: f64,
-    /// Plan cost.
-    pub cost: f64,
+    /// Plan cost (`None` for a `no_plan` plan).
+    pub cost: Option<f64>,
     /// Total mode switches.
     pub mode_switches: usize,
     /// Hull vertices, object frame (m).
