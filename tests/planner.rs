@@ -7,7 +7,7 @@ use std::path::Path;
 
 use graspless::io::{TaskSpec, parse, read_text};
 use graspless::plan::PlanStatus;
-use graspless::planner::{Search, Task, build_plan, plan, plan_exhaustive, plan_switches};
+use graspless::planner::{Budget, Search, StopReason, Task, build_plan, plan, plan_exhaustive, plan_switches};
 
 fn task(name: &str, edit: impl Fn(&mut TaskSpec)) -> Task {
     common::plans_task(name, edit)
@@ -73,9 +73,9 @@ fn cost_within_the_stated_bound_of_the_exhaustive_optimum() {
         let Some(best) = exact.path else {
             eprintln!(
                 "{}: exhaustive gave up: {:?} {:?} {:?}",
-                t.name, exact.gave_up, exact.stats.expanded, p.summary
+                t.name, exact.stop, exact.stats.expanded, p.summary
             );
-            assert!(exact.gave_up.is_some());
+            assert!(exact.stop.is_some());
             continue;
         };
         assert_eq!(
@@ -114,7 +114,7 @@ fn cost_within_the_stated_bound_of_the_exhaustive_optimum() {
             .sum();
         assert!((motion + t.mode_switch_cost * path.switches as f64 - path.cost).abs() < 1e-9);
         assert!(
-            (best.cost - p.summary.cost).abs() < 1e-6 || path.switches > 0,
+            (best.cost - p.summary.cost.unwrap()).abs() < 1e-6 || path.switches > 0,
             "{}",
             t.name
         );
@@ -177,7 +177,13 @@ fn work_limit_is_reported() {
     let t = task("flat_box_slide_tumble", |s| s.planner.max_set_checks = 5);
     let (p, r) = plan(&t, &mut |_| {}).unwrap();
     assert_eq!(p.status, PlanStatus::NoPlan);
-    assert!(r.gave_up.unwrap().contains("planner.max_set_checks"));
+    let stop = r.stop.unwrap();
+    assert_eq!(stop, StopReason::Budget(Budget::SetChecks));
+    assert!(stop.to_string().contains("planner.max_set_checks"));
+    assert_eq!(
+        p.summary.no_plan.map(|n| n.reason),
+        Some(graspless::plan::StopKind::Budget)
+    );
 }
 
 /// A task that no finger set can do names the motion and what limits it.

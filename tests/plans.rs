@@ -9,7 +9,7 @@ mod common;
 use std::path::{Path, PathBuf};
 
 use graspless::plan::{Plan, PlanStatus};
-use graspless::planner::{Task, plan, verify_plan, verify_with_task};
+use graspless::planner::{Lattice, StopReason, Task, plan, verify_plan, verify_with_task};
 
 fn tasks() -> Vec<PathBuf> {
     common::project_files("plans", Some("toml"))
@@ -102,7 +102,11 @@ fn compare(name: &str, got: &Plan, want: &Plan) -> Vec<String> {
         }
     }
     let (g, w) = (&got.summary, &want.summary);
-    if !close(g.cost, w.cost, 1e-6)
+    let same_cost = match (g.cost, w.cost) {
+        (Some(a), Some(b)) => close(a, b, 1e-6),
+        (a, b) => a.is_none() && b.is_none(),
+    };
+    if !same_cost
         || g.mode_switches != w.mode_switches
         || g.relocations != w.relocations
         || g.steps != w.steps
@@ -162,6 +166,21 @@ fn every_task_matches_its_expected_plan() {
             if let Err(e) = reaches_goal(&task, &got) {
                 panic!("{name}: the plan misses the goal: {e}");
             }
+            // Independent lower bound: the finger-free lattice optimum, and the stated bound.
+            let cost = got.summary.cost.expect("a found plan has a cost");
+            if let Some(opt) = Lattice::new(&task).optimum(200_000) {
+                assert!(cost >= opt - 1e-9, "{name}: cost {cost} below the lattice optimum {opt}");
+                let lb = got.summary.cost_lower_bound.expect("a lower bound");
+                assert!(lb <= cost + 1e-9, "{name}: bound {lb} above the cost {cost}");
+            }
+        } else if name.starts_with("impossible") || name == "too_weak" {
+            let why = got.summary.no_plan.as_ref().expect("a no_plan record");
+            assert_eq!(
+                why.reason,
+                graspless::plan::StopKind::Infeasible,
+                "{name}: {}",
+                why.detail
+            );
         }
         let expected = path.with_extension("plan.json");
         if bless {
@@ -224,7 +243,12 @@ fn impossible_task_reports_why() {
     let (p, result) = plan(&task, &mut |_| {}).unwrap();
     assert_eq!(p.status, PlanStatus::NoPlan);
     assert!(p.steps.is_empty());
-    assert!(result.gave_up.unwrap().contains("tumble"));
+    let stop = result.stop.unwrap();
+    assert!(matches!(stop, StopReason::Infeasible(_)), "{stop}");
+    assert!(stop.to_string().contains("tumble"));
+    let why = p.summary.no_plan.expect("a no_plan record");
+    assert_eq!(why.reason, graspless::plan::StopKind::Infeasible);
+    assert_eq!(p.summary.cost, None);
 }
 
 #[test]

@@ -66,6 +66,13 @@ pub struct MotionEdge {
     pub extra_cost: f64,
 }
 
+/// Yaw (rad) of a resting pose `p` on `face`: the angle of `Rz` in `p = Rz R_face`.
+fn face_yaw(object: &crate::geometry::RigidObject, p: &Placement, face: usize) -> f64 {
+    let rz = p.pose.rotation * face_down_rotation(&object.hull.faces[face].normal).inverse();
+    let x = rz * Vector3::x();
+    x.y.atan2(x.x)
+}
+
 /// The lattice of a task.
 pub struct Lattice<'a> {
     task: &'a Task,
@@ -86,12 +93,35 @@ impl<'a> Lattice<'a> {
     }
 
     fn heuristic_over(task: &Task, faces: &FaceGraph) -> Heuristic {
+        let mut coverage = Coverage::of(&task.object.hull, task.pivot_angle, task.pivot_tilt);
+        // Each tumble's own displacement and yaw change per radian (exact, as a tumble commutes
+        // with translations and turns with the yaw), tighter than the hull-wide bounds.
+        let (mut metres, mut yaw) = (0.0f64, 0.0f64);
+        for face in 0..faces.faces() {
+            let from = Placement::resting(&task.object, face, 0.0, [0.0, 0.0]);
+            for (edge, next, angle) in faces.tumbles_from(face) {
+                let tumble = Motion::Tumble {
+                    edge: EdgeRef::Index(edge),
+                    substeps: 1,
+                };
+                let Ok(o) = tumble.apply(&task.object, &from) else {
+                    continue;
+                };
+                let t = o.to.pose.translation.vector;
+                let turn = face_yaw(&task.object, &o.to, next);
+                let angle = angle.max(1e-12);
+                metres = metres.max(t.x.hypot(t.y) / angle);
+                yaw = yaw.max(wrap(turn).abs() / angle);
+            }
+        }
+        coverage.tumble_metres = coverage.tumble_metres.min(metres * (1.0 + 1e-9) + 1e-12);
+        coverage.tumble_yaw = coverage.tumble_yaw.min(yaw * (1.0 + 1e-9) + 1e-12);
         Heuristic::new(
             task.goal,
             faces,
             task.primitives,
             task.weights,
-            Coverage::of(&task.object.hull, task.pivot_angle, task.pivot_tilt),
+            coverage,
         )
     }
 
@@ -185,10 +215,7 @@ impl<'a> Lattice<'a> {
 
     /// Yaw of a resting pose on `face`.
     fn yaw_of(&self, p: &Placement, face: usize) -> f64 {
-        let rz = p.pose.rotation
-            * face_down_rotation(&self.task.object.hull.faces[face].normal).inverse();
-        let x = rz * Vector3::x();
-        x.y.atan2(x.x)
+        face_yaw(&self.task.object, p, face)
     }
 
     fn end_state(&self, from: &ObjectState, p: &Placement) -> ObjectState {
@@ -407,6 +434,63 @@ impl<'a> Lattice<'a> {
 }
 
 impl Lattice<'_> {
+    /// The least motion cost of reaching the goal when the fingers are ignored (every motion
+    /// allowed): A* over the lattice alone with the same heuristic, exact for the lattice and a
+    /// lower bound of every plan's motion and relocation cost. `None` when the goal is not reached
+    /// within `max_expansions` states.
+    pub fn optimum(&self, max_expansions: usize) -> Option<f64> {
+        use std::collections::{BinaryHeap, HashMap};
+        #[derive(PartialEq)]
+        struct Open(f64, u64, f64, ObjectState);
+        impl Eq for Open {}
+        impl Ord for Open {
+            fn cmp(&self, o: &Self) -> std::cmp::Ordering {
+                o.0.total_cmp(&self.0).then(o.1.cmp(&self.1))
+            }
+        }
+        impl PartialOrd for Open {
+            fn partial_cmp(&self, o: &Self) -> Option<std::cmp::Ordering> {
+                Some(self.cmp(o))
+            }
+        }
+        let mut stats = SearchStats::default();
+        let mut best: HashMap<StateKey, f64> = HashMap::new();
+        let mut heap = BinaryHeap::new();
+        let start = self.start();
+        let h0 = self.heuristic(&start);
+        if !h0.is_finite() {
+            return None;
+        }
+        heap.push(Open(h0, 0, 0.0, start));
+        let (mut tick, mut expanded) = (1u64, 0usize);
+        while let Some(Open(_, _, g, s)) = heap.pop() {
+            if self.at_goal(&s) {
+                return Some(g);
+            }
+            if best.get(&s.key()).is_some_and(|&b| b < g - 1e-12) || expanded >= max_expansions {
+                if expanded >= max_expansions {
+                    return None;
+                }
+                continue;
+            }
+            expanded += 1;
+            for e in self.successors(&s, false, &mut stats) {
+                if e.motion == Motion::Rest {
+                    continue;
+                }
+                let g2 = g + e.motion_cost + e.extra_cost;
+                let h = self.heuristic(&e.end);
+                if !h.is_finite() || best.get(&e.end.key()).is_some_and(|&b| b <= g2 + 1e-12) {
+                    continue;
+                }
+                best.insert(e.end.key(), g2);
+                heap.push(Open(g2 + h, tick, g2, e.end));
+                tick += 1;
+            }
+        }
+        None
+    }
+
     /// The instants of `motion` out of `s` (as [`Lattice::successors`] computes them).
     pub fn instants(&self, s: &ObjectState, motion: &Motion) -> Result<Vec<Instant>> {
         Ok(motion

@@ -23,7 +23,9 @@ pub use face_graph::{FaceGraph, Tumble};
 pub use heuristic::{Coverage, Heuristic};
 pub use lattice::{KEY_RESOLUTION, Lattice, MotionEdge, ObjectState, wrap};
 pub use rejection::{Rejection, SearchStats};
-pub use search::{ASSIGN_SETS, EdgeRecord, MAX_EDGES, Node, Search, SearchResult};
+pub use search::{
+    ASSIGN_SETS, EdgeRecord, MAX_EDGES, Node, Search, SearchResult, WEIGHT, WEIGHTED_AFTER,
+};
 pub use stop::{Budget, StopKind, StopReason};
 pub use task::{DEFAULT_WORKSPACE, Goal, Primitives, Task};
 pub use verify::{load_plan, plan_object, verify_plan, verify_with_task};

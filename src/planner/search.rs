@@ -36,6 +36,12 @@ use crate::placement::{FingerSet, MotionId, PlacementLimits, Placer};
 use crate::states::Instant;
 use crate::states::Motion;
 
+/// Expansions of plain A* before the search turns to weighted A* when it has found no plan.
+pub const WEIGHTED_AFTER: usize = 1_000;
+/// The heuristic's weight after [`WEIGHTED_AFTER`] expansions: a plan then costs at most this many
+/// times the optimum (weighted A* with a consistent heuristic).
+pub const WEIGHT: f64 = 3.0;
+
 /// Finger sets per segment offered to the assignment.
 pub const ASSIGN_SETS: usize = 24;
 
@@ -86,6 +92,7 @@ struct Tentative {
 struct Entry {
     f: f64,
     g: f64,
+    h: f64,
     tick: u64,
     tentative: bool,
     index: usize,
@@ -122,8 +129,12 @@ pub struct SearchResult {
     pub goal: Option<usize>,
     /// The plan: fingers and modes along the path.
     pub path: Option<PlannedPath>,
-    /// A lower bound of the optimal cost (motion + relocation cost of the first goal reached).
+    /// A lower bound of the optimal cost: the motion + relocation cost of the first goal reached,
+    /// divided by `weight`.
     pub lower_bound: Option<f64>,
+    /// The heuristic's weight when the search ended: 1 (A*), or [`WEIGHT`] once the search went
+    /// past [`WEIGHTED_AFTER`] expansions without a plan.
+    pub weight: f64,
     /// Counters.
     pub stats: SearchStats,
     /// Why the search stopped without a plan (or stopped early with one).
@@ -556,6 +567,7 @@ impl<'a> Search<'a> {
         let mut best: Option<(usize, PlannedPath)> = None;
         let mut lower_bound = None;
         let mut stop: Option<StopReason> = None;
+        let mut weight = 1.0;
         let mut rejected: Vec<usize> = Vec::new();
         let mut closest: Option<(f64, usize)> = None;
         let start = self.lattice.start();
@@ -579,6 +591,7 @@ impl<'a> Search<'a> {
                 goal: None,
                 path: None,
                 lower_bound: None,
+                weight: 1.0,
                 stats,
                 stop: Some(StopReason::Infeasible(why)),
                 closest: None,
@@ -597,6 +610,7 @@ impl<'a> Search<'a> {
         heap.push(Entry {
             f: h0,
             g: 0.0,
+            h: h0,
             tick,
             tentative: false,
             index: 0,
@@ -642,8 +656,9 @@ impl<'a> Search<'a> {
                     terminal,
                 });
                 heap.push(Entry {
-                    f: g + h,
+                    f: g + weight * h,
                     g,
+                    h,
                     tick,
                     tentative: false,
                     index: nodes.len() - 1,
@@ -675,16 +690,28 @@ impl<'a> Search<'a> {
             }
             stats.expanded += 1;
             progress(stats.expanded);
+            if stats.expanded == WEIGHTED_AFTER && best.is_none() && self.heuristic {
+                // Not found among the cheapest: go on as weighted A* (see the module docs).
+                weight = WEIGHT;
+                heap = heap
+                    .into_iter()
+                    .map(|e| Entry {
+                        f: e.g + weight * e.h,
+                        ..e
+                    })
+                    .collect();
+            }
             let placed = nodes[index].witness.is_some();
             let g = nodes[index].g;
             for e in self
                 .lattice
                 .successors(&nodes[index].state, placed, &mut stats)
             {
-                let f = g + e.motion_cost + e.extra_cost + self.h(&e.end);
-                if !f.is_finite() {
+                let h = self.h(&e.end);
+                if !h.is_finite() {
                     continue;
                 }
+                let f = g + e.motion_cost + e.extra_cost + weight * h;
                 let motion_id = self.placer.motion(&e.instants);
                 tentatives.push(Tentative {
                     parent: index,
@@ -699,6 +726,7 @@ impl<'a> Search<'a> {
                 heap.push(Entry {
                     f,
                     g: g + e.motion_cost + e.extra_cost,
+                    h,
                     tick,
                     tentative: true,
                     index: tentatives.len() - 1,
@@ -742,7 +770,8 @@ impl<'a> Search<'a> {
             nodes,
             goal,
             path,
-            lower_bound,
+            lower_bound: lower_bound.map(|b: f64| b / weight),
+            weight,
             stats,
             stop,
             closest,

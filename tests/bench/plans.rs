@@ -18,7 +18,9 @@ use graspless::planner::{Task, plan, plan_exhaustive};
 const EXHAUSTIVE_MAX_SETS: u64 = 3000;
 /// Its limits.
 const EXHAUSTIVE_MAX_EXPANSIONS: usize = 50_000;
-const EXHAUSTIVE_MAX_SECONDS: f64 = 60.0;
+const EXHAUSTIVE_MAX_SECONDS: f64 = 20.0;
+/// The finger-free lattice optimum's limit on states.
+const LATTICE_MAX_EXPANSIONS: usize = 200_000;
 
 fn peak_kib() -> u64 {
     std::fs::read_to_string("/proc/self/status")
@@ -31,10 +33,13 @@ fn peak_kib() -> u64 {
         .unwrap_or(0)
 }
 
-/// In the child: plan one task and print `seconds peak_kib expanded lp_solves cost|-`.
+/// In the child: plan one task and print `seconds peak_kib expanded lp_solves cost|- lattice|-`.
 fn child(path: &str, exhaustive: bool) {
     let task = Task::load(path.as_ref()).unwrap();
     let t = Instant::now();
+    let lattice = graspless::planner::Lattice::new(&task)
+        .optimum(LATTICE_MAX_EXPANSIONS)
+        .map_or("-".to_string(), |c| format!("{c:.4}"));
     let (expanded, lps, cost) = if exhaustive {
         let r = plan_exhaustive(&task, EXHAUSTIVE_MAX_EXPANSIONS, EXHAUSTIVE_MAX_SECONDS).unwrap();
         (
@@ -48,11 +53,11 @@ fn child(path: &str, exhaustive: bool) {
             r.stats.expanded,
             r.stats.lp_solves,
             (p.status == graspless::plan::PlanStatus::Found)
-                .then(|| format!("{:.4}", p.summary.cost)),
+                .then(|| format!("{:.4}", p.summary.cost.unwrap_or(f64::NAN))),
         )
     };
     println!(
-        "{:.3} {} {} {} {}",
+        "{:.3} {} {} {} {} {lattice}",
         t.elapsed().as_secs_f64(),
         peak_kib(),
         expanded,
@@ -86,7 +91,7 @@ fn main() {
     }
     println!("planning every task in plans/ (one child process per run, release build)");
     println!(
-        "{:<24} {:>5} {:>8} | {:>8} {:>8} {:>8} {:>7} {:>8} | {:>9} {:>8} {:>8}",
+        "{:<34} {:>5} {:>8} | {:>8} {:>8} {:>8} {:>7} {:>8} {:>8} | {:>9} {:>8} {:>8}",
         "task",
         "cands",
         "sets",
@@ -95,6 +100,7 @@ fn main() {
         "expanded",
         "LPs",
         "cost",
+        "lattice",
         "exh. sec",
         "exh. MB",
         "exh.cost"
@@ -113,12 +119,12 @@ fn main() {
                 .map_or("?".into(), |k| format!("{:.1}", k / 1024.0))
         };
         let (es, em, ec) = match theirs.as_slice() {
-            [s, m, _, _, c] => (s.clone(), mb(m), c.clone()),
+            [s, m, _, _, c, _] => (s.clone(), mb(m), c.clone()),
             _ => ("skipped".into(), "".into(), "".into()),
         };
-        if let [s, m, e, l, c] = ours.as_slice() {
+        if let [s, m, e, l, c, lat] = ours.as_slice() {
             println!(
-                "{:<24} {:>5} {:>8} | {:>8} {:>8} {:>8} {:>7} {:>8} | {:>9} {:>8} {:>8}",
+                "{:<34} {:>5} {:>8} | {:>8} {:>8} {:>8} {:>7} {:>8} {:>8} | {:>9} {:>8} {:>8}",
                 p.file_stem().unwrap().to_string_lossy(),
                 task.candidates.len(),
                 sets,
@@ -127,6 +133,7 @@ fn main() {
                 e,
                 l,
                 c,
+                lat,
                 es,
                 em,
                 ec
@@ -134,6 +141,6 @@ fn main() {
         }
     }
     println!(
-        "(exh.: the exhaustive reference planner; skipped above {EXHAUSTIVE_MAX_SETS} finger sets; cost '-' = no plan within {EXHAUSTIVE_MAX_EXPANSIONS} states / {EXHAUSTIVE_MAX_SECONDS} s)"
+        "(lattice: the finger-free lattice optimum, a lower bound of the cost; exh.: the exhaustive reference planner; skipped above {EXHAUSTIVE_MAX_SETS} finger sets; cost '-' = no plan within {EXHAUSTIVE_MAX_EXPANSIONS} states / {EXHAUSTIVE_MAX_SECONDS} s)"
     );
 }
