@@ -7,7 +7,9 @@ use std::path::Path;
 
 use graspless::io::{TaskSpec, parse, read_text};
 use graspless::plan::PlanStatus;
-use graspless::planner::{Budget, Search, StopReason, Task, build_plan, plan, plan_exhaustive, plan_switches};
+use graspless::planner::{
+    Budget, Search, StopReason, Task, build_plan, plan, plan_exhaustive, plan_switches,
+};
 
 fn task(name: &str, edit: impl Fn(&mut TaskSpec)) -> Task {
     common::plans_task(name, edit)

@@ -169,9 +169,15 @@ fn every_task_matches_its_expected_plan() {
             // Independent lower bound: the finger-free lattice optimum, and the stated bound.
             let cost = got.summary.cost.expect("a found plan has a cost");
             if let Some(opt) = Lattice::new(&task).optimum(200_000) {
-                assert!(cost >= opt - 1e-9, "{name}: cost {cost} below the lattice optimum {opt}");
+                assert!(
+                    cost >= opt - 1e-9,
+                    "{name}: cost {cost} below the lattice optimum {opt}"
+                );
                 let lb = got.summary.cost_lower_bound.expect("a lower bound");
-                assert!(lb <= cost + 1e-9, "{name}: bound {lb} above the cost {cost}");
+                assert!(
+                    lb <= cost + 1e-9,
+                    "{name}: bound {lb} above the cost {cost}"
+                );
             }
         } else if name.starts_with("impossible") || name == "too_weak" {
             let why = got.summary.no_plan.as_ref().expect("a no_plan record");

@@ -7,7 +7,8 @@ use super::search::SearchResult;
 use super::task::Task;
 use crate::io::SceneSpec;
 use crate::plan::{
-    AnalysisRecord, MotionParams, NoPlanRecord, Plan, PlanStatus, StepList, clean_scene, motion_records,
+    AnalysisRecord, MotionParams, NoPlanRecord, Plan, PlanStatus, StepList, clean_scene,
+    motion_records,
 };
 use crate::states::FingerPlacement;
 

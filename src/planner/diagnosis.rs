@@ -117,7 +117,8 @@ pub fn diagnose(
 ) -> Result<Diagnosis> {
     let m = edge.motion_id;
     let seconds = task.diagnosis_seconds();
-    let deadline = std::time::Instant::now().checked_add(std::time::Duration::from_secs_f64(seconds));
+    let deadline =
+        std::time::Instant::now().checked_add(std::time::Duration::from_secs_f64(seconds));
     placer.extend_limits(SAMPLE_SETS as u64, seconds);
     let placement = crate::states::Placement::resting(&task.object, from.face, from.yaw, from.pos);
     let mut report = Diagnosis {

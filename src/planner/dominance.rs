@@ -18,10 +18,13 @@ fn is_subset(a: &[MotionId], b: &[MotionId]) -> bool {
     a.iter().all(|x| it.by_ref().any(|y| y == x))
 }
 
+/// A segment's motions and the cost at which a node with them was reached.
+type Recorded = (Rc<Vec<MotionId>>, f64);
+
 /// The undominated (motions, cost) pairs recorded per state.
 #[derive(Default)]
 pub(crate) struct Dominance {
-    by_state: HashMap<(StateKey, bool), Vec<(Rc<Vec<MotionId>>, f64)>>,
+    by_state: HashMap<(StateKey, bool), Vec<Recorded>>,
 }
 
 impl Dominance {
@@ -55,6 +58,8 @@ mod tests {
         assert!(d.admit(k, &Rc::new(vec![2]), 2.0));
         assert!(d.admit(k, &Rc::new(vec![]), 0.4));
         assert!(!d.admit(k, &Rc::new(vec![4]), 0.4));
-        assert!(is_subset(&[], &[1]) && !is_subset(&[2], &[1, 3]) && is_subset(&[1, 3], &[1, 2, 3]));
+        assert!(
+            is_subset(&[], &[1]) && !is_subset(&[2], &[1, 3]) && is_subset(&[1, 3], &[1, 2, 3])
+        );
     }
 }

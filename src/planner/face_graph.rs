@@ -84,12 +84,9 @@ impl FaceGraph {
     /// The least total rolling angle (rad) from every face to `goal` (infinite when no tumble route
     /// reaches it), by Dijkstra's algorithm on the reversed graph.
     pub fn angles_to(&self, goal: usize) -> Vec<f64> {
-        let scores = dijkstra(
-            Reversed(&self.graph),
-            NodeIndex::new(goal),
-            None,
-            |e| e.weight().angle,
-        );
+        let scores = dijkstra(Reversed(&self.graph), NodeIndex::new(goal), None, |e| {
+            e.weight().angle
+        });
         (0..self.faces())
             .map(|f| {
                 scores
@@ -153,16 +150,11 @@ mod tests {
 
     #[test]
     fn a_box_reaches_the_opposite_face_in_two_quarter_turns() {
-        let hull = ConvexObject::new(&box_mesh([1.0, 1.0, 2.0]).vertices, &Vector3::zeros()).unwrap();
+        let hull =
+            ConvexObject::new(&box_mesh([1.0, 1.0, 2.0]).vertices, &Vector3::zeros()).unwrap();
         let g = FaceGraph::of(&hull);
-        let bottom = hull
-            .face_towards(&Vector3::new(0.0, 0.0, -1.0))
-            .unwrap()
-            .0;
-        let top = hull
-            .face_towards(&Vector3::new(0.0, 0.0, 1.0))
-            .unwrap()
-            .0;
+        let bottom = hull.face_towards(&Vector3::new(0.0, 0.0, -1.0)).unwrap().0;
+        let top = hull.face_towards(&Vector3::new(0.0, 0.0, 1.0)).unwrap().0;
         let to_top = g.angles_to(top);
         assert!((to_top[bottom] - std::f64::consts::PI).abs() < 1e-12);
         assert_eq!(g.route(bottom, &to_top).len(), 2);

@@ -91,10 +91,7 @@ impl Heuristic {
         // Rows a . l <= w of the allowed primitives.
         let mut rows: Vec<([f64; 3], f64)> = Vec::new();
         if primitives.tumble {
-            rows.push((
-                [1.0, cov.tumble_metres, cov.tumble_yaw],
-                weights.tumble,
-            ));
+            rows.push(([1.0, cov.tumble_metres, cov.tumble_yaw], weights.tumble));
         }
         if primitives.slide {
             rows.push(([0.0, 1.0, 0.0], weights.slide));
@@ -108,8 +105,7 @@ impl Heuristic {
                 weights.pivot * cov.pivot_factor,
             ));
         }
-        let uncovered: [bool; 3] =
-            std::array::from_fn(|i| rows.iter().all(|(a, _)| a[i] <= 1e-12));
+        let uncovered: [bool; 3] = std::array::from_fn(|i| rows.iter().all(|(a, _)| a[i] <= 1e-12));
         let active: Vec<usize> = (0..3).filter(|&i| !uncovered[i]).collect();
         // Constraints in the active coordinates: the rows, then l_i >= 0 as -l_i <= 0.
         let mut cons: Vec<(Vec<f64>, f64)> = rows

@@ -116,13 +116,7 @@ impl<'a> Lattice<'a> {
         }
         coverage.tumble_metres = coverage.tumble_metres.min(metres * (1.0 + 1e-9) + 1e-12);
         coverage.tumble_yaw = coverage.tumble_yaw.min(yaw * (1.0 + 1e-9) + 1e-12);
-        Heuristic::new(
-            task.goal,
-            faces,
-            task.primitives,
-            task.weights,
-            coverage,
-        )
+        Heuristic::new(task.goal, faces, task.primitives, task.weights, coverage)
     }
 
     fn with_heuristic(task: &'a Task, faces: FaceGraph, heuristic: Heuristic) -> Lattice<'a> {

@@ -31,8 +31,8 @@ use super::rejection::{Rejection, SearchStats};
 use super::stop::{Budget, StopReason};
 use super::task::Task;
 use crate::error::Result;
-use crate::plan::ClosestRecord;
 use crate::placement::{FingerSet, MotionId, PlacementLimits, Placer};
+use crate::plan::ClosestRecord;
 use crate::states::Instant;
 use crate::states::Motion;
 
@@ -383,7 +383,11 @@ impl<'a> Search<'a> {
                 Some(&(f, e)) => {
                     let from = ObjectState {
                         face: f,
-                        pos: if f == start.face { start.pos } else { [0.0, 0.0] },
+                        pos: if f == start.face {
+                            start.pos
+                        } else {
+                            [0.0, 0.0]
+                        },
                         yaw: if f == start.face { start.yaw } else { 0.0 },
                     };
                     let tumble = Motion::Tumble {
@@ -414,7 +418,8 @@ impl<'a> Search<'a> {
         tentatives: &'t [Tentative],
         rejected: &[usize],
     ) -> Result<Option<&'t Tentative>> {
-        self.placer.extend_limits(20_000, self.task.diagnosis_seconds());
+        self.placer
+            .extend_limits(20_000, self.task.diagnosis_seconds());
         let mut seen = HashSet::new();
         for &i in rejected {
             let t = &tentatives[i];

@@ -38,7 +38,8 @@ impl StopReason {
     /// The reason without its kind, as the plan file's `detail`.
     pub fn detail(&self) -> String {
         let s = self.to_string();
-        s.split_once(": ").map_or(s.clone(), |(_, rest)| rest.to_string())
+        s.split_once(": ")
+            .map_or(s.clone(), |(_, rest)| rest.to_string())
     }
 }
 
@@ -51,10 +52,9 @@ impl std::fmt::Display for StopReason {
                     f,
                     "budget: the expansion limit (planner.max_expansions = {n}) was reached"
                 ),
-                Budget::Motions(n) => write!(
-                    f,
-                    "budget: the search stored {n} motions, its memory bound"
-                ),
+                Budget::Motions(n) => {
+                    write!(f, "budget: the search stored {n} motions, its memory bound")
+                }
                 Budget::SetChecks => write!(
                     f,
                     "budget: the work limit (planner.max_set_checks) was reached"

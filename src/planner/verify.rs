@@ -878,9 +878,9 @@ fn check_summary(
             Some(got) if plan.status == PlanStatus::Found && !close(got, cost) => bad(format!(
                 "cost is {got}, the motions, switches and relocations give {cost}"
             )),
-            None if plan.status == PlanStatus::Found => {
-                bad(format!("cost is null, the motions, switches and relocations give {cost}"))
-            }
+            None if plan.status == PlanStatus::Found => bad(format!(
+                "cost is null, the motions, switches and relocations give {cost}"
+            )),
             _ => {}
         }
     }
@@ -940,10 +940,26 @@ pub fn verify_with_task(plan: &Plan, task: &Task) -> Vec<String> {
             task.mode_switch_cost,
         ),
         ("relocation_cost", a.relocation_cost, task.relocation_cost),
-        ("cost_weights.slide", a.cost_weights.slide, task.weights.slide),
-        ("cost_weights.rotate", a.cost_weights.rotate, task.weights.rotate),
-        ("cost_weights.tumble", a.cost_weights.tumble, task.weights.tumble),
-        ("cost_weights.pivot", a.cost_weights.pivot, task.weights.pivot),
+        (
+            "cost_weights.slide",
+            a.cost_weights.slide,
+            task.weights.slide,
+        ),
+        (
+            "cost_weights.rotate",
+            a.cost_weights.rotate,
+            task.weights.rotate,
+        ),
+        (
+            "cost_weights.tumble",
+            a.cost_weights.tumble,
+            task.weights.tumble,
+        ),
+        (
+            "cost_weights.pivot",
+            a.cost_weights.pivot,
+            task.weights.pivot,
+        ),
     ];
     for (name, got, want) in settings {
         if !close(got, want) {

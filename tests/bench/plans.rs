@@ -37,9 +37,6 @@ fn peak_kib() -> u64 {
 fn child(path: &str, exhaustive: bool) {
     let task = Task::load(path.as_ref()).unwrap();
     let t = Instant::now();
-    let lattice = graspless::planner::Lattice::new(&task)
-        .optimum(LATTICE_MAX_EXPANSIONS)
-        .map_or("-".to_string(), |c| format!("{c:.4}"));
     let (expanded, lps, cost) = if exhaustive {
         let r = plan_exhaustive(&task, EXHAUSTIVE_MAX_EXPANSIONS, EXHAUSTIVE_MAX_SECONDS).unwrap();
         (
@@ -56,10 +53,13 @@ fn child(path: &str, exhaustive: bool) {
                 .then(|| format!("{:.4}", p.summary.cost.unwrap_or(f64::NAN))),
         )
     };
+    let (seconds, peak) = (t.elapsed().as_secs_f64(), peak_kib());
+    // After the measurement, so that neither its time nor its memory is counted.
+    let lattice = graspless::planner::Lattice::new(&task)
+        .optimum(LATTICE_MAX_EXPANSIONS)
+        .map_or("-".to_string(), |c| format!("{c:.4}"));
     println!(
-        "{:.3} {} {} {} {} {lattice}",
-        t.elapsed().as_secs_f64(),
-        peak_kib(),
+        "{seconds:.3} {peak} {} {} {} {lattice}",
         expanded,
         lps,
         cost.unwrap_or_else(|| "-".into())
