@@ -293,8 +293,18 @@ fn storyboards_render_with_objects_and_mode_colours() {
         let object = count(&pix, w, (top, u32::MAX), |p| {
             p[2] > p[0] + 12 && p[2] > 120 && p[0] > 70 && p[0] < 215 && p[0].abs_diff(p[1]) < 30
         });
+        // A slender object (the 1 m x 5 cm bar) covers less of its panel: scale by its aspect.
+        let verts = json["object"]["vertices"].as_array().unwrap();
+        let extent = |k: usize| {
+            let c = verts.iter().map(|v| v[k].as_f64().unwrap());
+            c.clone().fold(f64::MIN, f64::max) - c.fold(f64::MAX, f64::min)
+        };
+        let e = [extent(0), extent(1), extent(2)];
+        let aspect =
+            e.iter().cloned().fold(f64::MAX, f64::min) / e.iter().cloned().fold(0.0, f64::max);
+        let need = (4000.0 * motions as f64 * (5.0 * aspect).min(1.0)) as u64;
         assert!(
-            object as u64 > 4000 * motions,
+            object as u64 > need,
             "{name}: {object} object pixels for {motions} panels"
         );
         let uses = |mode: &str| {
