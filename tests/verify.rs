@@ -13,8 +13,19 @@ fn plans_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("plans")
 }
 
+/// A plan to tamper with: the fixed copy in `tests/fixtures/` when there is one (the tampering
+/// names step indices, which must not move when the planner finds another plan of equal cost),
+/// otherwise the expected plan in `plans/`.
 fn value(name: &str) -> Value {
-    let text = std::fs::read_to_string(plans_dir().join(format!("{name}.plan.json"))).unwrap();
+    let fixture = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/fixtures")
+        .join(format!("{name}.plan.json"));
+    let path = if fixture.exists() {
+        fixture
+    } else {
+        plans_dir().join(format!("{name}.plan.json"))
+    };
+    let text = std::fs::read_to_string(path).unwrap();
     serde_json::from_str(&text).unwrap()
 }
 
