@@ -402,7 +402,7 @@ impl Script {
             }
         }
         out.step(m, Some(i), obj)?;
-        let reach = crate::planner::DEFAULT_WORKSPACE.max(4.0 * obj.radius());
+        let reach = crate::states::table_reach(obj);
         let t = out.placement.pose.translation.vector;
         if t.x.abs() > reach || t.y.abs() > reach {
             return Err(Error::invalid(

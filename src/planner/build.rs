@@ -1,6 +1,8 @@
 //! Turning a search result into a plan file and a DOT graph.
 
-use std::fmt::Write;
+use petgraph::dot::{Config, Dot};
+use petgraph::graph::{DiGraph, NodeIndex};
+use petgraph::visit::EdgeRef;
 
 use super::assign::PlannedPath;
 use super::search::SearchResult;
@@ -93,9 +95,10 @@ pub fn build_plan(task: &Task, result: &SearchResult, seconds: f64) -> crate::er
     Ok(plan)
 }
 
-/// The explored contact-state graph in Graphviz DOT: checked states (face, position, yaw, the
-/// number of motions constraining the fingers, the witness finger set) and the motions between
-/// them; the plan's path in bold.
+/// The explored contact-state graph in Graphviz DOT, written by `petgraph::dot`: checked states
+/// (face, position, yaw, the number of motions constraining the fingers, the witness finger set) and
+/// the motions between them; the plan's path in bold. Labels are escaped by petgraph; the task name
+/// is the graph's label with every character outside printable ASCII dropped.
 pub fn to_dot(task: &Task, result: &SearchResult) -> String {
     let n = result.nodes.len();
     let mut on_path = vec![false; n];
@@ -104,21 +107,18 @@ pub fn to_dot(task: &Task, result: &SearchResult) -> String {
         on_path[i] = true;
         cur = result.nodes[i].parent;
     }
-    let bold = |b: bool| if b { ", style=bold, color=blue" } else { "" };
-    let mut out = String::new();
-    let _ = writeln!(out, "digraph \"{}\" {{", task.name.replace('"', "'"));
-    let _ = writeln!(out, "  node [shape=box, fontsize=10];");
-    for (i, node) in result.nodes.iter().enumerate() {
+    let mut graph: DiGraph<String, String> = DiGraph::with_capacity(n, n);
+    for node in &result.nodes {
         let s = &node.state;
-        let label = if node.terminal {
-            format!("goal\\nmotion cost {:.3}", node.g)
+        graph.add_node(if node.terminal {
+            format!("goal\nmotion cost {:.3}", node.g)
         } else {
             let w = node
                 .witness
                 .as_ref()
                 .map_or("-".to_string(), |w| format!("{:?}", w.0));
             format!(
-                "face {} ({:.2}, {:.2}) yaw {:.0}\\n{} motions, fingers {w}\\ng {:.3}",
+                "face {} ({:.2}, {:.2}) yaw {:.0}\n{} motions, fingers {w}\ng {:.3}",
                 s.face,
                 s.pos[0],
                 s.pos[1],
@@ -126,19 +126,39 @@ pub fn to_dot(task: &Task, result: &SearchResult) -> String {
                 node.constraints.len(),
                 node.g
             )
-        };
-        let _ = writeln!(out, "  n{i} [label=\"{label}\"{}];", bold(on_path[i]));
+        });
     }
     for (i, node) in result.nodes.iter().enumerate() {
         if let (Some(p), Some(e)) = (node.parent, &node.edge) {
-            let _ = writeln!(
-                out,
-                "  n{p} -> n{i} [label=\"{}\"{}];",
-                e.motion.name(),
-                bold(on_path[p] && on_path[i])
+            graph.add_edge(
+                NodeIndex::new(p),
+                NodeIndex::new(i),
+                e.motion.name().to_string(),
             );
         }
     }
-    out.push_str("}\n");
-    out
+    let bold = |b: bool| if b { "style=bold, color=blue" } else { "" }.to_string();
+    let body = format!(
+        "{}",
+        Dot::with_attr_getters(
+            &graph,
+            &[Config::GraphContentOnly],
+            &|_, e| bold(on_path[e.source().index()] && on_path[e.target().index()]),
+            &|_, (i, _)| format!(
+                "shape=box, fontsize=10{}",
+                if on_path[i.index()] {
+                    ", style=bold, color=blue"
+                } else {
+                    ""
+                }
+            ),
+        )
+    );
+    let name: String = task
+        .name
+        .chars()
+        .filter(|c| c.is_ascii_graphic() || *c == ' ')
+        .map(|c| if c == '"' || c == '\\' { '_' } else { c })
+        .collect();
+    format!("digraph search {{\n    label = \"{name}\"\n{body}}}\n")
 }

@@ -1,8 +1,8 @@
 //! What blocked a search that found no plan: the first motion that no finger set could do, the best
 //! set the mode engine saw for it, and what limited that set, with what to change.
 
+use super::edge::EdgeRecord;
 use super::lattice::ObjectState;
-use super::search::EdgeRecord;
 use super::task::Task;
 use crate::error::Result;
 use crate::placement::{FingerSet, PlacementLimits, Placer};

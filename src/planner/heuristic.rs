@@ -20,7 +20,17 @@
 //! dot products. It is admissible (a lower bound of every plan's motion cost) and consistent: a
 //! motion of cost `c` changes `(F, d, y)` by at most what it covers, and every dual point values
 //! that coverage at most `c`. When a requirement is positive and no allowed primitive covers it,
-//! the bound is infinite (the goal cannot be reached from that state).
+//! the bound is infinite (the goal cannot be reached from that state). On the goal face itself a
+//! plan either tumbles no more or leaves the face and comes back, which costs at least the cheapest
+//! tumble cycle through the goal face: the bound is the smaller of the two cases' LPs, so tumbles
+//! no longer make a yaw or a distance on the goal face look cheap.
+//!
+//! With a goal yaw and tumbles allowed, a second bound is taken and the larger one used: the tumble
+//! routes from each face to the goal face with the total turn they give the yaw (a tumble turns the
+//! yaw by a fixed amount whatever the yaw before), listed once per task by a label-setting search;
+//! a state's bound is the least route cost plus the rotation still needed at its end. It is
+//! consistent too (a tumble extends a route, a rotation or pivot changes the yaw by at most what it
+//! costs per radian), and so is the larger of two consistent bounds.
 
 use nalgebra::{DMatrix, DVector};
 
@@ -35,7 +45,8 @@ use crate::states::CostWeights;
 pub struct Coverage {
     /// Largest horizontal distance (m) the centre of mass moves per radian of tumble.
     pub tumble_metres: f64,
-    /// Largest yaw change (rad) per radian of tumble: `pi / phi_min`.
+    /// Largest yaw change (rad) per radian of tumble: `pi / phi_min` from the hull alone; the
+    /// lattice replaces it with the largest residual turn per radian in its per-face yaw offsets.
     pub tumble_yaw: f64,
     /// Largest horizontal distance (m) per radian of pivot turn.
     pub pivot_metres: f64,
@@ -66,45 +77,99 @@ impl Coverage {
     }
 }
 
-/// The cost-to-go bound of one task.
+/// Most labels the yaw-route table keeps per face. A dropped label could be some yaw's cheapest
+/// route, so a table that would need more is not used at all (the bound stays admissible).
+const MAX_YAW_LABELS: usize = 256;
+
+/// The face-and-yaw bound: for each face, the tumble routes to the goal face as (total turn of the
+/// yaw, weighted tumble cost) labels, none dominated by another once rotations (at the cheapest
+/// cost per radian of yaw, `w_y`) can make up a difference of turn. A state's bound is the least,
+/// over its face's labels, of the route's cost plus `w_y` times the yaw error left at its end.
 #[derive(Debug, Clone)]
-pub struct Heuristic {
-    goal: Goal,
-    /// Least total rolling angle (rad) from each face to the goal face.
-    to_goal: Vec<f64>,
+struct YawRoutes {
+    /// Per face: (turn rad, cost) labels.
+    labels: Vec<Vec<(f64, f64)>>,
+    /// Cost per radian of yaw of the cheapest rotating primitive.
+    per_radian: f64,
+}
+
+impl YawRoutes {
+    /// Label-setting search backwards from the goal face over `tumbles` (from, to, rolling angle,
+    /// raw yaw turn), a tumble costing `w_t` per radian.
+    fn new(
+        faces: usize,
+        goal: usize,
+        tumbles: &[(usize, usize, f64, f64)],
+        w_t: f64,
+        per_radian: f64,
+    ) -> Option<YawRoutes> {
+        use std::cmp::Ordering;
+        use std::collections::BinaryHeap;
+        #[derive(PartialEq)]
+        struct Open(f64, usize, f64);
+        impl Eq for Open {}
+        impl Ord for Open {
+            fn cmp(&self, o: &Self) -> Ordering {
+                o.0.total_cmp(&self.0)
+                    .then(o.1.cmp(&self.1))
+                    .then(o.2.total_cmp(&self.2))
+            }
+        }
+        impl PartialOrd for Open {
+            fn partial_cmp(&self, o: &Self) -> Option<Ordering> {
+                Some(self.cmp(o))
+            }
+        }
+        let mut labels: Vec<Vec<(f64, f64)>> = vec![Vec::new(); faces];
+        let mut cheapest = vec![f64::INFINITY; faces];
+        let mut heap = BinaryHeap::from([Open(0.0, goal, 0.0)]);
+        let window = per_radian * std::f64::consts::PI;
+        while let Some(Open(c, f, turn)) = heap.pop() {
+            let list = &mut labels[f];
+            if c > cheapest[f] + window + 1e-12
+                || list
+                    .iter()
+                    .any(|&(t, c0)| c0 + per_radian * wrap(turn - t).abs() <= c + 1e-12)
+            {
+                continue;
+            }
+            if list.len() >= MAX_YAW_LABELS {
+                return None;
+            }
+            cheapest[f] = cheapest[f].min(c);
+            list.push((turn, c));
+            for &(from, to, angle, t) in tumbles {
+                if to == f {
+                    heap.push(Open(c + w_t * angle, from, wrap(turn + t)));
+                }
+            }
+        }
+        Some(YawRoutes { labels, per_radian })
+    }
+
+    /// The bound at `face` with yaw error `error(turn)` (rad, beyond the tolerance) left after a
+    /// route of total turn `turn`.
+    fn value(&self, face: usize, error: impl Fn(f64) -> f64) -> f64 {
+        self.labels[face]
+            .iter()
+            .map(|&(turn, c)| c + self.per_radian * error(turn))
+            .fold(f64::INFINITY, f64::min)
+    }
+}
+
+/// The cost-to-go bound of one task.
+/// The dual of one covering LP: the vertices of its polytope and the requirements it cannot cover.
+#[derive(Debug, Clone)]
+struct DualBound {
     /// Vertices of the dual polytope, `(l_F, l_d, l_y)`.
     vertices: Vec<[f64; 3]>,
-    /// Requirements no allowed primitive covers (a positive one makes the bound infinite).
+    /// Requirements no row covers (a positive one makes the bound infinite).
     uncovered: [bool; 3],
 }
 
-impl Heuristic {
-    /// The bound for `goal` with these primitives, weights and coverage; `faces` gives the tumble
-    /// routes (the geometric face graph, or one without the tumbles no finger set can do).
-    pub fn new(
-        goal: Goal,
-        faces: &FaceGraph,
-        primitives: Primitives,
-        weights: CostWeights,
-        cov: Coverage,
-    ) -> Heuristic {
-        // Rows a . l <= w of the allowed primitives.
-        let mut rows: Vec<([f64; 3], f64)> = Vec::new();
-        if primitives.tumble {
-            rows.push(([1.0, cov.tumble_metres, cov.tumble_yaw], weights.tumble));
-        }
-        if primitives.slide {
-            rows.push(([0.0, 1.0, 0.0], weights.slide));
-        }
-        if primitives.rotate {
-            rows.push(([0.0, 0.0, 1.0], weights.rotate));
-        }
-        if primitives.pivot {
-            rows.push((
-                [0.0, cov.pivot_metres, 1.0],
-                weights.pivot * cov.pivot_factor,
-            ));
-        }
+impl DualBound {
+    /// The dual of the LP whose primitives cover `a` per unit at cost `w`, one row `(a, w)` each.
+    fn new(rows: &[([f64; 3], f64)]) -> DualBound {
         let uncovered: [bool; 3] = std::array::from_fn(|i| rows.iter().all(|(a, _)| a[i] <= 1e-12));
         let active: Vec<usize> = (0..3).filter(|&i| !uncovered[i]).collect();
         // Constraints in the active coordinates: the rows, then l_i >= 0 as -l_i <= 0.
@@ -149,6 +214,72 @@ impl Heuristic {
                 }
             }
         }
+        DualBound {
+            vertices,
+            uncovered,
+        }
+    }
+
+    /// The LP's optimum for requirements `b` (infinite when a positive one is uncovered).
+    fn value(&self, b: [f64; 3]) -> f64 {
+        if b.iter().any(|x| x.is_infinite()) || (0..3).any(|i| self.uncovered[i] && b[i] > 1e-12) {
+            return f64::INFINITY;
+        }
+        self.vertices
+            .iter()
+            .map(|v| v[0] * b[0] + v[1] * b[1] + v[2] * b[2])
+            .fold(0.0, f64::max)
+    }
+}
+
+/// The cost-to-go bound of one task.
+#[derive(Debug, Clone)]
+pub struct Heuristic {
+    goal: Goal,
+    /// Least total rolling angle (rad) from each face to the goal face.
+    to_goal: Vec<f64>,
+    /// Per-face offsets (rad) added to a state's yaw before comparing it with the goal yaw (0 on
+    /// the goal face); `Coverage::tumble_yaw` is measured in these yaws.
+    yaw_offsets: Vec<f64>,
+    /// The face-and-yaw bound (when tumbles may turn the object toward a goal yaw).
+    yaw_routes: Option<YawRoutes>,
+    /// Least total rolling angle of a tumble route that leaves the goal face and comes back.
+    goal_cycle: f64,
+    /// The LP with every allowed primitive.
+    all: DualBound,
+    /// The LP without tumbles (`None` when tumbles are not allowed: then it is `all`).
+    without_tumbles: Option<DualBound>,
+}
+
+impl Heuristic {
+    /// The bound for `goal` with these primitives, weights and coverage; `faces` gives the tumble
+    /// routes (the geometric face graph, or one without the tumbles no finger set can do).
+    pub fn new(
+        goal: Goal,
+        faces: &FaceGraph,
+        primitives: Primitives,
+        weights: CostWeights,
+        cov: Coverage,
+        yaw_offsets: Vec<f64>,
+        tumbles: &[(usize, usize, f64, f64)],
+    ) -> Heuristic {
+        // Rows a . l <= w of the allowed primitives, tumbles first.
+        let mut rows: Vec<([f64; 3], f64)> = Vec::new();
+        if primitives.tumble {
+            rows.push(([1.0, cov.tumble_metres, cov.tumble_yaw], weights.tumble));
+        }
+        if primitives.slide {
+            rows.push(([0.0, 1.0, 0.0], weights.slide));
+        }
+        if primitives.rotate {
+            rows.push(([0.0, 0.0, 1.0], weights.rotate));
+        }
+        if primitives.pivot {
+            rows.push((
+                [0.0, cov.pivot_metres, 1.0],
+                weights.pivot * cov.pivot_factor,
+            ));
+        }
         let to_goal = if primitives.tumble {
             faces.angles_to(goal.face)
         } else {
@@ -156,11 +287,38 @@ impl Heuristic {
                 .map(|f| if f == goal.face { 0.0 } else { f64::INFINITY })
                 .collect()
         };
+        let goal_cycle = faces
+            .tumbles_from(goal.face)
+            .into_iter()
+            .map(|(_, next, angle)| angle + to_goal[next])
+            .fold(f64::INFINITY, f64::min);
+        let per_radian = [
+            (primitives.rotate, weights.rotate),
+            (primitives.pivot, weights.pivot * cov.pivot_factor),
+        ]
+        .iter()
+        .filter(|(on, _)| *on)
+        .map(|(_, w)| *w)
+        .fold(f64::INFINITY, f64::min);
+        let yaw_routes = if primitives.tumble && goal.yaw.is_some() && per_radian.is_finite() {
+            YawRoutes::new(
+                faces.faces(),
+                goal.face,
+                tumbles,
+                weights.tumble,
+                per_radian,
+            )
+        } else {
+            None
+        };
         Heuristic {
             goal,
+            yaw_routes,
+            yaw_offsets,
+            goal_cycle,
+            all: DualBound::new(&rows),
+            without_tumbles: primitives.tumble.then(|| DualBound::new(&rows[1..])),
             to_goal,
-            vertices,
-            uncovered,
         }
     }
 
@@ -179,22 +337,31 @@ impl Heuristic {
     pub fn requirements(&self, s: &ObjectState) -> [f64; 3] {
         let g = &self.goal;
         let d = (s.pos[0] - g.position[0]).hypot(s.pos[1] - g.position[1]);
-        let y = g
-            .yaw
-            .map_or(0.0, |(y, tol)| (wrap(s.yaw - y).abs() - tol).max(0.0));
+        let y = g.yaw.map_or(0.0, |(y, tol)| {
+            (wrap(s.yaw + self.yaw_offsets[s.face] - y).abs() - tol).max(0.0)
+        });
         [self.to_goal[s.face], (d - g.tolerance).max(0.0), y]
     }
 
     /// A lower bound of the least motion cost from `s` to the goal (infinite when no allowed
-    /// primitive can cover what remains).
+    /// primitive can cover what remains). On the goal face a plan either tumbles no more (the LP
+    /// without tumbles) or leaves the face and comes back (the LP with at least `goal_cycle` of
+    /// tumbling): the smaller of the two. Both cases' bounds are consistent for every motion, so
+    /// their minimum is too.
     pub fn bound(&self, s: &ObjectState) -> f64 {
         let b = self.requirements(s);
-        if b[0].is_infinite() || (0..3).any(|i| self.uncovered[i] && b[i] > 1e-12) {
-            return f64::INFINITY;
+        let lp = match &self.without_tumbles {
+            Some(none) if b[0] == 0.0 => {
+                none.value(b)
+                    .min(self.all.value([self.goal_cycle, b[1], b[2]]))
+            }
+            _ => self.all.value(b),
+        };
+        match (&self.yaw_routes, self.goal.yaw) {
+            (Some(routes), Some((y, tol))) if lp.is_finite() => {
+                lp.max(routes.value(s.face, |turn| (wrap(s.yaw + turn - y).abs() - tol).max(0.0)))
+            }
+            _ => lp,
         }
-        self.vertices
-            .iter()
-            .map(|v| v[0] * b[0] + v[1] * b[1] + v[2] * b[2])
-            .fold(0.0, f64::max)
     }
 }

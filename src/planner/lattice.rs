@@ -94,9 +94,9 @@ impl<'a> Lattice<'a> {
 
     fn heuristic_over(task: &Task, faces: &FaceGraph) -> Heuristic {
         let mut coverage = Coverage::of(&task.object.hull, task.pivot_angle, task.pivot_tilt);
-        // Each tumble's own displacement and yaw change per radian (exact, as a tumble commutes
-        // with translations and turns with the yaw), tighter than the hull-wide bounds.
-        let (mut metres, mut yaw) = (0.0f64, 0.0f64);
+        // Each tumble's own displacement and yaw change (exact: a tumble commutes with
+        // translations and turns with the yaw), from resting at yaw 0 at the origin.
+        let mut tumbles: Vec<(usize, usize, f64, f64, f64)> = Vec::new(); // from, to, angle, m, yaw
         for face in 0..faces.faces() {
             let from = Placement::resting(&task.object, face, 0.0, [0.0, 0.0]);
             for (edge, next, angle) in faces.tumbles_from(face) {
@@ -109,14 +109,50 @@ impl<'a> Lattice<'a> {
                 };
                 let t = o.to.pose.translation.vector;
                 let turn = face_yaw(&task.object, &o.to, next);
-                let angle = angle.max(1e-12);
-                metres = metres.max(t.x.hypot(t.y) / angle);
-                yaw = yaw.max(wrap(turn).abs() / angle);
+                tumbles.push((face, next, angle.max(1e-12), t.x.hypot(t.y), turn));
             }
         }
+        // Per-face yaw offsets: a face's yaw convention is arbitrary (near an upward normal it
+        // jumps), so the heuristic reads yaws as `yaw + offset[face]`, with offsets that make the
+        // tumbles of the cheapest routes to the goal face turn by nothing; a tumble then covers only
+        // its residual turn, whose sums around cycles are the object's own (convention-free).
+        let to_goal = faces.angles_to(task.goal.face);
+        let mut order: Vec<usize> = (0..faces.faces())
+            .filter(|&f| to_goal[f].is_finite())
+            .collect();
+        order.sort_by(|a, b| to_goal[*a].total_cmp(&to_goal[*b]).then(a.cmp(b)));
+        let mut offsets = vec![0.0; faces.faces()];
+        for &f in &order {
+            if f == task.goal.face {
+                continue;
+            }
+            if let Some(&(_, g, _, _, turn)) = tumbles
+                .iter()
+                .find(|t| t.0 == f && (t.2 + to_goal[t.1] - to_goal[f]).abs() <= 1e-9)
+            {
+                offsets[f] = wrap(turn + offsets[g]);
+            }
+        }
+        let (mut metres, mut yaw) = (0.0f64, 0.0f64);
+        for &(f, g, angle, m, turn) in &tumbles {
+            metres = metres.max(m / angle);
+            yaw = yaw.max(wrap(turn + offsets[g] - offsets[f]).abs() / angle);
+        }
         coverage.tumble_metres = coverage.tumble_metres.min(metres * (1.0 + 1e-9) + 1e-12);
-        coverage.tumble_yaw = coverage.tumble_yaw.min(yaw * (1.0 + 1e-9) + 1e-12);
-        Heuristic::new(task.goal, faces, task.primitives, task.weights, coverage)
+        coverage.tumble_yaw = yaw * (1.0 + 1e-9) + 1e-12;
+        let turns: Vec<(usize, usize, f64, f64)> = tumbles
+            .iter()
+            .map(|&(f, g, a, _, t)| (f, g, a, t))
+            .collect();
+        Heuristic::new(
+            task.goal,
+            faces,
+            task.primitives,
+            task.weights,
+            coverage,
+            offsets,
+            &turns,
+        )
     }
 
     fn with_heuristic(task: &'a Task, faces: FaceGraph, heuristic: Heuristic) -> Lattice<'a> {

@@ -5,6 +5,7 @@ mod assign;
 mod build;
 mod diagnosis;
 mod dominance;
+mod edge;
 mod exhaustive;
 mod face_graph;
 mod heuristic;
@@ -18,16 +19,15 @@ mod verify;
 pub use assign::{PlannedMotion, PlannedPath, mode_switches};
 pub use build::{build_plan, plan_of, to_dot};
 pub use diagnosis::{Diagnosis, Limitation};
+pub use edge::EdgeRecord;
 pub use exhaustive::{EXHAUSTIVE_MAX_EXPANSIONS, ExhaustiveResult, plan_exhaustive, plan_switches};
 pub use face_graph::{FaceGraph, Tumble};
 pub use heuristic::{Coverage, Heuristic};
 pub use lattice::{KEY_RESOLUTION, Lattice, MotionEdge, ObjectState, wrap};
 pub use rejection::{Rejection, SearchStats};
-pub use search::{
-    ASSIGN_SETS, EdgeRecord, MAX_EDGES, Node, Search, SearchResult, WEIGHT, WEIGHTED_AFTER,
-};
+pub use search::{ASSIGN_SETS, MAX_EDGES, Node, Search, SearchResult, WEIGHT, WEIGHTED_AFTER};
 pub use stop::{Budget, StopKind, StopReason};
-pub use task::{DEFAULT_WORKSPACE, Goal, Primitives, Task};
+pub use task::{Goal, Primitives, Task};
 pub use verify::{load_plan, plan_object, verify_plan, verify_with_task};
 
 /// Plan a task: returns the plan (status `no_plan` when the search gave up) and the search result.

@@ -26,6 +26,7 @@ use std::rc::Rc;
 use super::assign::{PlannedPath, Segment, SegmentMotion, assign};
 use super::diagnosis::{Diagnosis, diagnose};
 use super::dominance::Dominance;
+use super::edge::EdgeRecord;
 use super::lattice::{Lattice, ObjectState, wrap};
 use super::rejection::{Rejection, SearchStats};
 use super::stop::{Budget, StopReason};
@@ -48,20 +49,6 @@ pub const ASSIGN_SETS: usize = 24;
 /// Most motions (edges) the search keeps: each costs about 200 bytes with its heap entry, so the
 /// store stays near 500 MB however many successors a state has (a 24-sided prism has ~100).
 pub const MAX_EDGES: usize = 2_500_000;
-
-/// A motion of the search with its object-frame identity. Its instants are not kept (they are
-/// recomputed from the parent state when a plan is built), so that an edge costs a few dozen bytes.
-#[derive(Debug, Clone)]
-pub struct EdgeRecord {
-    /// The motion.
-    pub motion: Motion,
-    /// Its object-frame motion in the placement module.
-    pub motion_id: MotionId,
-    /// Motion cost.
-    pub motion_cost: f64,
-    /// Other cost (relocation).
-    pub extra_cost: f64,
-}
 
 /// A checked node of the search.
 #[derive(Debug, Clone)]

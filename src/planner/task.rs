@@ -22,9 +22,6 @@ pub const MAX_SET_CHECKS: u64 = 1_000_000;
 /// Largest `planner.time_limit_s` (s).
 pub const MAX_TIME_LIMIT: f64 = 3600.0;
 
-/// Half-width (m) of the square workspace the centre of mass must stay in (table reach).
-pub const DEFAULT_WORKSPACE: f64 = 5.0;
-
 /// The allowed primitives.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Primitives {
@@ -163,8 +160,7 @@ impl Task {
         let (object, warnings) = load_object(&base.join(&spec.object.model), mass)
             .map_err(|e| Error::invalid("object.model", e.to_string()))?;
         let p = &spec.planner;
-        let size = object.radius();
-        let workspace = DEFAULT_WORKSPACE.max(4.0 * size);
+        let workspace = crate::states::table_reach(&object);
         let params = ContactParams {
             gravity: in_range(
                 "environment.gravity",

@@ -11,6 +11,7 @@ mod instant;
 mod motion;
 mod pose;
 mod primitives;
+mod reach;
 
 pub use candidates::finger_candidates;
 pub use cost::{CostWeights, MAX_COST_WEIGHT, MIN_COST_WEIGHT};
@@ -20,3 +21,4 @@ pub use instant::{
 pub use motion::{EdgeRef, Motion, MotionOutcome};
 pub use pose::{face_down_rotation, face_rest_pose, rotate_about, to_world};
 pub use primitives::{Placement, Stance, pivot, rotate, slide, tilt_down, tilt_up, tumble};
+pub use reach::{DEFAULT_WORKSPACE, table_reach};
