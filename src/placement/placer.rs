@@ -322,9 +322,20 @@ impl<'a> Placer<'a> {
 
     /// Raise the work and time limits (for a diagnosis after the search stopped).
     pub fn extend_limits(&mut self, set_checks: u64, seconds: f64) {
+        let deadline = Clock::now().checked_add(std::time::Duration::from_secs_f64(seconds));
+        self.extend_limits_until(set_checks, deadline);
+    }
+
+    /// Raise the work limit by `set_checks` and set the deadline to `deadline`.
+    pub fn extend_limits_until(&mut self, set_checks: u64, deadline: Option<Clock>) {
         self.work_left = self.work_left.saturating_add(set_checks);
-        self.deadline = Clock::now().checked_add(std::time::Duration::from_secs_f64(seconds));
+        self.deadline = deadline;
         self.limit = None;
+    }
+
+    /// The current deadline.
+    pub fn deadline(&self) -> Option<Clock> {
+        self.deadline
     }
 
     /// Up to `n` finger sets of motion `m` that pass the finger rules, the most promising first:

@@ -116,10 +116,14 @@ pub fn diagnose(
     instants: &[Instant],
 ) -> Result<Diagnosis> {
     let m = edge.motion_id;
-    let seconds = task.diagnosis_seconds();
-    let deadline =
-        std::time::Instant::now().checked_add(std::time::Duration::from_secs_f64(seconds));
-    placer.extend_limits(SAMPLE_SETS as u64, seconds);
+    // One deadline for the whole diagnosis: the placer's when it is still ahead (the search's, or
+    // the one the search set for its diagnosis), else `Task::diagnosis_seconds` from now.
+    let now = std::time::Instant::now();
+    let deadline = match placer.deadline() {
+        Some(d) if d > now => Some(d),
+        _ => now.checked_add(std::time::Duration::from_secs_f64(task.diagnosis_seconds())),
+    };
+    placer.extend_limits_until(SAMPLE_SETS as u64, deadline);
     let placement = crate::states::Placement::resting(&task.object, from.face, from.yaw, from.pos);
     let mut report = Diagnosis {
         motion: edge.motion.describe(&task.object, &placement),

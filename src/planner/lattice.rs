@@ -266,6 +266,28 @@ impl<'a> Lattice<'a> {
         fingers_placed: bool,
         stats: &mut SearchStats,
     ) -> Vec<MotionEdge> {
+        self.successors_of(s, fingers_placed, false, stats)
+    }
+
+    /// The motions of the *skeleton* out of `s`: tumbles, the direct motions, the straight slide
+    /// and rotation to the goal on the goal face, relocations and the rest; no fixed-step slides,
+    /// rotations or pivots. A subgraph of the lattice, searched first for a plan to beat.
+    pub fn skeleton_successors(
+        &self,
+        s: &ObjectState,
+        fingers_placed: bool,
+        stats: &mut SearchStats,
+    ) -> Vec<MotionEdge> {
+        self.successors_of(s, fingers_placed, true, stats)
+    }
+
+    fn successors_of(
+        &self,
+        s: &ObjectState,
+        fingers_placed: bool,
+        skeleton: bool,
+        stats: &mut SearchStats,
+    ) -> Vec<MotionEdge> {
         let task = self.task;
         let obj = &task.object;
         let from = self.placement(s);
@@ -276,7 +298,7 @@ impl<'a> Lattice<'a> {
         let goal = &task.goal;
         if task.primitives.slide {
             // The 8 lattice directions, plus a straight approach when on the goal face.
-            for k in 0..8 {
+            for k in (0..8).filter(|_| !skeleton) {
                 let a = std::f64::consts::FRAC_PI_4 * k as f64;
                 motions.push((
                     Motion::Slide {
@@ -300,7 +322,11 @@ impl<'a> Lattice<'a> {
         }
         if task.primitives.rotate {
             // Both yaw steps, plus a rotation straight to the goal yaw when on the goal face.
-            let mut angles = vec![task.yaw_step, -task.yaw_step];
+            let mut angles = if skeleton {
+                Vec::new()
+            } else {
+                vec![task.yaw_step, -task.yaw_step]
+            };
             if let Some((y, tol)) = goal.yaw {
                 let angle = wrap(y - s.yaw);
                 if s.face == goal.face && angle.abs() > tol {
@@ -336,7 +362,7 @@ impl<'a> Lattice<'a> {
                 ));
             }
         }
-        if task.primitives.pivot {
+        if task.primitives.pivot && !skeleton {
             for &e in &face_edges {
                 if obj.hull.edges[e].rolling_angle <= task.pivot_tilt {
                     continue;

@@ -18,6 +18,19 @@
 //! the gap is at most the plan's mode-switch cost, and the plan is optimal (for the lattice and the
 //! candidates) when `mode_switch_cost = 0`. Complete: if some single finger set makes a lattice
 //! path stable, every prefix of that path keeps a witness, so a plan is found (within the limits).
+//!
+//! Before the search, `prove_unreachable` looks for a local proof that no plan exists (see
+//! `StopReason::Infeasible`) and narrows the heuristic to the tumbles some finger set can do. Nodes
+//! dominated by another at the same state (a subset of its motions at no more cost, see
+//! `dominance`) are dropped; ties in `f` go to the deepest node. The search runs in two phases:
+//! first the skeleton (tumbles, direct motions, relocations: a subgraph, at most
+//! [`SKELETON_EXPANSIONS`]), whose plan, if any, is the one to beat; then the whole lattice, pruned
+//! by that plan's cost and given at most [`IMPROVE_EXPANSIONS`] to improve it (the stated bound is
+//! then the least `f` left open). After [`WEIGHTED_AFTER`]
+//! expansions without a plan the priority becomes `g + WEIGHT h` (weighted A*: with a consistent
+//! heuristic a plan then costs at most [`WEIGHT`] times the optimum, and the stated lower bound is
+//! divided by it). A search that ends without a plan says why: proved infeasible, or which budget
+//! ran out, with the checked state nearest the goal by the heuristic.
 
 use std::cmp::Ordering;
 use std::collections::{BinaryHeap, HashSet};
@@ -36,6 +49,13 @@ use crate::placement::{FingerSet, MotionId, PlacementLimits, Placer};
 use crate::plan::ClosestRecord;
 use crate::states::Instant;
 use crate::states::Motion;
+
+/// Most expansions of the skeleton phase (see [`Lattice::skeleton_successors`]).
+pub const SKELETON_EXPANSIONS: usize = 2_000;
+
+/// Most expansions of the whole-lattice phase spent improving a plan the skeleton found; the
+/// stated lower bound is then the least `f` left open.
+pub const IMPROVE_EXPANSIONS: usize = 2_000;
 
 /// Expansions of plain A* before the search turns to weighted A* when it has found no plan.
 pub const WEIGHTED_AFTER: usize = 1_000;
@@ -221,6 +241,33 @@ impl<'a> Search<'a> {
                 Ok(None)
             }
         }
+    }
+
+    /// The lower bound stated with a plan of cost `best`: the motion + relocation cost of the first
+    /// goal the whole-lattice phase popped; when it popped none (the skeleton's plan stood), the
+    /// least unweighted `f` it left unexpanded (no unfound plan costs less), at most `best`.
+    /// Divided by the weight once the search went weighted.
+    fn stated_bound(
+        &self,
+        first_goal: Option<f64>,
+        open_bound: Option<f64>,
+        heap: &BinaryHeap<Entry>,
+        best: Option<f64>,
+        weight: f64,
+    ) -> Option<f64> {
+        let best = best?;
+        let b = match first_goal {
+            Some(g) => g,
+            None => {
+                let open = heap
+                    .iter()
+                    .map(|e| e.g + e.h)
+                    .chain(open_bound)
+                    .fold(f64::INFINITY, f64::min);
+                open.min(best)
+            }
+        };
+        Some(b / weight)
     }
 
     /// The progress record of state `s` whose cost-to-go bound is `h`.
@@ -553,8 +600,6 @@ impl<'a> Search<'a> {
         let mut nodes: Vec<Node> = Vec::new();
         let mut tentatives: Vec<Tentative> = Vec::new();
         let mut heap = BinaryHeap::new();
-        let mut seen = Dominance::default();
-        let mut closed = Dominance::default();
         let mut tick = 0u64;
         let mut best: Option<(usize, PlannedPath)> = None;
         let mut lower_bound = None;
@@ -599,131 +644,172 @@ impl<'a> Search<'a> {
             witness: None,
             terminal: false,
         });
-        heap.push(Entry {
-            f: h0,
-            g: 0.0,
-            h: h0,
-            tick,
-            tentative: false,
-            index: 0,
-        });
-        while let Some(entry) = heap.pop() {
-            if let Some((_, p)) = &best
-                && entry.f >= p.cost - 1e-12
-            {
-                break;
-            }
-            if let Some(b) = self.placer_budget() {
-                stop = Some(StopReason::Budget(b));
-                break;
-            }
-            if entry.tentative {
-                let t = &tentatives[entry.index];
-                let (parent, edge, end) = (t.parent, t.edge.clone(), t.end.clone());
-                let Some((constraints, witness)) = self.check(&nodes[parent], &edge, &mut stats)?
-                else {
-                    rejected.push(entry.index);
-                    continue;
-                };
-                let terminal = edge.motion == Motion::Rest;
-                let g = nodes[parent].g + edge.motion_cost + edge.extra_cost;
-                let constraints = Rc::new(constraints);
-                if !seen.admit((end.key(), terminal), &constraints, g) {
-                    continue;
-                }
-                let h = if terminal { 0.0 } else { self.h(&end) };
-                if !h.is_finite() {
-                    continue;
-                }
-                if !terminal && closest.is_none_or(|(b, _)| h < b - 1e-12) {
-                    closest = Some((h, nodes.len()));
-                }
-                nodes.push(Node {
-                    state: end,
-                    g,
-                    parent: Some(parent),
-                    edge: Some(edge),
-                    constraints,
-                    witness: Some(witness),
-                    terminal,
-                });
-                heap.push(Entry {
-                    f: g + weight * h,
-                    g,
-                    h,
-                    tick,
-                    tentative: false,
-                    index: nodes.len() - 1,
-                });
-                tick += 1;
-                continue;
-            }
-            let index = entry.index;
-            if nodes[index].terminal {
-                lower_bound.get_or_insert(nodes[index].g);
-                if let Some(p) = self.complete(&nodes, index)?
-                    && best.as_ref().is_none_or(|(_, b)| p.cost < b.cost - 1e-12)
+        // The skeleton first (a plan to beat, found in few expansions when the route is the face
+        // graph's), then the whole lattice, pruned by that plan's cost. Without tumbles, slides or
+        // rotations there is no skeleton.
+        let p = task.primitives;
+        let phases: &[bool] = if (p.tumble || p.slide || p.rotate) && self.heuristic {
+            &[true, false]
+        } else {
+            &[false]
+        };
+        // The least unweighted f left unexpanded when the whole-lattice phase stopped.
+        let mut open_bound: Option<f64> = None;
+        'phases: for &skeleton in phases {
+            heap.clear();
+            let mut seen = Dominance::default();
+            let mut closed = Dominance::default();
+            heap.push(Entry {
+                f: h0,
+                g: 0.0,
+                h: h0,
+                tick,
+                tentative: false,
+                index: 0,
+            });
+            tick += 1;
+            let mut phase_expanded = 0usize;
+            while let Some(entry) = heap.pop() {
+                if let Some((_, p)) = &best
+                    && entry.f >= p.cost - 1e-12
                 {
-                    best = Some((index, p));
+                    if !skeleton {
+                        open_bound = Some(entry.g + entry.h);
+                    }
+                    break;
                 }
-                continue;
-            }
-            let n = &nodes[index];
-            if !closed.admit((n.state.key(), false), &n.constraints, n.g) {
-                continue;
-            }
-            if stats.expanded >= task.max_expansions {
-                stop = Some(StopReason::Budget(Budget::Expansions(task.max_expansions)));
-                break;
-            }
-            if tentatives.len() >= MAX_EDGES {
-                stop = Some(StopReason::Budget(Budget::Motions(MAX_EDGES)));
-                break;
-            }
-            stats.expanded += 1;
-            progress(stats.expanded);
-            if stats.expanded == WEIGHTED_AFTER && best.is_none() && self.heuristic {
-                // Not found among the cheapest: go on as weighted A* (see the module docs).
-                weight = WEIGHT;
-                heap = heap
-                    .into_iter()
-                    .map(|e| Entry {
-                        f: e.g + weight * e.h,
-                        ..e
-                    })
-                    .collect();
-            }
-            let placed = nodes[index].witness.is_some();
-            let g = nodes[index].g;
-            for e in self
-                .lattice
-                .successors(&nodes[index].state, placed, &mut stats)
-            {
-                let h = self.h(&e.end);
-                if !h.is_finite() {
+                if let Some(b) = self.placer_budget() {
+                    stop = Some(StopReason::Budget(b));
+                    break 'phases;
+                }
+                if entry.tentative {
+                    let t = &tentatives[entry.index];
+                    let (parent, edge, end) = (t.parent, t.edge.clone(), t.end.clone());
+                    let Some((constraints, witness)) =
+                        self.check(&nodes[parent], &edge, &mut stats)?
+                    else {
+                        rejected.push(entry.index);
+                        continue;
+                    };
+                    let terminal = edge.motion == Motion::Rest;
+                    let g = nodes[parent].g + edge.motion_cost + edge.extra_cost;
+                    let constraints = Rc::new(constraints);
+                    if !seen.admit((end.key(), terminal), &constraints, g) {
+                        continue;
+                    }
+                    let h = if terminal { 0.0 } else { self.h(&end) };
+                    if !h.is_finite() {
+                        continue;
+                    }
+                    if !terminal && closest.is_none_or(|(b, _)| h < b - 1e-12) {
+                        closest = Some((h, nodes.len()));
+                    }
+                    nodes.push(Node {
+                        state: end,
+                        g,
+                        parent: Some(parent),
+                        edge: Some(edge),
+                        constraints,
+                        witness: Some(witness),
+                        terminal,
+                    });
+                    heap.push(Entry {
+                        f: g + weight * h,
+                        g,
+                        h,
+                        tick,
+                        tentative: false,
+                        index: nodes.len() - 1,
+                    });
+                    tick += 1;
                     continue;
                 }
-                let f = g + e.motion_cost + e.extra_cost + weight * h;
-                let motion_id = self.placer.motion(&e.instants);
-                tentatives.push(Tentative {
-                    parent: index,
-                    end: e.end,
-                    edge: Rc::new(EdgeRecord {
-                        motion: e.motion,
-                        motion_id,
-                        motion_cost: e.motion_cost,
-                        extra_cost: e.extra_cost,
-                    }),
-                });
-                heap.push(Entry {
-                    f,
-                    g: g + e.motion_cost + e.extra_cost,
-                    h,
-                    tick,
-                    tentative: true,
-                    index: tentatives.len() - 1,
-                });
-                tick += 1;
+                let index = entry.index;
+                if nodes[index].terminal {
+                    if !skeleton {
+                        lower_bound.get_or_insert(nodes[index].g);
+                    }
+                    if let Some(p) = self.complete(&nodes, index)?
+                        && best.as_ref().is_none_or(|(_, b)| p.cost < b.cost - 1e-12)
+                    {
+                        best = Some((index, p));
+                    }
+                    continue;
+                }
+                let n = &nodes[index];
+                if !closed.admit((n.state.key(), false), &n.constraints, n.g) {
+                    continue;
+                }
+                if stats.expanded >= task.max_expansions {
+                    stop = Some(StopReason::Budget(Budget::Expansions(task.max_expansions)));
+                    if !skeleton {
+                        open_bound = Some(entry.g + entry.h);
+                    }
+                    break 'phases;
+                }
+                if tentatives.len() >= MAX_EDGES {
+                    stop = Some(StopReason::Budget(Budget::Motions(MAX_EDGES)));
+                    break 'phases;
+                }
+                if skeleton && phase_expanded >= SKELETON_EXPANSIONS {
+                    break;
+                }
+                if !skeleton && best.is_some() && phase_expanded >= IMPROVE_EXPANSIONS {
+                    // A plan to beat exists: stop improving it, stating the least f left open.
+                    open_bound = Some(entry.g + entry.h);
+                    break;
+                }
+                stats.expanded += 1;
+                phase_expanded += 1;
+                progress(stats.expanded);
+                if !skeleton && phase_expanded == WEIGHTED_AFTER && best.is_none() && self.heuristic
+                {
+                    // Not found among the cheapest: go on as weighted A* (see the module docs).
+                    weight = WEIGHT;
+                    heap = heap
+                        .into_iter()
+                        .map(|e| Entry {
+                            f: e.g + weight * e.h,
+                            ..e
+                        })
+                        .collect();
+                }
+                let placed = nodes[index].witness.is_some();
+                let g = nodes[index].g;
+                let successors = if skeleton {
+                    self.lattice
+                        .skeleton_successors(&nodes[index].state, placed, &mut stats)
+                } else {
+                    self.lattice
+                        .successors(&nodes[index].state, placed, &mut stats)
+                };
+                for e in successors {
+                    let h = self.h(&e.end);
+                    if !h.is_finite() {
+                        continue;
+                    }
+                    let f = g + e.motion_cost + e.extra_cost + weight * h;
+                    let motion_id = self.placer.motion(&e.instants);
+                    tentatives.push(Tentative {
+                        parent: index,
+                        end: e.end,
+                        edge: Rc::new(EdgeRecord {
+                            motion: e.motion,
+                            motion_id,
+                            motion_cost: e.motion_cost,
+                            extra_cost: e.extra_cost,
+                        }),
+                    });
+                    heap.push(Entry {
+                        f,
+                        g: g + e.motion_cost + e.extra_cost,
+                        h,
+                        tick,
+                        tentative: true,
+                        index: tentatives.len() - 1,
+                    });
+                    tick += 1;
+                }
             }
         }
         if best.is_none() && stop.is_none() {
@@ -754,6 +840,7 @@ impl<'a> Search<'a> {
             None
         };
         let closest = closest.map(|(h, i)| self.closest_record(&nodes[i].state, h));
+        let best_cost = best.as_ref().map(|(_, p)| p.cost);
         let (goal, path) = match best {
             Some((g, p)) => (Some(g), Some(p)),
             None => (None, None),
@@ -762,7 +849,7 @@ impl<'a> Search<'a> {
             nodes,
             goal,
             path,
-            lower_bound: lower_bound.map(|b: f64| b / weight),
+            lower_bound: self.stated_bound(lower_bound, open_bound, &heap, best_cost, weight),
             weight,
             stats,
             stop,

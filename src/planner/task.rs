@@ -143,9 +143,9 @@ impl Task {
     }
 
     /// Seconds a no-plan diagnosis may take after the search stopped: 5% of the time limit plus
-    /// 0.25 s, at most 30 s, so that a run ends within 10% (+0.5 s) of `time_limit_s`.
+    /// 0.1 s, at most 30 s, so that a run ends within about 10% (+0.5 s) of `time_limit_s`.
     pub fn diagnosis_seconds(&self) -> f64 {
-        (0.05 * self.time_limit + 0.25).min(30.0)
+        (0.05 * self.time_limit + 0.1).min(30.0)
     }
 
     /// Load and validate a task file.

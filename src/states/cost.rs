@@ -67,10 +67,16 @@ impl CostWeights {
             if !(w.is_finite() && (MIN_COST_WEIGHT..=MAX_COST_WEIGHT).contains(&w)) {
                 return Err(crate::error::Error::invalid(
                     format!("{field}.{name}"),
-                    format!(
-                        "must be in [{MIN_COST_WEIGHT}, {MAX_COST_WEIGHT}] (got {w}): a weight \
-                         of 0 or less would make the motion free and the heuristic inadmissible"
-                    ),
+                    if w.is_finite() && w < MIN_COST_WEIGHT {
+                        format!(
+                            "must be in [{MIN_COST_WEIGHT}, {MAX_COST_WEIGHT}] (got {w}): a \
+                             weight near 0 or below would make the motion (nearly) free"
+                        )
+                    } else {
+                        format!(
+                            "must be a number in [{MIN_COST_WEIGHT}, {MAX_COST_WEIGHT}] (got {w})"
+                        )
+                    },
                 ));
             }
         }
