@@ -29,4 +29,6 @@ mod placer;
 pub use certify::{Certificate, Choice, certify};
 pub use finger_set::{Combinations, FingerSet, set_count};
 pub use motion_key::MotionKey;
-pub use placer::{BestSet, MotionId, PlacementLimits, PlacementStats, Placer, SetRejection};
+pub use placer::{
+    BestSet, LimitReached, MotionId, PlacementLimits, PlacementStats, Placer, SetRejection,
+};

@@ -99,7 +99,25 @@ pub struct Placer<'a> {
     stats: PlacementStats,
     work_left: u64,
     deadline: Option<Clock>,
-    limit: Option<String>,
+    limit: Option<LimitReached>,
+}
+
+/// Which of a placer's limits stopped it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum LimitReached {
+    /// `max_set_checks` pairs were decided.
+    SetChecks,
+    /// The deadline passed.
+    Time,
+}
+
+impl std::fmt::Display for LimitReached {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            LimitReached::SetChecks => "the work limit (planner.max_set_checks) was reached",
+            LimitReached::Time => "the time limit (planner.time_limit_s) was reached",
+        })
+    }
 }
 
 /// Limits of a placer's work.
@@ -168,8 +186,8 @@ impl<'a> Placer<'a> {
     }
 
     /// Why the placer stopped working (a work or time limit), if it did.
-    pub fn limit_reached(&self) -> Option<&str> {
-        self.limit.as_deref()
+    pub fn limit_reached(&self) -> Option<LimitReached> {
+        self.limit
     }
 
     /// Register the motion with these instants (object frame decides; see [`MotionKey`]).
@@ -257,9 +275,9 @@ impl<'a> Placer<'a> {
             return true;
         }
         if self.work_left == 0 {
-            self.limit = Some("the work limit (planner.max_set_checks) was reached".into());
+            self.limit = Some(LimitReached::SetChecks);
         } else if self.deadline.is_some_and(|d| Clock::now() >= d) {
-            self.limit = Some("the time limit (planner.time_limit_s) was reached".into());
+            self.limit = Some(LimitReached::Time);
         }
         self.limit.is_some()
     }

@@ -45,7 +45,7 @@ use super::rejection::{Rejection, SearchStats};
 use super::stop::{Budget, StopReason};
 use super::task::Task;
 use crate::error::Result;
-use crate::placement::{FingerSet, MotionId, PlacementLimits, Placer};
+use crate::placement::{FingerSet, LimitReached, MotionId, PlacementLimits, Placer};
 use crate::plan::ClosestRecord;
 use crate::states::Instant;
 use crate::states::Motion;
@@ -289,12 +289,9 @@ impl<'a> Search<'a> {
 
     /// The placement module's budget that ran out, if one did.
     fn placer_budget(&self) -> Option<Budget> {
-        self.placer.limit_reached().map(|why| {
-            if why.contains("time") {
-                Budget::Time(self.task.time_limit)
-            } else {
-                Budget::SetChecks
-            }
+        self.placer.limit_reached().map(|limit| match limit {
+            LimitReached::Time => Budget::Time(self.task.time_limit),
+            LimitReached::SetChecks => Budget::SetChecks,
         })
     }
 
