@@ -9,15 +9,22 @@ use petgraph::algo::dijkstra;
 use petgraph::graph::{DiGraph, NodeIndex};
 use petgraph::visit::{Bfs, EdgeRef, Reversed};
 
-use crate::geometry::ConvexObject;
+use crate::geometry::RigidObject;
+use crate::states::{EdgeRef as HullEdge, Motion, Placement, face_rest_yaw};
 
-/// A tumble between two faces: about which hull edge and by what angle (rad).
+/// A tumble between two faces: about which hull edge, by what angle, and where it takes the object.
+/// A tumble commutes with translations and turns with the yaw, so `metres` and `turn`, measured
+/// from resting at yaw 0, hold from every position and yaw.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Tumble {
     /// The hull edge turned about.
     pub edge: usize,
     /// The rolling angle (rad).
     pub angle: f64,
+    /// Horizontal distance (m) the centre of mass moves.
+    pub metres: f64,
+    /// Change of the yaw (rad, in `(-pi, pi]`; each face's yaw as `face_rest_yaw` reads it).
+    pub turn: f64,
 }
 
 impl std::fmt::Display for Tumble {
@@ -34,22 +41,43 @@ pub struct FaceGraph {
 }
 
 impl FaceGraph {
-    /// Every geometric tumble of `hull` (each hull edge, both ways).
-    pub fn of(hull: &ConvexObject) -> FaceGraph {
+    /// Every geometric tumble of `object`'s hull (each hull edge, both ways), each applied once
+    /// from resting at yaw 0 to measure where it takes the object (a tumble that cannot be applied
+    /// is left out).
+    pub fn of(object: &RigidObject) -> FaceGraph {
+        let hull = &object.hull;
         let mut graph = DiGraph::with_capacity(hull.faces.len(), 2 * hull.edges.len());
         for f in 0..hull.faces.len() {
             graph.add_node(f);
         }
         for (i, e) in hull.edges.iter().enumerate() {
-            let t = Tumble {
-                edge: i,
-                angle: e.rolling_angle,
-            };
-            let [a, b] = e.faces.map(NodeIndex::new);
-            graph.add_edge(a, b, t);
-            graph.add_edge(b, a, t);
+            for (a, b) in [(e.faces[0], e.faces[1]), (e.faces[1], e.faces[0])] {
+                let from = Placement::resting(object, a, 0.0, [0.0, 0.0]);
+                let tumble = Motion::Tumble {
+                    edge: HullEdge::Index(i),
+                    substeps: 1,
+                };
+                let Ok(o) = tumble.apply(object, &from) else {
+                    continue;
+                };
+                let t = o.to.pose.translation.vector;
+                let weight = Tumble {
+                    edge: i,
+                    angle: e.rolling_angle,
+                    metres: t.x.hypot(t.y),
+                    turn: face_rest_yaw(hull, &o.to.pose.rotation, b),
+                };
+                graph.add_edge(NodeIndex::new(a), NodeIndex::new(b), weight);
+            }
         }
         FaceGraph { graph }
+    }
+
+    /// Every tumble: (from face, to face, the tumble), in edge order.
+    pub fn tumbles(&self) -> impl Iterator<Item = (usize, usize, &Tumble)> {
+        self.graph
+            .edge_references()
+            .map(|e| (e.source().index(), e.target().index(), e.weight()))
     }
 
     /// The same graph without the tumbles `(from face, hull edge)` for which `keep` is false.
@@ -72,13 +100,36 @@ impl FaceGraph {
 
     /// The tumbles out of `face`: (hull edge, face reached, rolling angle), by edge index.
     pub fn tumbles_from(&self, face: usize) -> Vec<(usize, usize, f64)> {
-        let mut out: Vec<(usize, usize, f64)> = self
+        self.tumbles_out(face)
+            .map(|(next, t)| (t.edge, next, t.angle))
+            .collect()
+    }
+
+    /// The tumbles out of `face`: (face reached, tumble), by edge index.
+    pub fn tumbles_out(&self, face: usize) -> impl Iterator<Item = (usize, &Tumble)> {
+        self.directed(face, Direction::Outgoing)
+    }
+
+    /// The tumbles into `face`: (face left, tumble), by edge index.
+    pub fn tumbles_into(&self, face: usize) -> impl Iterator<Item = (usize, &Tumble)> {
+        self.directed(face, Direction::Incoming)
+    }
+
+    fn directed(&self, face: usize, dir: Direction) -> impl Iterator<Item = (usize, &Tumble)> {
+        let mut out: Vec<(usize, &Tumble)> = self
             .graph
-            .edges_directed(NodeIndex::new(face), Direction::Outgoing)
-            .map(|e| (e.weight().edge, e.target().index(), e.weight().angle))
+            .edges_directed(NodeIndex::new(face), dir)
+            .map(|e| {
+                let other = if dir == Direction::Outgoing {
+                    e.target()
+                } else {
+                    e.source()
+                };
+                (other.index(), e.weight())
+            })
             .collect();
-        out.sort_by_key(|t| t.0);
-        out
+        out.sort_by_key(|(_, t)| t.edge);
+        out.into_iter()
     }
 
     /// The least total rolling angle (rad) from every face to `goal` (infinite when no tumble route
@@ -145,14 +196,21 @@ impl FaceGraph {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::geometry::box_mesh;
+    use crate::geometry::{MassProperties, MassSpec, box_mesh};
     use nalgebra::Vector3;
 
     #[test]
     fn a_box_reaches_the_opposite_face_in_two_quarter_turns() {
-        let hull =
-            ConvexObject::new(&box_mesh([1.0, 1.0, 2.0]).vertices, &Vector3::zeros()).unwrap();
-        let g = FaceGraph::of(&hull);
+        let mesh = box_mesh([1.0, 1.0, 2.0]);
+        let mass = MassProperties::of_mesh(&mesh, MassSpec::Mass(1.0)).unwrap();
+        let object = RigidObject::new(&mesh, mass).unwrap();
+        let hull = &object.hull;
+        let g = FaceGraph::of(&object);
+        // Rolling onto a side moves the centre of mass from above one edge's side to the other's.
+        assert!(
+            g.tumbles()
+                .all(|(_, _, t)| t.metres > 0.9 && t.metres < 1.6)
+        );
         let bottom = hull.face_towards(&Vector3::new(0.0, 0.0, -1.0)).unwrap().0;
         let top = hull.face_towards(&Vector3::new(0.0, 0.0, 1.0)).unwrap().0;
         let to_top = g.angles_to(top);

@@ -55,26 +55,53 @@ pub struct Coverage {
 }
 
 impl Coverage {
-    /// The coverage of `hull` (object frame, centre of mass at the origin) with pivots of `angle`
-    /// (rad) in stances tilted by `tilt` (rad).
-    pub fn of(hull: &ConvexObject, angle: f64, tilt: f64) -> Coverage {
-        let mut tumble_metres: f64 = 0.0;
-        let mut phi_min = f64::INFINITY;
-        for e in &hull.edges {
-            let [a, b] = e.vertices.map(|v| hull.vertices[v]);
-            let axis = b - a;
-            let rho = a.cross(&axis).norm() / axis.norm().max(1e-300);
-            let phi = e.rolling_angle.max(1e-12);
-            tumble_metres = tumble_metres.max(2.0 * rho * (phi / 2.0).sin() / phi);
-            phi_min = phi_min.min(phi);
+    /// The coverage of the tumbles of `faces` with each face's yaw read as `yaw + offsets[face]`,
+    /// and of pivots of `angle` (rad) in stances tilted by `tilt` (rad) on `hull` (object frame,
+    /// centre of mass at the origin).
+    pub fn of(
+        faces: &FaceGraph,
+        offsets: &[f64],
+        hull: &ConvexObject,
+        angle: f64,
+        tilt: f64,
+    ) -> Coverage {
+        let (mut metres, mut yaw) = (0.0f64, 0.0f64);
+        for (f, g, t) in faces.tumbles() {
+            let angle = t.angle.max(1e-12);
+            metres = metres.max(t.metres / angle);
+            yaw = yaw.max(wrap(t.turn + offsets[g] - offsets[f]).abs() / angle);
         }
         Coverage {
-            tumble_metres,
-            tumble_yaw: std::f64::consts::PI / phi_min.max(1e-12),
+            tumble_metres: metres * (1.0 + 1e-9) + 1e-12,
+            tumble_yaw: yaw * (1.0 + 1e-9) + 1e-12,
             pivot_metres: hull.vertices.iter().map(|v| v.norm()).fold(0.0, f64::max),
             pivot_factor: (angle + 2.0 * tilt) / angle.max(1e-12),
         }
     }
+}
+
+/// Per-face yaw offsets: a face's yaw convention is arbitrary (near an upward normal it jumps), so
+/// the heuristic reads yaws as `yaw + offset[face]`, with offsets that make the tumbles of the
+/// cheapest routes to the goal face (`to_goal`, ties to the lowest edge) turn by nothing; a tumble
+/// then covers only its residual turn, whose sums around cycles are the object's own.
+fn yaw_offsets(faces: &FaceGraph, goal: usize, to_goal: &[f64]) -> Vec<f64> {
+    let mut order: Vec<usize> = (0..faces.faces())
+        .filter(|&f| to_goal[f].is_finite())
+        .collect();
+    order.sort_by(|a, b| to_goal[*a].total_cmp(&to_goal[*b]).then(a.cmp(b)));
+    let mut offsets = vec![0.0; faces.faces()];
+    for &f in &order {
+        if f == goal {
+            continue;
+        }
+        if let Some((g, t)) = faces
+            .tumbles_out(f)
+            .find(|(g, t)| (t.angle + to_goal[*g] - to_goal[f]).abs() <= 1e-9)
+        {
+            offsets[f] = wrap(t.turn + offsets[g]);
+        }
+    }
+    offsets
 }
 
 /// Most labels the yaw-route table keeps per face. A dropped label could be some yaw's cheapest
@@ -94,15 +121,9 @@ struct YawRoutes {
 }
 
 impl YawRoutes {
-    /// Label-setting search backwards from the goal face over `tumbles` (from, to, rolling angle,
-    /// raw yaw turn), a tumble costing `w_t` per radian.
-    fn new(
-        faces: usize,
-        goal: usize,
-        tumbles: &[(usize, usize, f64, f64)],
-        w_t: f64,
-        per_radian: f64,
-    ) -> Option<YawRoutes> {
+    /// Label-setting search backwards from the goal face over the tumbles of `faces` (with their
+    /// raw yaw turns), a tumble costing `w_t` per radian.
+    fn new(faces: &FaceGraph, goal: usize, w_t: f64, per_radian: f64) -> Option<YawRoutes> {
         use std::cmp::Ordering;
         use std::collections::BinaryHeap;
         #[derive(PartialEq)]
@@ -120,8 +141,8 @@ impl YawRoutes {
                 Some(self.cmp(o))
             }
         }
-        let mut labels: Vec<Vec<(f64, f64)>> = vec![Vec::new(); faces];
-        let mut cheapest = vec![f64::INFINITY; faces];
+        let mut labels: Vec<Vec<(f64, f64)>> = vec![Vec::new(); faces.faces()];
+        let mut cheapest = vec![f64::INFINITY; faces.faces()];
         let mut heap = BinaryHeap::from([Open(0.0, goal, 0.0)]);
         let window = per_radian * std::f64::consts::PI;
         while let Some(Open(c, f, turn)) = heap.pop() {
@@ -138,10 +159,12 @@ impl YawRoutes {
             }
             cheapest[f] = cheapest[f].min(c);
             list.push((turn, c));
-            for &(from, to, angle, t) in tumbles {
-                if to == f {
-                    heap.push(Open(c + w_t * angle, from, wrap(turn + t)));
-                }
+            for (from, t) in faces.tumbles_into(f) {
+                heap.push(Open(
+                    c + w_t * t.angle.max(1e-12),
+                    from,
+                    wrap(turn + t.turn),
+                ));
             }
         }
         Some(YawRoutes { labels, per_radian })
@@ -252,17 +275,26 @@ pub struct Heuristic {
 }
 
 impl Heuristic {
-    /// The bound for `goal` with these primitives, weights and coverage; `faces` gives the tumble
-    /// routes (the geometric face graph, or one without the tumbles no finger set can do).
+    /// The bound for `goal` with these primitives and weights, pivots of `pivot_angle` (rad) in
+    /// stances tilted by `pivot_tilt` (rad) on `hull`; `faces` gives the tumbles (the geometric
+    /// face graph, or one without the tumbles no finger set can do).
     pub fn new(
         goal: Goal,
         faces: &FaceGraph,
+        hull: &ConvexObject,
         primitives: Primitives,
         weights: CostWeights,
-        cov: Coverage,
-        yaw_offsets: Vec<f64>,
-        tumbles: &[(usize, usize, f64, f64)],
+        (pivot_angle, pivot_tilt): (f64, f64),
     ) -> Heuristic {
+        let to_goal = if primitives.tumble {
+            faces.angles_to(goal.face)
+        } else {
+            (0..faces.faces())
+                .map(|f| if f == goal.face { 0.0 } else { f64::INFINITY })
+                .collect()
+        };
+        let yaw_offsets = yaw_offsets(faces, goal.face, &to_goal);
+        let cov = Coverage::of(faces, &yaw_offsets, hull, pivot_angle, pivot_tilt);
         // Rows a . l <= w of the allowed primitives, tumbles first.
         let mut rows: Vec<([f64; 3], f64)> = Vec::new();
         if primitives.tumble {
@@ -280,13 +312,6 @@ impl Heuristic {
                 weights.pivot * cov.pivot_factor,
             ));
         }
-        let to_goal = if primitives.tumble {
-            faces.angles_to(goal.face)
-        } else {
-            (0..faces.faces())
-                .map(|f| if f == goal.face { 0.0 } else { f64::INFINITY })
-                .collect()
-        };
         let goal_cycle = faces
             .tumbles_from(goal.face)
             .into_iter()
@@ -301,13 +326,7 @@ impl Heuristic {
         .map(|(_, w)| *w)
         .fold(f64::INFINITY, f64::min);
         let yaw_routes = if primitives.tumble && goal.yaw.is_some() && per_radian.is_finite() {
-            YawRoutes::new(
-                faces.faces(),
-                goal.face,
-                tumbles,
-                weights.tumble,
-                per_radian,
-            )
+            YawRoutes::new(faces, goal.face, weights.tumble, per_radian)
         } else {
             None
         };

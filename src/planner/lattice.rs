@@ -2,14 +2,12 @@
 //! motions between them with their instants and costs, the goal test and the heuristic. Nothing here
 //! depends on the fingers.
 
-use nalgebra::Vector3;
-
 use super::face_graph::FaceGraph;
-use super::heuristic::{Coverage, Heuristic};
+use super::heuristic::Heuristic;
 use super::rejection::{Rejection, SearchStats};
 use super::task::Task;
 use crate::error::Result;
-use crate::states::{EdgeRef, Instant, Motion, Placement, face_down_rotation};
+use crate::states::{EdgeRef, Instant, Motion, Placement, face_rest_yaw};
 
 /// Positions and yaws are merged into one search state when they agree to this resolution (m, rad).
 pub const KEY_RESOLUTION: f64 = 1e-6;
@@ -66,13 +64,6 @@ pub struct MotionEdge {
     pub extra_cost: f64,
 }
 
-/// Yaw (rad) of a resting pose `p` on `face`: the angle of `Rz` in `p = Rz R_face`.
-fn face_yaw(object: &crate::geometry::RigidObject, p: &Placement, face: usize) -> f64 {
-    let rz = p.pose.rotation * face_down_rotation(&object.hull.faces[face].normal).inverse();
-    let x = rz * Vector3::x();
-    x.y.atan2(x.x)
-}
-
 /// The lattice of a task.
 pub struct Lattice<'a> {
     task: &'a Task,
@@ -87,82 +78,26 @@ pub struct Lattice<'a> {
 impl<'a> Lattice<'a> {
     /// The lattice of `task`, with the heuristic of its geometric face graph.
     pub fn new(task: &'a Task) -> Lattice<'a> {
-        let faces = FaceGraph::of(&task.object.hull);
+        let faces = FaceGraph::of(&task.object);
         let heuristic = Lattice::heuristic_over(task, &faces);
-        Lattice::with_heuristic(task, faces, heuristic)
+        Lattice {
+            task,
+            // The geometric graph's routes (only used when tumbles are allowed).
+            routes_to_goal: heuristic.face_angles().to_vec(),
+            faces,
+            heuristic,
+        }
     }
 
     fn heuristic_over(task: &Task, faces: &FaceGraph) -> Heuristic {
-        let mut coverage = Coverage::of(&task.object.hull, task.pivot_angle, task.pivot_tilt);
-        // Each tumble's own displacement and yaw change (exact: a tumble commutes with
-        // translations and turns with the yaw), from resting at yaw 0 at the origin.
-        let mut tumbles: Vec<(usize, usize, f64, f64, f64)> = Vec::new(); // from, to, angle, m, yaw
-        for face in 0..faces.faces() {
-            let from = Placement::resting(&task.object, face, 0.0, [0.0, 0.0]);
-            for (edge, next, angle) in faces.tumbles_from(face) {
-                let tumble = Motion::Tumble {
-                    edge: EdgeRef::Index(edge),
-                    substeps: 1,
-                };
-                let Ok(o) = tumble.apply(&task.object, &from) else {
-                    continue;
-                };
-                let t = o.to.pose.translation.vector;
-                let turn = face_yaw(&task.object, &o.to, next);
-                tumbles.push((face, next, angle.max(1e-12), t.x.hypot(t.y), turn));
-            }
-        }
-        // Per-face yaw offsets: a face's yaw convention is arbitrary (near an upward normal it
-        // jumps), so the heuristic reads yaws as `yaw + offset[face]`, with offsets that make the
-        // tumbles of the cheapest routes to the goal face turn by nothing; a tumble then covers only
-        // its residual turn, whose sums around cycles are the object's own (convention-free).
-        let to_goal = faces.angles_to(task.goal.face);
-        let mut order: Vec<usize> = (0..faces.faces())
-            .filter(|&f| to_goal[f].is_finite())
-            .collect();
-        order.sort_by(|a, b| to_goal[*a].total_cmp(&to_goal[*b]).then(a.cmp(b)));
-        let mut offsets = vec![0.0; faces.faces()];
-        for &f in &order {
-            if f == task.goal.face {
-                continue;
-            }
-            if let Some(&(_, g, _, _, turn)) = tumbles
-                .iter()
-                .find(|t| t.0 == f && (t.2 + to_goal[t.1] - to_goal[f]).abs() <= 1e-9)
-            {
-                offsets[f] = wrap(turn + offsets[g]);
-            }
-        }
-        let (mut metres, mut yaw) = (0.0f64, 0.0f64);
-        for &(f, g, angle, m, turn) in &tumbles {
-            metres = metres.max(m / angle);
-            yaw = yaw.max(wrap(turn + offsets[g] - offsets[f]).abs() / angle);
-        }
-        coverage.tumble_metres = coverage.tumble_metres.min(metres * (1.0 + 1e-9) + 1e-12);
-        coverage.tumble_yaw = yaw * (1.0 + 1e-9) + 1e-12;
-        let turns: Vec<(usize, usize, f64, f64)> = tumbles
-            .iter()
-            .map(|&(f, g, a, _, t)| (f, g, a, t))
-            .collect();
         Heuristic::new(
             task.goal,
             faces,
+            &task.object.hull,
             task.primitives,
             task.weights,
-            coverage,
-            offsets,
-            &turns,
+            (task.pivot_angle, task.pivot_tilt),
         )
-    }
-
-    fn with_heuristic(task: &'a Task, faces: FaceGraph, heuristic: Heuristic) -> Lattice<'a> {
-        let routes_to_goal = faces.angles_to(task.goal.face);
-        Lattice {
-            task,
-            faces,
-            routes_to_goal,
-            heuristic,
-        }
     }
 
     /// The same lattice with the heuristic's face-change term taken over `feasible` (the face graph
@@ -245,7 +180,7 @@ impl<'a> Lattice<'a> {
 
     /// Yaw of a resting pose on `face`.
     fn yaw_of(&self, p: &Placement, face: usize) -> f64 {
-        face_yaw(&self.task.object, p, face)
+        face_rest_yaw(&self.task.object.hull, &p.pose.rotation, face)
     }
 
     fn end_state(&self, from: &ObjectState, p: &Placement) -> ObjectState {

@@ -13,7 +13,7 @@ use super::task::Task;
 use crate::geometry::{ConvexObject, MassProperties, RigidObject};
 use crate::modes::{Analyzer, Criterion, Evaluation, Mode, meets_stability};
 use crate::plan::{MotionParams, PLAN_FORMAT, Plan, PlanObject, PlanStatus, Step};
-use crate::states::{FingerPlacement, Instant, Placement, Stance, face_down_rotation};
+use crate::states::{FingerPlacement, Instant, Placement, Stance, face_rest_yaw};
 
 /// Geometric tolerance (m, and for unit vectors and rotation angles in rad).
 const GEOMETRY_TOLERANCE: f64 = 1e-6;
@@ -973,11 +973,7 @@ pub fn verify_with_task(plan: &Plan, task: &Task) -> Vec<String> {
     {
         p.plan(format!("the task has {} fingers", task.finger_count));
     }
-    let yaw_on = |s: &Step, face: usize| {
-        let r = pose(s).rotation * face_down_rotation(&object.hull.faces[face].normal).inverse();
-        let xa = r * Vector3::x();
-        xa.y.atan2(xa.x)
-    };
+    let yaw_on = |s: &Step, face: usize| face_rest_yaw(&object.hull, &pose(s).rotation, face);
     let (face, pos, yaw) = task.start;
     let x0 = pose(first);
     if resting_face(object, &x0) != Some(face) {

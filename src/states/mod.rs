@@ -19,6 +19,6 @@ pub use instant::{
     ContactParams, FingerPlacement, Instant, Primitive, SupportKind, TABLE_CLEARANCE,
 };
 pub use motion::{EdgeRef, Motion, MotionOutcome};
-pub use pose::{face_down_rotation, face_rest_pose, rotate_about, to_world};
+pub use pose::{face_down_rotation, face_rest_pose, face_rest_yaw, rotate_about, to_world};
 pub use primitives::{Placement, Stance, pivot, rotate, slide, tilt_down, tilt_up, tumble};
 pub use reach::{DEFAULT_WORKSPACE, table_reach};

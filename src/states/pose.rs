@@ -23,6 +23,13 @@ pub fn face_rest_pose(hull: &ConvexObject, face: usize, yaw: f64, xy: [f64; 2]) 
     Isometry3::from_parts(Translation3::new(xy[0], xy[1], f.height), r)
 }
 
+/// The yaw (rad) of a rotation resting on `face`: the angle of `Rz` in `rotation = Rz R_f`.
+pub fn face_rest_yaw(hull: &ConvexObject, rotation: &UnitQuaternion<f64>, face: usize) -> f64 {
+    let rz = rotation * face_down_rotation(&hull.faces[face].normal).inverse();
+    let x = rz * Vector3::x();
+    x.y.atan2(x.x)
+}
+
 /// Rotation by `angle` (rad) about the world line through `point` along `axis`, applied after `pose`.
 pub fn rotate_about(
     pose: &Isometry3<f64>,
