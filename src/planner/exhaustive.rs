@@ -6,6 +6,7 @@
 use std::collections::{BinaryHeap, HashMap, HashSet};
 
 use super::assign::{PlannedMotion, PlannedPath, mode_switches};
+use super::cheapest::Cheapest;
 use super::lattice::{Lattice, ObjectState, StateKey};
 use super::rejection::SearchStats;
 use super::stop::{Budget, StopReason};
@@ -31,20 +32,6 @@ struct Node {
 }
 
 type Key = (StateKey, FingerSet, Option<Vec<Mode>>, bool);
-
-#[derive(PartialEq)]
-struct Entry(f64, u64, usize);
-impl Eq for Entry {}
-impl Ord for Entry {
-    fn cmp(&self, o: &Self) -> std::cmp::Ordering {
-        o.0.total_cmp(&self.0).then(o.1.cmp(&self.1))
-    }
-}
-impl PartialOrd for Entry {
-    fn partial_cmp(&self, o: &Self) -> Option<std::cmp::Ordering> {
-        Some(self.cmp(o))
-    }
-}
 
 /// The result of the reference search.
 #[derive(Debug)]
@@ -134,7 +121,7 @@ pub fn plan_exhaustive(
             motion: None,
             terminal: false,
         });
-        heap.push(Entry(h0, tick, nodes.len() - 1));
+        heap.push(Cheapest(h0, tick, nodes.len() - 1));
         tick += 1;
     }
     let mut choices_of = |instants: &[Instant],
@@ -169,7 +156,7 @@ pub fn plan_exhaustive(
         cache.insert(key, r.clone());
         Ok(r)
     };
-    while let Some(Entry(_, _, index)) = heap.pop() {
+    while let Some(Cheapest(_, _, index)) = heap.pop() {
         let node = nodes[index].clone();
         if node.terminal {
             let mut motions = Vec::new();
@@ -262,7 +249,7 @@ pub fn plan_exhaustive(
                         }),
                         terminal,
                     });
-                    heap.push(Entry(g + h, tick, nodes.len() - 1));
+                    heap.push(Cheapest(g + h, tick, nodes.len() - 1));
                     tick += 1;
                 }
             }

@@ -34,6 +34,7 @@
 
 use nalgebra::{DMatrix, DVector};
 
+use super::cheapest::Cheapest;
 use super::face_graph::FaceGraph;
 use super::lattice::{ObjectState, wrap};
 use super::task::{Goal, Primitives};
@@ -124,28 +125,12 @@ impl YawRoutes {
     /// Label-setting search backwards from the goal face over the tumbles of `faces` (with their
     /// raw yaw turns), a tumble costing `w_t` per radian.
     fn new(faces: &FaceGraph, goal: usize, w_t: f64, per_radian: f64) -> Option<YawRoutes> {
-        use std::cmp::Ordering;
-        use std::collections::BinaryHeap;
-        #[derive(PartialEq)]
-        struct Open(f64, usize, f64);
-        impl Eq for Open {}
-        impl Ord for Open {
-            fn cmp(&self, o: &Self) -> Ordering {
-                o.0.total_cmp(&self.0)
-                    .then(o.1.cmp(&self.1))
-                    .then(o.2.total_cmp(&self.2))
-            }
-        }
-        impl PartialOrd for Open {
-            fn partial_cmp(&self, o: &Self) -> Option<Ordering> {
-                Some(self.cmp(o))
-            }
-        }
         let mut labels: Vec<Vec<(f64, f64)>> = vec![Vec::new(); faces.faces()];
         let mut cheapest = vec![f64::INFINITY; faces.faces()];
-        let mut heap = BinaryHeap::from([Open(0.0, goal, 0.0)]);
+        let mut heap = std::collections::BinaryHeap::from([Cheapest(0.0, 0, (goal, 0.0))]);
+        let mut tick = 1u64;
         let window = per_radian * std::f64::consts::PI;
-        while let Some(Open(c, f, turn)) = heap.pop() {
+        while let Some(Cheapest(c, _, (f, turn))) = heap.pop() {
             let list = &mut labels[f];
             if c > cheapest[f] + window + 1e-12
                 || list
@@ -160,11 +145,9 @@ impl YawRoutes {
             cheapest[f] = cheapest[f].min(c);
             list.push((turn, c));
             for (from, t) in faces.tumbles_into(f) {
-                heap.push(Open(
-                    c + w_t * t.angle.max(1e-12),
-                    from,
-                    wrap(turn + t.turn),
-                ));
+                let next = (from, wrap(turn + t.turn));
+                heap.push(Cheapest(c + w_t * t.angle.max(1e-12), tick, next));
+                tick += 1;
             }
         }
         Some(YawRoutes { labels, per_radian })

@@ -2,6 +2,7 @@
 //! motions between them with their instants and costs, the goal test and the heuristic. Nothing here
 //! depends on the fingers.
 
+use super::cheapest::Cheapest;
 use super::face_graph::FaceGraph;
 use super::heuristic::Heuristic;
 use super::rejection::{Rejection, SearchStats};
@@ -431,19 +432,6 @@ impl Lattice<'_> {
     /// within `max_expansions` states.
     pub fn optimum(&self, max_expansions: usize) -> Option<f64> {
         use std::collections::{BinaryHeap, HashMap};
-        #[derive(PartialEq)]
-        struct Open(f64, u64, f64, ObjectState);
-        impl Eq for Open {}
-        impl Ord for Open {
-            fn cmp(&self, o: &Self) -> std::cmp::Ordering {
-                o.0.total_cmp(&self.0).then(o.1.cmp(&self.1))
-            }
-        }
-        impl PartialOrd for Open {
-            fn partial_cmp(&self, o: &Self) -> Option<std::cmp::Ordering> {
-                Some(self.cmp(o))
-            }
-        }
         let mut stats = SearchStats::default();
         let mut best: HashMap<StateKey, f64> = HashMap::new();
         let mut heap = BinaryHeap::new();
@@ -452,9 +440,9 @@ impl Lattice<'_> {
         if !h0.is_finite() {
             return None;
         }
-        heap.push(Open(h0, 0, 0.0, start));
+        heap.push(Cheapest(h0, 0, (0.0, start)));
         let (mut tick, mut expanded) = (1u64, 0usize);
-        while let Some(Open(_, _, g, s)) = heap.pop() {
+        while let Some(Cheapest(_, _, (g, s))) = heap.pop() {
             if self.at_goal(&s) {
                 return Some(g);
             }
@@ -475,7 +463,7 @@ impl Lattice<'_> {
                     continue;
                 }
                 best.insert(e.end.key(), g2);
-                heap.push(Open(g2 + h, tick, g2, e.end));
+                heap.push(Cheapest(g2 + h, tick, (g2, e.end)));
                 tick += 1;
             }
         }

@@ -3,6 +3,7 @@
 
 mod assign;
 mod build;
+mod cheapest;
 mod diagnosis;
 mod dominance;
 mod edge;
