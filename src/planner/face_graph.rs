@@ -98,13 +98,6 @@ impl FaceGraph {
         self.graph.node_count()
     }
 
-    /// The tumbles out of `face`: (hull edge, face reached, rolling angle), by edge index.
-    pub fn tumbles_from(&self, face: usize) -> Vec<(usize, usize, f64)> {
-        self.tumbles_out(face)
-            .map(|(next, t)| (t.edge, next, t.angle))
-            .collect()
-    }
-
     /// The tumbles out of `face`: (face reached, tumble), by edge index.
     pub fn tumbles_out(&self, face: usize) -> impl Iterator<Item = (usize, &Tumble)> {
         self.directed(face, Direction::Outgoing)
@@ -166,16 +159,20 @@ impl FaceGraph {
         let mut route = Vec::new();
         let mut at = from;
         while to_goal[at] > 0.0 && to_goal[at].is_finite() && route.len() < self.faces() {
-            let next = self
-                .tumbles_from(at)
-                .into_iter()
-                .filter(|&(_, b, a)| (a + to_goal[b] - to_goal[at]).abs() <= 1e-9)
-                .min_by_key(|t| t.0);
-            let Some((edge, b, _)) = next else { break };
-            route.push(edge);
+            let Some((b, t)) = self.next_on_route(at, to_goal) else {
+                break;
+            };
+            route.push(t.edge);
             at = b;
         }
         route
+    }
+
+    /// The first tumble out of `face` (lowest edge index) on a cheapest route to the goal whose
+    /// costs are `to_goal`: (face reached, tumble).
+    pub fn next_on_route(&self, face: usize, to_goal: &[f64]) -> Option<(usize, &Tumble)> {
+        self.tumbles_out(face)
+            .find(|(b, t)| (t.angle + to_goal[*b] - to_goal[face]).abs() <= 1e-9)
     }
 
     /// The graph in Graphviz DOT (faces as nodes labelled with their index, tumbles as edges

@@ -95,10 +95,7 @@ fn yaw_offsets(faces: &FaceGraph, goal: usize, to_goal: &[f64]) -> Vec<f64> {
         if f == goal {
             continue;
         }
-        if let Some((g, t)) = faces
-            .tumbles_out(f)
-            .find(|(g, t)| (t.angle + to_goal[*g] - to_goal[f]).abs() <= 1e-9)
-        {
+        if let Some((g, t)) = faces.next_on_route(f, to_goal) {
             offsets[f] = wrap(t.turn + offsets[g]);
         }
     }
@@ -296,9 +293,8 @@ impl Heuristic {
             ));
         }
         let goal_cycle = faces
-            .tumbles_from(goal.face)
-            .into_iter()
-            .map(|(_, next, angle)| angle + to_goal[next])
+            .tumbles_out(goal.face)
+            .map(|(next, t)| t.angle + to_goal[next])
             .fold(f64::INFINITY, f64::min);
         let per_radian = [
             (primitives.rotate, weights.rotate),

@@ -360,7 +360,8 @@ impl<'a> Lattice<'a> {
         if s.face == goal.face || !task.primitives.tumble {
             return out;
         }
-        for (edge, next, _) in self.faces.tumbles_from(s.face) {
+        for (next, t) in self.faces.tumbles_out(s.face) {
+            let edge = t.edge;
             if !self.routes_to_goal[next].is_finite() {
                 continue;
             }

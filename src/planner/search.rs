@@ -371,8 +371,13 @@ impl<'a> Search<'a> {
         let mut queue = std::collections::VecDeque::from([start.face]);
         let mut infeasible: Vec<(usize, usize)> = Vec::new();
         let mut complete = true;
+        let tumble = |edge: usize| Motion::Tumble {
+            edge: crate::states::EdgeRef::Index(edge),
+            substeps: task.substeps,
+        };
         'faces: while let Some(f) = queue.pop_front() {
-            for (edge, next, _) in graph.tumbles_from(f) {
+            for (next, t) in graph.tumbles_out(f) {
+                let edge = t.edge;
                 if reached[next] {
                     continue;
                 }
@@ -381,11 +386,8 @@ impl<'a> Search<'a> {
                     pos: [0.0, 0.0],
                     yaw: 0.0,
                 };
-                let tumble = Motion::Tumble {
-                    edge: crate::states::EdgeRef::Index(edge),
-                    substeps: task.substeps,
-                };
-                match self.can_do(&from, &tumble)? {
+                let motion = tumble(edge);
+                match self.can_do(&from, &motion)? {
                     Some(true) => {
                         reached[next] = true;
                         if next == goal {
@@ -394,7 +396,7 @@ impl<'a> Search<'a> {
                         queue.push_back(next);
                     }
                     Some(false) => {
-                        stats.reject(tumble.name(), Rejection::NoFingerSet);
+                        stats.reject(motion.name(), Rejection::NoFingerSet);
                         infeasible.push((f, edge));
                     }
                     None => {
@@ -421,11 +423,7 @@ impl<'a> Search<'a> {
                         },
                         yaw: if f == start.face { start.yaw } else { 0.0 },
                     };
-                    let tumble = Motion::Tumble {
-                        edge: crate::states::EdgeRef::Index(e),
-                        substeps: task.substeps,
-                    };
-                    Some(self.diagnose_motion(&from, tumble)?)
+                    Some(self.diagnose_motion(&from, tumble(e))?)
                 }
                 None => None,
             };
