@@ -39,6 +39,7 @@ use super::face_graph::FaceGraph;
 use super::lattice::{ObjectState, wrap};
 use super::task::{Goal, Primitives};
 use crate::geometry::ConvexObject;
+use crate::placement::Combinations;
 use crate::states::CostWeights;
 
 /// The per-unit coverage of each primitive, from the hull and the task's pivot settings.
@@ -187,34 +188,26 @@ impl DualBound {
         }
         let n = active.len();
         let mut vertices: Vec<[f64; 3]> = Vec::new();
-        let mut pick: Vec<usize> = (0..n).collect();
-        if n > 0 && cons.len() >= n {
-            loop {
-                let m = DMatrix::from_fn(n, n, |r, c| cons[pick[r]].0[c]);
-                let rhs = DVector::from_fn(n, |r, _| cons[pick[r]].1);
-                if let Some(l) = m.lu().solve(&rhs) {
-                    let feasible = cons.iter().all(|(a, w)| {
-                        let s: f64 = a.iter().zip(l.iter()).map(|(x, y)| x * y).sum();
-                        s <= w + 1e-9 * w.abs().max(1.0)
-                    });
-                    if feasible && l.iter().all(|x| x.is_finite()) {
-                        let mut v = [0.0; 3];
-                        for (k, &i) in active.iter().enumerate() {
-                            v[i] = l[k].max(0.0);
-                        }
-                        if !vertices.contains(&v) {
-                            vertices.push(v);
-                        }
-                    }
-                }
-                // Next n-subset of the constraints, in lexicographic order.
-                let Some(i) = (0..n).rev().find(|&i| pick[i] < cons.len() - n + i) else {
-                    break;
-                };
-                pick[i] += 1;
-                for j in i + 1..n {
-                    pick[j] = pick[j - 1] + 1;
-                }
+        // Every vertex is where some n of the constraints are tight.
+        for pick in Combinations::new(cons.len(), n).filter(|_| n > 0) {
+            let m = DMatrix::from_fn(n, n, |r, c| cons[pick[r]].0[c]);
+            let rhs = DVector::from_fn(n, |r, _| cons[pick[r]].1);
+            let Some(l) = m.lu().solve(&rhs) else {
+                continue;
+            };
+            let feasible = cons.iter().all(|(a, w)| {
+                let s: f64 = a.iter().zip(l.iter()).map(|(x, y)| x * y).sum();
+                s <= w + 1e-9 * w.abs().max(1.0)
+            });
+            if !feasible || l.iter().any(|x| !x.is_finite()) {
+                continue;
+            }
+            let mut v = [0.0; 3];
+            for (k, &i) in active.iter().enumerate() {
+                v[i] = l[k].max(0.0);
+            }
+            if !vertices.contains(&v) {
+                vertices.push(v);
             }
         }
         DualBound {

@@ -367,23 +367,18 @@ impl<'a> Lattice<'a> {
             }
             let mut route = vec![edge];
             route.extend(self.faces.route(next, &self.routes_to_goal));
-            let mut at = Placement::resting(obj, s.face, s.yaw, [0.0, 0.0]);
-            let mut landed = true;
-            for &e in &route {
+            let start = Placement::resting(obj, s.face, s.yaw, [0.0, 0.0]);
+            let Some(at) = route.iter().try_fold(start, |at, &e| {
                 let tumble = Motion::Tumble {
                     edge: EdgeRef::Index(e),
                     substeps: 1,
                 };
-                match tumble.apply(obj, &at) {
-                    Ok(o) => at = o.to,
-                    Err(_) => {
-                        landed = false;
-                        break;
-                    }
-                }
-            }
+                tumble.apply(obj, &at).ok().map(|o| o.to)
+            }) else {
+                continue;
+            };
             let end = self.end_state(s, &at);
-            if !landed || end.face != goal.face {
+            if end.face != goal.face {
                 continue;
             }
             let mut candidates = Vec::new();
@@ -447,10 +442,10 @@ impl Lattice<'_> {
             if self.at_goal(&s) {
                 return Some(g);
             }
-            if best.get(&s.key()).is_some_and(|&b| b < g - 1e-12) || expanded >= max_expansions {
-                if expanded >= max_expansions {
-                    return None;
-                }
+            if expanded >= max_expansions {
+                return None;
+            }
+            if best.get(&s.key()).is_some_and(|&b| b < g - 1e-12) {
                 continue;
             }
             expanded += 1;
