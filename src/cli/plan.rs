@@ -97,12 +97,9 @@ pub(crate) fn run(args: &PlanArgs) -> Result<Outcome> {
     };
     if plan_file.status == PlanStatus::Found {
         super::run::write_steps(&mut table, &plan_file)?;
-        if let Some(lb) = plan_file.summary.cost_lower_bound {
-            writeln!(
-                table,
-                "  optimal cost lies in [{lb:.4}, {:.4}]",
-                plan_file.summary.cost.unwrap_or(lb)
-            )?;
+        if let (Some(lb), Some(cost)) = (plan_file.summary.cost_lower_bound, plan_file.summary.cost)
+        {
+            writeln!(table, "  optimal cost lies in [{lb:.4}, {cost:.4}]")?;
         }
         if let Some(why) = &result.stop {
             writeln!(

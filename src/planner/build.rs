@@ -137,21 +137,19 @@ pub fn to_dot(task: &Task, result: &SearchResult) -> String {
             );
         }
     }
-    let bold = |b: bool| if b { "style=bold, color=blue" } else { "" }.to_string();
+    const BOLD: &str = "style=bold, color=blue";
+    let bold = |b: bool| if b { BOLD } else { "" }.to_string();
     let body = format!(
         "{}",
         Dot::with_attr_getters(
             &graph,
             &[Config::GraphContentOnly],
             &|_, e| bold(on_path[e.source().index()] && on_path[e.target().index()]),
-            &|_, (i, _)| format!(
-                "shape=box, fontsize=10{}",
-                if on_path[i.index()] {
-                    ", style=bold, color=blue"
-                } else {
-                    ""
-                }
-            ),
+            &|_, (i, _)| if on_path[i.index()] {
+                format!("shape=box, fontsize=10, {BOLD}")
+            } else {
+                "shape=box, fontsize=10".to_string()
+            },
         )
     );
     let name: String = task

@@ -32,38 +32,36 @@ impl StopReason {
             StopReason::Budget(_) => StopKind::Budget,
         }
     }
-}
 
-impl StopReason {
     /// The reason without its kind, as the plan file's `detail`.
     pub fn detail(&self) -> String {
-        let s = self.to_string();
-        s.split_once(": ")
-            .map_or(s.clone(), |(_, rest)| rest.to_string())
+        match self {
+            StopReason::Infeasible(why) => why.clone(),
+            StopReason::Budget(b) => b.to_string(),
+        }
+    }
+}
+
+impl std::fmt::Display for Budget {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Budget::Expansions(n) => write!(
+                f,
+                "the expansion limit (planner.max_expansions = {n}) was reached"
+            ),
+            Budget::Motions(n) => write!(f, "the search stored {n} motions, its memory bound"),
+            Budget::SetChecks => write!(f, "the work limit (planner.max_set_checks) was reached"),
+            Budget::Time(s) => write!(f, "the time limit (planner.time_limit_s = {s}) was reached"),
+        }
     }
 }
 
 impl std::fmt::Display for StopReason {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            StopReason::Infeasible(why) => write!(f, "infeasible: {why}"),
-            StopReason::Budget(b) => match b {
-                Budget::Expansions(n) => write!(
-                    f,
-                    "budget: the expansion limit (planner.max_expansions = {n}) was reached"
-                ),
-                Budget::Motions(n) => {
-                    write!(f, "budget: the search stored {n} motions, its memory bound")
-                }
-                Budget::SetChecks => write!(
-                    f,
-                    "budget: the work limit (planner.max_set_checks) was reached"
-                ),
-                Budget::Time(s) => write!(
-                    f,
-                    "budget: the time limit (planner.time_limit_s = {s}) was reached"
-                ),
-            },
-        }
+        let kind = match self.kind() {
+            StopKind::Infeasible => "infeasible",
+            StopKind::Budget => "budget",
+        };
+        write!(f, "{kind}: {}", self.detail())
     }
 }
