@@ -54,6 +54,10 @@ pub enum Error {
         /// The solver's status.
         status: String,
     },
+    /// A deadline given to the mode engine passed before it finished (the planner turns this into
+    /// its time-limit stop; never reported for a command without a time limit).
+    #[error("the time limit passed during mode determination")]
+    Deadline,
 }
 
 impl Error {

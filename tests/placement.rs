@@ -30,6 +30,7 @@ fn brute_force(task: &Task, instants: &[Instant], set: &FingerSet) -> bool {
             && !certify(
                 i.scene(&task.object, &fingers, &task.params).unwrap(),
                 task.min_stability,
+                None,
             )
             .unwrap()
             .choices

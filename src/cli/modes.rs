@@ -46,6 +46,7 @@ pub(crate) fn run(args: &ModesArgs) -> Result<Outcome> {
     let options = DetermineOptions {
         criterion,
         exhaustive: args.all,
+        deadline: None,
     };
     let strategy = match args.strategy {
         StrategyArg::Lazy => Strategy::Lazy,

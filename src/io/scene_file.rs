@@ -212,16 +212,18 @@ pub fn parse<T: serde::de::DeserializeOwned>(path: &Path, text: &str) -> Result<
                     None => syntax(format!("{prefix}{msg}")),
                 }
             };
-            let de =
-                toml::de::Deserializer::parse(text).map_err(|e| toml_error(e, String::new()))?;
-            let value: T = serde_path_to_error::deserialize(de).map_err(|e| {
-                let prefix = field(e.path());
-                toml_error(e.into_inner(), prefix)
-            })?;
+            // The text is parsed once; both passes below read the parsed tree.
+            let tree = toml::de::DeTable::parse(text).map_err(|e| toml_error(e, String::new()))?;
+            let value: T =
+                serde_path_to_error::deserialize(toml::de::Deserializer::from(tree.clone()))
+                    .map_err(|e| {
+                        let prefix = field(e.path());
+                        toml_error(e.into_inner(), prefix)
+                    })?;
             // The TOML deserializer fills a fixed-length array from a longer one without complaint
             // (`point = [1, 1, -0.5, "junk"]`); the same document read strictly through JSON values
             // refuses it, naming the field.
-            let strict = toml::from_str::<toml::Value>(text)
+            let strict = toml::Value::deserialize(toml::de::Deserializer::from(tree))
                 .map_err(|e| toml_error(e, String::new()))
                 .and_then(|v| serde_json::to_value(v).map_err(|e| syntax(e.to_string())))?;
             // Only length errors are taken from this pass (JSON has no NaN, so a TOML `nan`

@@ -66,6 +66,9 @@ pub struct DetermineOptions {
     pub criterion: Criterion,
     /// Evaluate every mode vector (no pruning).
     pub exhaustive: bool,
+    /// Stop with [`Error::Deadline`](crate::Error::Deadline) before the next mode vector's LPs once
+    /// this moment has passed (the planner's time limit; `None`: no deadline).
+    pub deadline: Option<std::time::Instant>,
 }
 
 /// The outcome of mode determination for one scene.
@@ -344,6 +347,12 @@ impl Analyzer {
         // Force-finger sets (bit masks) of vectors known to be free of excessive internal force.
         let mut bounded_sets: Vec<u32> = Vec::new();
         for modes in vectors {
+            if options
+                .deadline
+                .is_some_and(|d| std::time::Instant::now() >= d)
+            {
+                return Err(crate::Error::Deadline);
+            }
             let mask = force_mask(&modes);
             let dominated = bounded_sets.iter().any(|&u| u & mask == u && u != mask);
             if dominated && !options.exhaustive {

@@ -26,12 +26,21 @@ pub struct Certificate {
     pub lp_solves: usize,
 }
 
-/// Every admissible mode vector of `scene` at required stability `min`.
-pub fn certify(scene: Scene, min: f64) -> Result<Certificate> {
+/// Every admissible mode vector of `scene` at required stability `min`. With a `deadline`, the
+/// engine stops with [`Error::Deadline`](crate::Error::Deadline) once it has passed (checked
+/// before each mode vector).
+pub fn certify(
+    scene: Scene,
+    min: f64,
+    deadline: Option<std::time::Instant>,
+) -> Result<Certificate> {
     let analyzer = Analyzer::new(scene);
     // Pruned determination first: if even the best vector misses `min`, no vector reaches it (the
     // best is the maximum), and the exhaustive evaluation is not needed.
-    let quick = analyzer.determine(&DetermineOptions::default())?;
+    let quick = analyzer.determine(&DetermineOptions {
+        deadline,
+        ..Default::default()
+    })?;
     let best = quick.best().and_then(|c| c.stability);
     if !best.is_some_and(|z| meets_stability(z, min)) {
         return Ok(Certificate {
@@ -42,6 +51,7 @@ pub fn certify(scene: Scene, min: f64) -> Result<Certificate> {
     }
     let d = analyzer.determine(&DetermineOptions {
         exhaustive: true,
+        deadline,
         ..Default::default()
     })?;
     let choices = d

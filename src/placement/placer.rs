@@ -327,7 +327,11 @@ impl<'a> Placer<'a> {
             }
             return self.reject(m, set, SetRejection::Bound);
         }
-        let certs = self.engine(m, set)?;
+        let Some(certs) = self.engine(m, set)? else {
+            // The deadline passed inside the engine: no verdict.
+            self.stats.sets_decided -= 1;
+            return Ok(false);
+        };
         if certs.iter().any(|c| c.choices.is_empty()) {
             return self.reject(m, set, SetRejection::ModeEngine);
         }
@@ -394,20 +398,37 @@ impl<'a> Placer<'a> {
     }
 
     /// Run the mode engine on motion `m` with `set`, recording the motion's best set, and say
-    /// whether every instant has an admissible vector (no verdict is cached).
-    pub fn evaluate(&mut self, m: MotionId, set: &FingerSet) -> Result<bool> {
-        Ok(self.engine(m, set)?.iter().all(|c| !c.choices.is_empty()))
+    /// whether every instant has an admissible vector (no verdict is cached). Counts against the
+    /// work limit like a decided set; `None` once a limit is reached (before or during the run).
+    pub fn evaluate(&mut self, m: MotionId, set: &FingerSet) -> Result<Option<bool>> {
+        if self.out_of_work() {
+            return Ok(None);
+        }
+        self.work_left -= 1;
+        Ok(self
+            .engine(m, set)?
+            .map(|certs| certs.iter().all(|c| !c.choices.is_empty())))
     }
 
     /// The mode engine on every instant of `m` with `set`; records the motion's best set.
     /// A solver failure on some instant counts as "not admitted" (and is counted), so that one
-    /// numerically difficult set never aborts a search.
-    fn engine(&mut self, m: MotionId, set: &FingerSet) -> Result<Vec<Certificate>> {
+    /// numerically difficult set never aborts a search. `None` when the deadline passed during the
+    /// run (the time limit is then reached and nothing is recorded).
+    fn engine(&mut self, m: MotionId, set: &FingerSet) -> Result<Option<Vec<Certificate>>> {
         let fingers = self.placements(set);
         let (object, params, min) = (self.object, self.params, self.min_stability);
+        let deadline = self.deadline;
         let results = crate::parallel::map_in_order(&self.motions[m].instants, self.threads, |i| {
-            certify(i.scene(object, &fingers, &params)?, min)
+            certify(i.scene(object, &fingers, &params)?, min, deadline)
         });
+        if results
+            .iter()
+            .any(|r| matches!(r, Err(crate::error::Error::Deadline)))
+        {
+            self.stats.lp_solves += results.iter().flatten().map(|c| c.lp_solves).sum::<usize>();
+            self.limit = Some(LimitReached::Time);
+            return Ok(None);
+        }
         let mut certs = Vec::with_capacity(results.len());
         for r in results {
             match r {
@@ -443,7 +464,7 @@ impl<'a> Placer<'a> {
                 instant,
             });
         }
-        Ok(certs)
+        Ok(Some(certs))
     }
 
     /// The first finger set (in lexicographic order) admitted by every motion of `constraints`,

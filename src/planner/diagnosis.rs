@@ -24,6 +24,8 @@ pub enum Limitation {
     Support,
     /// The best stability is positive but below `min_stability`, and neither change reaches it.
     Stability,
+    /// The time limit passed before the what-if checks (more force, more friction) were done.
+    Undecided,
 }
 
 /// The report of a blocked search.
@@ -96,6 +98,9 @@ impl Diagnosis {
             Limitation::Friction => {
                 "; limited by friction: more friction (fingers.friction or environment.friction) makes it admissible"
             }
+            Limitation::Undecided => {
+                "; what limits it is undecided: the time limit passed before more force and more friction were tried (raise planner.time_limit_s for a full diagnosis)"
+            }
             Limitation::Support => {
                 "; limited by the support: at that instant the object has no equilibrium with any of these fingers even with 10x force and 2x friction (the contacts would separate; try other candidates or another motion)"
             }
@@ -141,7 +146,9 @@ pub fn diagnose(
     }
     let sample = placer.promising_sets(m, SAMPLE_SETS);
     for set in &sample {
-        placer.evaluate(m, set)?;
+        if placer.evaluate(m, set)?.is_none() {
+            break;
+        }
     }
     let points = |set: &FingerSet| -> Vec<[f64; 3]> {
         set.indices()
@@ -198,7 +205,12 @@ pub fn diagnose(
             },
         );
         let wm = what_if.motion(instants);
-        if let Some(set) = what_if.witness(&[wm])? {
+        let found = what_if.witness(&[wm])?;
+        if found.is_none() && what_if.limit_reached().is_some() {
+            report.limitation = Limitation::Undecided;
+            return Ok(report);
+        }
+        if let Some(set) = found {
             report.limitation = limitation;
             report.remedy = Some((change, points(&set)));
             placer.evaluate(m, &set)?;

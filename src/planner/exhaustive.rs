@@ -143,6 +143,7 @@ pub fn plan_exhaustive(
                 let c = certify(
                     i.scene(&task.object, &fingers, &task.params)?,
                     task.min_stability,
+                    None,
                 )?;
                 stats.lp_solves += c.lp_solves;
                 if c.choices.is_empty() {
