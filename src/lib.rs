@@ -22,7 +22,7 @@
 //! Modules: [`mechanics`] (contacts, cones, wrenches, scenes), [`lp`] (the solver adapter),
 //! [`modes`] (the mode engine), [`geometry`] (meshes, mass properties, hulls), [`states`] (poses,
 //! contact states, primitives), [`plan`] (plan files, scripted motions, sweeps), [`planner`] (tasks,
-//! search, verification), [`show`] (the plan viewer and storyboard), [`io`] (files and reports).
+//! search), [`verify`] (checking plan files), [`show`] (the plan viewer and storyboard), [`io`] (files and reports).
 
 #![warn(missing_docs)]
 
@@ -40,5 +40,6 @@ pub mod planner;
 pub mod show;
 pub mod states;
 pub mod validate;
+pub mod verify;
 
 pub use error::{Error, Result};

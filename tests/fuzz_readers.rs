@@ -7,7 +7,8 @@ use std::path::{Path, PathBuf};
 
 use graspless::io::{load_object, load_scene};
 use graspless::plan::Script;
-use graspless::planner::{Task, load_plan};
+use graspless::planner::Task;
+use graspless::verify::load_plan;
 
 fn mutate(rng: &mut common::Rng, bytes: &[u8]) -> Vec<u8> {
     let mut b = bytes.to_vec();
@@ -121,7 +122,7 @@ fn mutated_files_never_panic() {
     });
     run("plan", &project("plans/relocate.plan.json"), n, &|p| {
         if let Ok(plan) = load_plan(p) {
-            let _ = graspless::planner::verify_plan(&plan);
+            let _ = graspless::verify::verify_plan(&plan);
         }
     });
 }

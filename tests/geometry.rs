@@ -330,7 +330,7 @@ fn scripted_plans_verify() {
     for p in common::project_files("examples/scripts", Some("toml")) {
         let (s, _) = Script::load(&p).unwrap();
         let plan = analyse(&s, &s.expand(None).unwrap()).unwrap();
-        let problems = graspless::planner::verify_plan(&plan);
+        let problems = graspless::verify::verify_plan(&plan);
         if plan.status == graspless::plan::PlanStatus::Found {
             assert!(problems.is_empty(), "{}: {problems:?}", p.display());
         } else {

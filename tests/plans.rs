@@ -9,7 +9,8 @@ mod common;
 use std::path::{Path, PathBuf};
 
 use graspless::plan::{Plan, PlanStatus};
-use graspless::planner::{Lattice, StopReason, Task, plan, verify_plan, verify_with_task};
+use graspless::planner::{Lattice, StopReason, Task, plan};
+use graspless::verify::{verify_plan, verify_with_task};
 
 fn tasks() -> Vec<PathBuf> {
     common::project_files("plans", Some("toml"))

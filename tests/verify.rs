@@ -6,7 +6,8 @@ mod common;
 use std::path::{Path, PathBuf};
 
 use graspless::plan::Plan;
-use graspless::planner::{Task, load_plan, verify_plan, verify_with_task};
+use graspless::planner::Task;
+use graspless::verify::{load_plan, verify_plan, verify_with_task};
 use serde_json::{Value, json};
 
 fn plans_dir() -> PathBuf {
@@ -156,19 +157,19 @@ fn every_tampering_is_rejected_with_its_own_message() {
             "tumble_then_slide",
             "forces array short",
             |v| v["steps"][2]["commanded_normal_forces"] = json!([null]),
-            "commanded_normal_forces has 1 entries for 2 fingers",
+            "steps[2].commanded_normal_forces: has 1 entries for 2 fingers",
         ),
         (
             "tumble_then_slide",
             "modes array short",
             |v| v["steps"][2]["modes"] = json!(["position"]),
-            "modes has 1 entries for 2 fingers",
+            "steps[2].modes: has 1 entries for 2 fingers",
         ),
         (
             "tumble_then_slide",
             "modes array long",
             |v| v["steps"][2]["modes"] = json!(["position", "force", "force"]),
-            "modes has 3 entries for 2 fingers",
+            "steps[2].modes: has 3 entries for 2 fingers",
         ),
         (
             "tumble_then_slide",
@@ -223,7 +224,7 @@ fn every_tampering_is_rejected_with_its_own_message() {
             "tumble_then_slide",
             "step index",
             |v| v["steps"][3]["index"] = json!(9),
-            "index is 9",
+            "steps[3].index: is 9 (expected 3)",
         ),
         (
             "tumble_then_slide",

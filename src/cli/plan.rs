@@ -9,9 +9,8 @@ use clap::Args;
 
 use super::Outcome;
 use graspless::plan::PlanStatus;
-use graspless::planner::{
-    StopReason, Task, load_plan, plan, to_dot, verify_plan, verify_with_task,
-};
+use graspless::planner::{StopReason, Task, plan, to_dot};
+use graspless::verify::{load_plan, verify_plan, verify_with_task};
 
 #[derive(Debug, Args)]
 pub(crate) struct PlanArgs {

@@ -5,8 +5,8 @@ use std::path::{Path, PathBuf};
 use anyhow::{Context, Result, bail};
 use clap::{Args, ValueEnum};
 
-use graspless::planner::load_plan;
 use graspless::show::{View, html, storyboard};
+use graspless::verify::load_plan;
 
 use super::Outcome;
 

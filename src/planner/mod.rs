@@ -1,5 +1,5 @@
 //! The planner: lazy A* over object contact states with finger sets as a second level (see
-//! `search`), the reference exhaustive planner, plan building and verification.
+//! `search`), the reference exhaustive planner and plan building.
 
 mod assign;
 mod build;
@@ -15,7 +15,6 @@ mod rejection;
 mod search;
 mod stop;
 mod task;
-mod verify;
 
 pub use assign::{PlannedMotion, PlannedPath, mode_switches};
 pub use build::{build_plan, plan_of, to_dot};
@@ -29,7 +28,6 @@ pub use rejection::{Rejection, SearchStats};
 pub use search::{ASSIGN_SETS, MAX_EDGES, Node, Search, SearchResult, WEIGHT, WEIGHTED_AFTER};
 pub use stop::{Budget, StopKind, StopReason};
 pub use task::{Goal, Primitives, Task};
-pub use verify::{load_plan, plan_object, verify_plan, verify_with_task};
 
 /// Plan a task: returns the plan (status `no_plan` when the search gave up) and the search result.
 pub fn plan(

@@ -14,6 +14,7 @@ use crate::modes::{Mode, meets_stability, mode_string};
 use crate::numeric::clean;
 use crate::plan::{MotionParams, Plan, PlanStatus, Step};
 use crate::states::SupportKind;
+use crate::verify::check_structure;
 
 /// A speed (m/s) below which a support contact counts as sticking.
 const STICKING_SPEED: f64 = 1e-9;
@@ -128,9 +129,9 @@ pub struct ViewSupport {
 }
 
 impl View {
-    /// The view of a plan (read with `planner::load_plan`, which checks its indices). Errors name the
-    /// field whose numbers cannot be drawn (coordinates beyond 1e6 m, a zero quaternion, a force limit
-    /// that is not positive).
+    /// The view of a plan. Errors name the field: the plan's structure ([`check_structure`], as
+    /// `verify` checks it) or numbers a picture cannot draw (coordinates beyond 1e6 m, forces above
+    /// the limit).
     pub fn of(plan: &Plan) -> Result<View> {
         check_drawable(plan)?;
         let vertices = plan.object.vertices.clone();
@@ -196,13 +197,13 @@ impl ViewStep {
     }
 }
 
-/// Refuse what a picture cannot draw truthfully: steps out of order or with arrays that disagree
-/// (modes, forces, fingers, instants), coordinates beyond `MAX_COORDINATE`, quaternions far from
-/// unit length, forces negative, non-finite, above the limit or on position fingers, negative
-/// stabilities, a force limit that is not positive.
+/// What a picture needs beyond the structure every reader checks ([`check_structure`]):
+/// coordinates within `MAX_COORDINATE`, and commanded forces within the force limit (the bars are
+/// drawn against it).
 fn check_drawable(plan: &Plan) -> Result<()> {
+    check_structure(plan)?;
     let coordinates = |field: String, v: &[f64]| -> Result<()> {
-        match v.iter().find(|x| x.is_nan() || x.abs() > MAX_COORDINATE) {
+        match v.iter().find(|x| x.abs() > MAX_COORDINATE) {
             Some(x) => Err(Error::invalid(
                 field,
                 format!("{x:e} m is too far to draw (limit {MAX_COORDINATE:e} m)"),
@@ -211,99 +212,32 @@ fn check_drawable(plan: &Plan) -> Result<()> {
         }
     };
     let m = plan.analysis.max_normal_force;
-    if !(m > 0.0 && m.is_finite()) {
-        return Err(Error::invalid(
-            "analysis.max_normal_force",
-            format!("{m} N is not a positive force limit"),
-        ));
-    }
     for (i, v) in plan.object.vertices.iter().enumerate() {
         coordinates(format!("object.vertices[{i}]"), v)?;
     }
     for (i, s) in plan.steps.iter().enumerate() {
         let field = |f: &str| format!("steps[{i}].{f}");
-        if s.index != i {
-            return Err(Error::invalid(
-                field("index"),
-                format!("is {} (expected {i})", s.index),
-            ));
-        }
-        if s.motion.instant >= s.motion.instants {
-            return Err(Error::invalid(
-                field("motion.instant"),
-                format!(
-                    "instant {} of {} does not exist",
-                    s.motion.instant, s.motion.instants
-                ),
-            ));
-        }
-        let n = s.fingers.len();
-        let lengths = [
-            ("modes", s.modes.as_ref().map(Vec::len)),
-            (
-                "commanded_normal_forces",
-                s.commanded_normal_forces.as_ref().map(Vec::len),
-            ),
-        ];
-        for (name, len) in lengths {
-            if let Some(len) = len.filter(|&l| l != n) {
-                return Err(Error::invalid(
-                    field(name),
-                    format!("has {len} entries for {n} fingers"),
-                ));
-            }
-        }
-        if let (Some(modes), Some(forces)) = (&s.modes, &s.commanded_normal_forces)
-            && let Some(k) = (0..n).find(|&k| (modes[k] == Mode::Force) != forces[k].is_some())
-        {
-            return Err(Error::invalid(
-                field(&format!("commanded_normal_forces[{k}]")),
-                "a force finger needs a commanded force and a position finger has none",
-            ));
-        }
-        if let Some(z) = s.stability.filter(|z| z.is_nan() || *z < 0.0) {
-            return Err(Error::invalid(
-                field("stability"),
-                format!("{z} is negative"),
-            ));
-        }
-        if s.modes.is_some() != s.stability.is_some() {
-            return Err(Error::invalid(
-                field("stability"),
-                "is given without modes, or modes without it",
-            ));
-        }
         coordinates(field("pose.position"), &s.pose.position)?;
-        let q = s.pose.quaternion;
-        let norm = q.iter().map(|c| c * c).sum::<f64>().sqrt();
-        if !(0.5..=2.0).contains(&norm) {
-            return Err(Error::invalid(
-                field("pose.quaternion"),
-                format!("norm {norm} is not a rotation (expected 1)"),
-            ));
-        }
         for (k, f) in s.fingers.iter().enumerate() {
             coordinates(field(&format!("fingers[{k}].point")), &f.point)?;
-            coordinates(field(&format!("fingers[{k}].normal")), &f.normal)?;
         }
         for (k, e) in s.scene.environment.iter().enumerate() {
             coordinates(field(&format!("scene.environment[{k}].point")), &e.point)?;
-            if let Some(v) = &e.velocity {
-                coordinates(field(&format!("scene.environment[{k}].velocity")), v)?;
-            }
-        }
-        for &f in s.commanded_normal_forces.iter().flatten().flatten() {
-            let problem = if !(f >= 0.0 && f.is_finite()) {
-                format!("{f} N is not a force")
-            } else if f > m * (1.0 + 1e-6) {
-                format!("{f} N is above the force limit {m} N")
-            } else {
-                continue;
-            };
-            return Err(Error::invalid(field("commanded_normal_forces"), problem));
         }
         if let MotionParams::Rotate { center, .. } = &s.motion.params {
             coordinates(field("motion.params.center"), center)?;
+        }
+        if let Some(f) = s
+            .commanded_normal_forces
+            .iter()
+            .flatten()
+            .flatten()
+            .find(|&&f| f > m * (1.0 + 1e-6))
+        {
+            return Err(Error::invalid(
+                field("commanded_normal_forces"),
+                format!("{f} N is above the force limit {m} N"),
+            ));
         }
     }
     Ok(())
@@ -324,7 +258,7 @@ fn view_step(
     next: Option<&Step>,
     min_stability: f64,
 ) -> ViewStep {
-    // `check_drawable` has made modes and forces one per finger, and forces finite.
+    // `check_structure` has made modes and forces one per finger, and forces finite.
     let modes = s.modes.as_ref();
     let forces = s.commanded_normal_forces.as_ref();
     let fingers = s

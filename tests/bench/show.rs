@@ -9,8 +9,8 @@ mod common;
 
 use std::time::Instant;
 
-use graspless::planner::{load_plan, verify_plan};
 use graspless::show::{View, html, storyboard};
+use graspless::verify::{load_plan, verify_plan};
 
 const RUNS: usize = 20;
 

@@ -1,0 +1,69 @@
+//! Checking a plan file (`graspless verify`): re-derive and re-check every claim of a plan.
+//!
+//! The object is rebuilt from the plan's own vertices and faces; the motions are re-applied from the
+//! first pose with the recorded parameters, so every pose, support and contact velocity is compared
+//! with what the motion really does; the scenes are compared with the poses; the mode engine
+//! re-evaluates every step's modes and commanded forces; the counts and the cost are recomputed.
+//! Each problem is one line naming the step (or `plan`/`summary`) and the field.
+//!
+//! Files: `structure` (what every reader of a plan file needs, shared with `show`), `motions`
+//! (the motions re-applied), `steps` (scenes, fingers, modes), `summary` (counts and cost), `task`
+//! (the plan against its task), `compare` (the tolerances).
+
+mod compare;
+mod motions;
+mod steps;
+mod structure;
+mod summary;
+mod task;
+
+pub use structure::{check_structure, load_plan, plan_object};
+pub use task::verify_with_task;
+
+use crate::plan::{Plan, PlanStatus};
+
+struct Problems(Vec<String>);
+
+impl Problems {
+    fn step(&mut self, i: usize, msg: impl std::fmt::Display) {
+        self.0.push(format!("step {i}: {msg}"));
+    }
+    fn plan(&mut self, msg: impl std::fmt::Display) {
+        self.0.push(format!("plan: {msg}"));
+    }
+}
+
+/// Every problem found in `plan` (empty when it verifies). A plan whose structure is broken (see
+/// [`check_structure`]) gets that one problem and no further checks.
+pub fn verify_plan(plan: &Plan) -> Vec<String> {
+    let mut p = Problems(Vec::new());
+    let object = match check_structure(plan) {
+        Ok(o) => o,
+        Err(e) => {
+            p.plan(e);
+            return p.0;
+        }
+    };
+    if plan.status == PlanStatus::NoPlan {
+        let first = plan.steps.iter().position(|s| s.stability.is_none());
+        p.plan(match first {
+            Some(i) => format!(
+                "status is no_plan: step {i} has no admissible mode vector; a failed plan never verifies"
+            ),
+            None => "status is no_plan: a failed plan never verifies".to_string(),
+        });
+    }
+    if plan.steps.is_empty() {
+        p.plan("the plan has no steps");
+        return p.0;
+    }
+    let sequence_ok = motions::check_sequence(plan, &mut p);
+    let motion_cost = if sequence_ok {
+        motions::check_motions(plan, &object, &mut p)
+    } else {
+        None
+    };
+    let (switches, relocations, min_z) = steps::check_steps(plan, &object, &mut p);
+    summary::check_summary(plan, &mut p, motion_cost, switches, relocations, min_z);
+    p.0
+}

@@ -1,0 +1,197 @@
+//! The structure of a plan file, checked once for every reader (`verify` and `show`): what must
+//! hold before any number of the plan can be interpreted.
+
+use nalgebra::Vector3;
+
+use crate::error::{Error, Result};
+use crate::geometry::{ConvexObject, MassProperties, RigidObject};
+use crate::modes::Mode;
+use crate::plan::{MotionParams, PLAN_FORMAT, Plan, PlanObject};
+
+/// The object of a plan file, rebuilt from its vertices, faces and mass properties.
+pub fn plan_object(o: &PlanObject) -> crate::error::Result<RigidObject> {
+    let vertices = o.vertices.iter().map(|v| Vector3::from(*v)).collect();
+    let hull = ConvexObject::from_polygons(vertices, &o.faces)?;
+    let mass = MassProperties {
+        mass: o.mass,
+        center_of_mass: Vector3::from(o.center_of_mass),
+        inertia: nalgebra::Matrix3::from_fn(|r, c| o.inertia[r][c]),
+    };
+    Ok(RigidObject {
+        mass,
+        hull,
+        hulled: false,
+    })
+}
+
+/// Read a plan file and check its structure with [`check_structure`] (exit 2 on failure, naming
+/// the file and the field).
+pub fn load_plan(path: &std::path::Path) -> Result<Plan> {
+    let plan: Plan = crate::io::parse(path, &crate::io::read_text(path)?)?;
+    check_structure(&plan).map_err(|e| e.in_file(path))?;
+    Ok(plan)
+}
+
+/// The structure every reader of a plan needs, checked before any of its numbers is interpreted;
+/// the first violation is an error naming the field. Returns the plan's object.
+///
+/// - the format version, `analysis.cone_edges`, a positive finite `analysis.max_normal_force`;
+/// - the object: indices, closed convex polygons, mass properties;
+/// - per step: its `index` is its position; `motion.instant < motion.instants`; support vertices,
+///   the motion's edge and pivot vertex exist; `modes` and `commanded_normal_forces` have one entry
+///   per finger, a force exactly for each force finger, each finite and non-negative; `modes`,
+///   forces and `stability` come together, the stability is not negative; the pose's quaternion
+///   is a rotation (norm within [0.5, 2]); every coordinate is a finite number.
+pub fn check_structure(plan: &Plan) -> Result<RigidObject> {
+    if plan.format != PLAN_FORMAT {
+        return Err(Error::invalid(
+            "format",
+            format!(
+                "`{}` is not a known plan format (expected `{PLAN_FORMAT}`)",
+                plan.format
+            ),
+        ));
+    }
+    crate::validate::cone_edges("analysis.cone_edges", plan.analysis.cone_edges)?;
+    let m = plan.analysis.max_normal_force;
+    if !(m > 0.0 && m.is_finite()) {
+        return Err(Error::invalid(
+            "analysis.max_normal_force",
+            format!("{m} N is not a positive force limit"),
+        ));
+    }
+    let object = plan_object(&plan.object).map_err(|e| match e {
+        Error::Invalid { field, message } => Error::invalid(format!("object.{field}"), message),
+        e => e,
+    })?;
+    let finite = |field: String, v: &[f64]| -> Result<()> {
+        match v.iter().find(|x| !x.is_finite()) {
+            Some(x) => Err(Error::invalid(field, format!("{x} is not a finite number"))),
+            None => Ok(()),
+        }
+    };
+    let nv = object.hull.vertices.len();
+    for (i, s) in plan.steps.iter().enumerate() {
+        let field = |f: &str| format!("steps[{i}].{f}");
+        if s.index != i {
+            return Err(Error::invalid(
+                field("index"),
+                format!("is {} (expected {i})", s.index),
+            ));
+        }
+        if s.motion.instant >= s.motion.instants {
+            return Err(Error::invalid(
+                field("motion.instant"),
+                format!(
+                    "instant {} of {} does not exist",
+                    s.motion.instant, s.motion.instants
+                ),
+            ));
+        }
+        if let Some(v) = s.support.vertices.iter().find(|&&v| v >= nv) {
+            return Err(Error::invalid(
+                field("support.vertices"),
+                format!("vertex {v} does not exist (the object has {nv})"),
+            ));
+        }
+        let edge = match &s.motion.params {
+            MotionParams::Tumble { edge, .. } | MotionParams::Lower { edge, .. } => Some(*edge),
+            MotionParams::Pivot { edge, about, .. } => {
+                if *about >= nv {
+                    return Err(Error::invalid(
+                        field("motion.params.about"),
+                        format!("vertex {about} does not exist (the object has {nv})"),
+                    ));
+                }
+                Some(*edge)
+            }
+            MotionParams::Rotate { center, .. } => {
+                finite(field("motion.params.center"), center)?;
+                None
+            }
+            _ => None,
+        };
+        if let Some(e) = edge
+            && object.hull.edge_with_vertices(e[0], e[1]).is_none()
+        {
+            return Err(Error::invalid(
+                field("motion.params.edge"),
+                format!("{}-{} is not an edge of the object", e[0], e[1]),
+            ));
+        }
+        check_modes(s, &field)?;
+        finite(field("pose.position"), &s.pose.position)?;
+        let q = s.pose.quaternion;
+        let norm = q.iter().map(|c| c * c).sum::<f64>().sqrt();
+        if !(0.5..=2.0).contains(&norm) {
+            return Err(Error::invalid(
+                field("pose.quaternion"),
+                format!("norm {norm} is not a rotation (expected 1)"),
+            ));
+        }
+        for (k, f) in s.fingers.iter().enumerate() {
+            finite(field(&format!("fingers[{k}].point")), &f.point)?;
+            finite(field(&format!("fingers[{k}].normal")), &f.normal)?;
+            finite(field(&format!("fingers[{k}].world")), &f.world)?;
+        }
+        for (k, e) in s.scene.environment.iter().enumerate() {
+            finite(field(&format!("scene.environment[{k}].point")), &e.point)?;
+            if let Some(v) = &e.velocity {
+                finite(field(&format!("scene.environment[{k}].velocity")), v)?;
+            }
+        }
+    }
+    Ok(object)
+}
+
+/// A step's modes, commanded forces and stability: one per finger, a force exactly for each force
+/// finger, given together.
+fn check_modes(s: &crate::plan::Step, field: &dyn Fn(&str) -> String) -> Result<()> {
+    let n = s.fingers.len();
+    let (modes, forces) = match (&s.modes, &s.commanded_normal_forces, s.stability) {
+        (Some(m), Some(f), Some(z)) => {
+            if z.is_nan() || z < 0.0 {
+                return Err(Error::invalid(
+                    field("stability"),
+                    format!("{z} is negative"),
+                ));
+            }
+            (m, f)
+        }
+        (None, None, None) => return Ok(()),
+        _ => {
+            return Err(Error::invalid(
+                field("modes"),
+                "modes, commanded_normal_forces and stability must be given together",
+            ));
+        }
+    };
+    for (name, len) in [
+        ("modes", modes.len()),
+        ("commanded_normal_forces", forces.len()),
+    ] {
+        if len != n {
+            return Err(Error::invalid(
+                field(name),
+                format!("has {len} entries for {n} fingers"),
+            ));
+        }
+    }
+    for (k, (m, f)) in modes.iter().zip(forces).enumerate() {
+        let problem = match (m, f) {
+            (Mode::Position, Some(_)) => {
+                format!("finger {k} is position-controlled but has a commanded force")
+            }
+            (Mode::Force, None) => {
+                format!("finger {k} is force-controlled but has no commanded force")
+            }
+            (_, Some(f)) if !(*f >= 0.0 && f.is_finite()) => format!("{f} N is not a force"),
+            _ => continue,
+        };
+        return Err(Error::invalid(
+            field(&format!("commanded_normal_forces[{k}]")),
+            problem,
+        ));
+    }
+    Ok(())
+}
