@@ -16,7 +16,7 @@
 //! let d = Analyzer::new(scene).determine(&DetermineOptions::default()).unwrap();
 //! let best = d.best().unwrap();
 //! assert_eq!(best.modes, [Mode::Position, Mode::Position]);
-//! assert!((best.stability.unwrap() - 0.635).abs() < 0.005);
+//! assert!((best.stability().unwrap() - 0.635).abs() < 0.005);
 //! ```
 //!
 //! Modules: [`mechanics`] (contacts, cones, wrenches, scenes), [`lp`] (the solver adapter),
@@ -33,13 +33,13 @@ pub mod lp;
 pub mod mechanics;
 pub mod modes;
 pub mod numeric;
-pub mod parallel;
+pub(crate) mod parallel;
 pub mod placement;
 pub mod plan;
 pub mod planner;
 pub mod show;
 pub mod states;
-pub mod validate;
+pub(crate) mod validate;
 pub mod verify;
 
 pub use error::{Error, Result};

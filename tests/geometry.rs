@@ -173,6 +173,54 @@ fn bad_model_files_are_clear_errors() {
     assert!(e.contains("/nonexistent/x.obj"), "{e}");
 }
 
+/// Readers open regular files only and never a material library: an OBJ naming `mtllib
+/// /dev/zero` loads its geometry; a link to a device, a FIFO and a directory are refused at once
+/// (no read, no hang), for models and for text inputs alike.
+#[test]
+fn readers_open_regular_files_only() {
+    let cube = String::from_utf8(std::fs::read(model("cuboid_2x2x1.obj")).unwrap()).unwrap();
+    let with_mtl = temp(
+        "mtllib_zero.obj",
+        format!("mtllib /dev/zero\nmtllib missing.mtl\nusemtl steel\n{cube}").as_bytes(),
+    );
+    let (o, _) = load_object(&with_mtl, Some(MassSpec::Mass(1.0))).unwrap();
+    assert_eq!(o.hull.faces.len(), 6);
+    let dir = std::env::temp_dir().join(format!("graspless_readers_{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let link = dir.join("zero.obj");
+    let _ = std::fs::remove_file(&link);
+    std::os::unix::fs::symlink("/dev/zero", &link).unwrap();
+    let fifo = dir.join("fifo.stl");
+    let _ = std::fs::remove_file(&fifo);
+    let made = std::process::Command::new("mkfifo").arg(&fifo).status();
+    let folder = dir.join("folder.urdf");
+    std::fs::create_dir_all(&folder).unwrap();
+    let mut paths = vec![link.clone(), folder];
+    if made.is_ok_and(|s| s.success()) {
+        paths.push(fifo);
+    }
+    for p in &paths {
+        let e = load_object(p, Some(MassSpec::Mass(1.0)))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("not a regular file"), "{}: {e}", p.display());
+        let e = graspless::io::read_text(p).unwrap_err().to_string();
+        assert!(e.contains("not a regular file"), "{}: {e}", p.display());
+    }
+    // The limit is on the bytes read.
+    let big = temp("big.toml", &[b' '; 100]);
+    let e = graspless::io::read_bounded(&big, 99, "tests")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("larger than 99 bytes"), "{e}");
+    assert_eq!(
+        graspless::io::read_bounded(&big, 100, "tests")
+            .unwrap()
+            .len(),
+        100
+    );
+}
+
 fn script(name: &str) -> Script {
     let p = Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("examples/scripts")
@@ -250,12 +298,12 @@ fn tumble_from_mesh_reproduces_case_2() {
         let best = d.best().unwrap();
         assert_eq!(best.modes, modes);
         assert!(
-            (best.stability.unwrap() - z).abs() <= 0.005,
+            (best.stability().unwrap() - z).abs() <= 0.005,
             "{:?}",
-            best.stability
+            best.stability()
         );
         if let Some(f) = f {
-            assert!((best.forces.as_ref().unwrap()[1].unwrap() - f).abs() <= 0.05);
+            assert!((best.forces().unwrap()[1].unwrap() - f).abs() <= 0.05);
         }
     }
 }

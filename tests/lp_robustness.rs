@@ -62,8 +62,8 @@ fn check_same(
         what
     );
     for (ca, cb) in a.combinations.iter().zip(&b.combinations) {
-        prop_assert_eq!(ca.status, cb.status, "{}: {:?}", what, ca.modes);
-        if let (Some(x), Some(y)) = (ca.stability, cb.stability) {
+        prop_assert_eq!(ca.status(), cb.status(), "{}: {:?}", what, ca.modes);
+        if let (Some(x), Some(y)) = (ca.stability(), cb.stability()) {
             prop_assert!(
                 same_stability(x, y, k),
                 "{}: {:?}: {} x {} vs {}",
@@ -157,7 +157,7 @@ fn without_the_solver_the_fallbacks_give_the_normal_answer() {
                     normal
                         .combinations
                         .iter()
-                        .any(|c| c.status == Status::Infeasible),
+                        .any(|c| c.status() == Status::Infeasible),
                 );
             }
         }

@@ -81,9 +81,9 @@ fn check_best(strategy: Strategy) {
             .unwrap();
         let best = d.best().unwrap_or_else(|| panic!("{name}: no best"));
         assert_eq!(&best.modes[..], &modes[..], "{name}: modes");
-        let got = best.stability.unwrap();
+        let got = best.stability().unwrap();
         assert!((got - z).abs() <= 0.005, "{name}: z {got} vs {z}");
-        let got_f = best.forces.as_ref().unwrap();
+        let got_f = best.forces().unwrap();
         for (g, r) in got_f.iter().zip(forces) {
             match (g, r) {
                 (Some(g), Some(r)) => assert!((g - r).abs() <= 0.05, "{name}: f {g} vs {r}"),
@@ -106,14 +106,14 @@ fn check_all_vectors(strategy: Strategy) {
         for (c, want) in d.combinations.iter().zip(per_vector) {
             match want {
                 None => assert_eq!(
-                    c.status,
+                    c.status(),
                     Status::ExcessiveInternalForce,
                     "{name} {:?}",
                     c.modes
                 ),
                 Some(z) => {
-                    assert_eq!(c.status, Status::Evaluated, "{name} {:?}", c.modes);
-                    let got = c.stability.unwrap();
+                    assert_eq!(c.status(), Status::Evaluated, "{name} {:?}", c.modes);
+                    let got = c.stability().unwrap();
                     assert!(
                         (got - z).abs() <= 0.005,
                         "{name} {:?}: {got} vs {z}",
@@ -169,5 +169,5 @@ fn pruning_saves_solves() {
         })
         .unwrap();
     assert!(pruned.lp_solves < all.lp_solves);
-    assert_eq!(pruned.combinations[1].status, Status::Pruned);
+    assert_eq!(pruned.combinations[1].status(), Status::Pruned);
 }

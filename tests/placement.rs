@@ -157,3 +157,51 @@ fn witness_is_the_first_admitted_set_and_respects_every_constraint() {
     });
     assert_eq!(w.as_ref(), first);
 }
+
+/// A deadline stops the mode engine itself (before its next mode vector), and a placer whose
+/// deadline has passed decides nothing: no verdict is cached, so the same pair gets its true
+/// verdict once the limits are raised.
+#[test]
+fn a_passed_deadline_leaves_no_verdict() {
+    let task = task("flat_box_slide_tumble", |s| s.fingers.grid = Some(1));
+    let lattice = Lattice::new(&task);
+    let edges = lattice.successors(&lattice.start(), false, &mut SearchStats::default());
+    let e = &edges[0];
+    let sets = all_sets(task.candidates.len(), task.finger_count);
+    let set = sets
+        .iter()
+        .find(|s| brute_force(&task, &e.instants, s))
+        .expect("some set does the first motion");
+    let fingers: Vec<_> = set.indices().map(|i| task.candidates[i].clone()).collect();
+    let scene = e.instants[0]
+        .scene(&task.object, &fingers, &task.params)
+        .unwrap();
+    let past = Some(std::time::Instant::now());
+    assert!(matches!(
+        certify(scene, task.min_stability, past),
+        Err(graspless::Error::Deadline)
+    ));
+    let mut p = Placer::new(
+        &task.object,
+        task.params,
+        &task.candidates,
+        task.finger_count,
+        task.min_stability,
+        PlacementLimits {
+            max_set_checks: u64::MAX,
+            deadline: past,
+        },
+    );
+    let m = p.motion(&e.instants);
+    assert!(!p.admits(m, set).unwrap());
+    assert_eq!(
+        p.limit_reached(),
+        Some(graspless::placement::LimitReached::Time)
+    );
+    assert_eq!(p.stats().sets_decided, 0);
+    p.extend_limits(1_000, 60.0);
+    assert!(
+        p.admits(m, set).unwrap(),
+        "the true verdict after the limits are raised"
+    );
+}

@@ -87,7 +87,7 @@ fn cost_within_the_stated_bound_of_the_exhaustive_optimum() {
             t.name
         );
         compared += 1;
-        let path = r.path.as_ref().unwrap();
+        let path = &r.found.as_ref().unwrap().path;
         let lb = r.lower_bound.unwrap();
         let opt = best.cost;
         assert!(

@@ -27,8 +27,8 @@ fn close(a: f64, b: f64) -> bool {
 
 /// Same status and (when evaluated) the same stability value.
 fn same_value(a: &Combination, b: &Combination) -> Result<(), TestCaseError> {
-    prop_assert_eq!(a.status, b.status, "{:?} vs {:?}", a, b);
-    if let (Some(x), Some(y)) = (a.stability, b.stability) {
+    prop_assert_eq!(a.status(), b.status(), "{:?} vs {:?}", a, b);
+    if let (Some(x), Some(y)) = (a.stability(), b.stability()) {
         prop_assert!(close(x, y), "{:?}: {} vs {}", a.modes, x, y);
     }
     Ok(())
@@ -72,8 +72,8 @@ proptest! {
             let cb = b.combinations.iter().find(|c| c.modes == m).unwrap();
             same_value(ca, cb)?;
         }
-        let za = a.best().and_then(|c| c.stability);
-        let zb = b.best().and_then(|c| c.stability);
+        let za = a.best().and_then(|c| c.stability());
+        let zb = b.best().and_then(|c| c.stability());
         prop_assert_eq!(za.is_some(), zb.is_some());
         if let (Some(x), Some(y)) = (za, zb) { prop_assert!(close(x, y)); }
     }
@@ -106,12 +106,12 @@ proptest! {
                 let mut u = v.modes.clone();
                 u[i] = Mode::Position;
                 let cu = d.combinations.iter().find(|c| c.modes == u).unwrap();
-                if v.status == Status::ExcessiveInternalForce {
-                    prop_assert_eq!(cu.status, Status::ExcessiveInternalForce);
+                if v.status() == Status::ExcessiveInternalForce {
+                    prop_assert_eq!(cu.status(), Status::ExcessiveInternalForce);
                 }
                 // Raw LP values, independent of the internal-force screening.
-                let zv = analyzer.stability(&v.modes).unwrap().map(|p| p.0);
-                let zu = analyzer.stability(&u).unwrap().map(|p| p.0);
+                let zv = analyzer.stability(&v.modes).unwrap().map(|p| p.stability);
+                let zu = analyzer.stability(&u).unwrap().map(|p| p.stability);
                 match (zv, zu) {
                     (Some(zv), Some(zu)) => prop_assert!(zv <= zu + 1e-6 * (1.0 + zu.abs()), "{} > {}", zv, zu),
                     (Some(_), None) => prop_assert!(false, "force vector feasible, position one not"),
@@ -145,13 +145,13 @@ proptest! {
             same_value(a, b)?;
         }
         for z_min in [0.3, 1.0] {
-            let opts = DetermineOptions { criterion: Criterion::MinForce { z_min }, exhaustive: true };
+            let opts = DetermineOptions { criterion: Criterion::MinForce { z_min }, exhaustive: true, deadline: None };
             let l = Analyzer::new(scene.clone()).determine(&opts).unwrap();
             let f = Analyzer::new(scene.clone()).with_strategy(Strategy::Full).determine(&opts).unwrap();
             for (a, b) in l.combinations.iter().zip(&f.combinations) {
-                prop_assert_eq!(a.status, b.status);
-                let sa: f64 = a.forces.iter().flatten().flatten().sum();
-                let sb: f64 = b.forces.iter().flatten().flatten().sum();
+                prop_assert_eq!(a.status(), b.status());
+                let sa: f64 = a.forces().into_iter().flatten().flatten().sum();
+                let sb: f64 = b.forces().into_iter().flatten().flatten().sum();
                 prop_assert!((sa - sb).abs() <= 1e-5 * (1.0 + sb), "force sums {} vs {}", sa, sb);
             }
         }
@@ -164,13 +164,13 @@ proptest! {
         let scene = scene_from(seed, 2);
         let d = Analyzer::new(scene.clone()).determine(&DetermineOptions::default()).unwrap();
         let Some(best) = d.best() else { return Ok(()); };
-        let z = best.stability.unwrap();
+        let z = best.stability().unwrap();
         let u = Vector6::from(dir);
         prop_assume!(z > 1e-6 && u.norm() > 1e-3);
         let scaled = u.normalize() * (frac * z);
         let uu = scaling(scene.mass, &scene.inertia).unwrap();
         let disturbance = uu.try_inverse().unwrap() * scaled;
-        prop_assert!(resisted(&scene, &best.modes, best.forces.as_ref().unwrap(), &disturbance));
+        prop_assert!(resisted(&scene, &best.modes, best.forces().unwrap(), &disturbance));
     }
 }
 

@@ -22,8 +22,8 @@ fn extreme_scenes_never_fail_and_lazy_equals_full() {
                 .determine(&DetermineOptions::default())
                 .unwrap_or_else(|e| panic!("scene {i} (full): {e}"));
             let (a, b) = (
-                lazy.best().and_then(|c| c.stability),
-                full.best().and_then(|c| c.stability),
+                lazy.best().and_then(|c| c.stability()),
+                full.best().and_then(|c| c.stability()),
             );
             match (a, b) {
                 (Some(a), Some(b)) => assert!(
@@ -62,7 +62,7 @@ fn huge_friction_gives_the_limit_value() {
             .determine(&DetermineOptions::default())
             .unwrap()
             .best()
-            .and_then(|c| c.stability)
+            .and_then(|c| c.stability())
             .unwrap()
     };
     let (z1, z1000, z1e6, z1e12) = (z("1.0"), z("1000.0"), z("1e6"), z("1e12"));

@@ -70,7 +70,7 @@ pub(crate) fn run(args: &ModesArgs) -> Result<Outcome> {
                     let best = analyzer
                         .determine(&DetermineOptions::default())
                         .with_context(|| name.clone())?;
-                    match best.best().and_then(|c| c.stability.map(|z| (z, c))) {
+                    match best.best().and_then(|c| c.stability().map(|z| (z, c))) {
                         Some((z, c)) if z < z_min => eprintln!(
                             "{name}: the required stability {z_min} is above the largest reachable, {z:.6} (modes {})",
                             graspless::modes::mode_string(&c.modes)

@@ -60,7 +60,7 @@ pub(crate) fn write_report(out: &mut impl Write, r: &ModesReport) -> std::io::Re
             "  best: {}  stability {:.3}  forces {}  ({})",
             modes_text(&b.modes),
             b.stability,
-            forces_text(&b.commanded_normal_forces),
+            forces_text(&b.forces),
             if r.stable { "stable" } else { "not stable" }
         )?,
         None => writeln!(out, "  best: none (no admissible mode vector; not stable)")?,

@@ -1,15 +1,17 @@
 //! File formats: scene files (TOML/JSON), model files (OBJ, STL, URDF), scripts, plans and reports.
 
+mod bounded;
 mod model_file;
 mod report;
 mod scene_file;
 mod script_file;
 mod task_file;
 
+pub use bounded::{MAX_TEXT_BYTES, read_bounded, read_text};
 pub use model_file::{CYLINDER_SIDES, LoadedModel, load_model, load_object, object_from_model};
-pub use report::{CombinationReport, ModesReport, SolutionReport};
+pub use report::{CombinationReport, ModesReport};
 pub use scene_file::{
-    EnvironmentSpec, FingerSpec, Format, ObjectSpec, SceneSpec, load_scene, parse, read_text,
+    EnvironmentSpec, FingerSpec, Format, ObjectSpec, SceneSpec, load_scene, parse,
 };
 pub use script_file::{
     AnalysisSection, EnvironmentSection, FingersSection, MotionSpec, ObjectSection, ScriptSpec,

@@ -38,31 +38,22 @@ pub fn load_model(path: &Path) -> Result<LoadedModel> {
         .extension()
         .and_then(|e| e.to_str())
         .map(str::to_ascii_lowercase);
-    if !path.exists() {
-        return Err(Error::Io {
-            path: path.to_path_buf(),
-            error: std::io::Error::new(std::io::ErrorKind::NotFound, "no such file"),
-        });
-    }
-    let bytes = std::fs::metadata(path).map(|m| m.len()).unwrap_or(0);
-    if bytes > MAX_MODEL_BYTES {
-        return Err(bad(
-            path,
-            format!(
-                "the file is {bytes} bytes; models of at most {MAX_MODEL_BYTES} bytes are read (simplify the mesh: only its convex hull is used for contacts)"
-            ),
-        ));
-    }
+    // Only the bytes read count (a device or a link to one is refused before it is opened).
+    let bytes = super::bounded::read_bounded(
+        path,
+        MAX_MODEL_BYTES,
+        "models (simplify the mesh: only its convex hull is used for contacts)",
+    )?;
     let model = match ext.as_deref() {
         Some("obj") => LoadedModel {
-            mesh: load_obj(path)?,
+            mesh: load_obj(path, &bytes)?,
             inertial: None,
         },
         Some("stl") => LoadedModel {
-            mesh: load_stl(path)?,
+            mesh: load_stl(path, &bytes)?,
             inertial: None,
         },
-        Some("urdf") => load_urdf(path)?,
+        Some("urdf") => load_urdf(path, &bytes)?,
         _ => {
             return Err(bad(
                 path,
@@ -113,14 +104,17 @@ fn check_mesh(path: &Path, mesh: &TriangleMesh) -> Result<()> {
     Ok(())
 }
 
-fn load_obj(path: &Path) -> Result<TriangleMesh> {
+/// An OBJ's geometry. Material libraries (`mtllib`) are never opened: only the geometry is used.
+fn load_obj(path: &Path, bytes: &[u8]) -> Result<TriangleMesh> {
     let opts = tobj::LoadOptions {
         triangulate: true,
         single_index: true,
         ..Default::default()
     };
+    let no_materials = |_: &Path| -> tobj::MTLLoadResult { Ok((Vec::new(), Default::default())) };
     let (models, _materials) =
-        tobj::load_obj(path, &opts).map_err(|e| bad(path, format!("invalid OBJ: {e}")))?;
+        tobj::load_obj_buf(&mut std::io::Cursor::new(bytes), &opts, no_materials)
+            .map_err(|e| bad(path, format!("invalid OBJ: {e}")))?;
     let mut mesh = TriangleMesh {
         vertices: Vec::new(),
         triangles: Vec::new(),
@@ -143,12 +137,9 @@ fn load_obj(path: &Path) -> Result<TriangleMesh> {
     Ok(mesh)
 }
 
-fn load_stl(path: &Path) -> Result<TriangleMesh> {
-    let mut f = std::fs::File::open(path).map_err(|error| Error::Io {
-        path: path.to_path_buf(),
-        error,
-    })?;
-    let stl = stl_io::read_stl(&mut f).map_err(|e| bad(path, format!("invalid STL: {e}")))?;
+fn load_stl(path: &Path, bytes: &[u8]) -> Result<TriangleMesh> {
+    let stl = stl_io::read_stl(&mut std::io::Cursor::new(bytes))
+        .map_err(|e| bad(path, format!("invalid STL: {e}")))?;
     Ok(TriangleMesh {
         vertices: stl
             .vertices
@@ -196,8 +187,10 @@ fn resolve_mesh_path(urdf: &Path, filename: &str) -> Result<PathBuf> {
     Ok(candidate)
 }
 
-fn load_urdf(path: &Path) -> Result<LoadedModel> {
-    let robot = urdf_rs::read_file(path).map_err(|e| bad(path, format!("invalid URDF: {e}")))?;
+fn load_urdf(path: &Path, bytes: &[u8]) -> Result<LoadedModel> {
+    let text = std::str::from_utf8(bytes).map_err(|_| bad(path, "invalid URDF: not UTF-8 text"))?;
+    let robot =
+        urdf_rs::read_from_string(text).map_err(|e| bad(path, format!("invalid URDF: {e}")))?;
     let link = robot
         .links
         .iter()

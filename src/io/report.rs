@@ -2,18 +2,7 @@
 
 use serde::Serialize;
 
-use crate::modes::{Combination, Determination, Mode, Status};
-
-/// The chosen mode vector.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct SolutionReport {
-    /// One mode per finger.
-    pub modes: Vec<Mode>,
-    /// Commanded normal force per finger (N); `null` for position fingers.
-    pub commanded_normal_forces: Vec<Option<f64>>,
-    /// Stability value.
-    pub stability: f64,
-}
+use crate::modes::{Combination, Determination, Mode, ModeChoice, Status};
 
 /// One mode vector and what happened to it.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -36,7 +25,7 @@ pub struct ModesReport {
     /// Whether the chosen vector has a positive stability.
     pub stable: bool,
     /// The chosen vector, if any is admissible.
-    pub best: Option<SolutionReport>,
+    pub best: Option<ModeChoice>,
     /// Every mode vector in enumeration order.
     pub combinations: Vec<CombinationReport>,
     /// Number of LPs solved.
@@ -47,9 +36,9 @@ impl From<&Combination> for CombinationReport {
     fn from(c: &Combination) -> Self {
         CombinationReport {
             modes: c.modes.clone(),
-            status: c.status,
-            stability: c.stability,
-            commanded_normal_forces: c.forces.clone(),
+            status: c.status(),
+            stability: c.stability(),
+            commanded_normal_forces: c.forces().map(<[_]>::to_vec),
         }
     }
 }
@@ -60,13 +49,7 @@ impl ModesReport {
         ModesReport {
             scene: scene.into(),
             stable: d.stable(),
-            best: d.best().and_then(|c| {
-                Some(SolutionReport {
-                    modes: c.modes.clone(),
-                    commanded_normal_forces: c.forces.clone()?,
-                    stability: c.stability?,
-                })
-            }),
+            best: d.best().and_then(Combination::choice),
             combinations: d.combinations.iter().map(CombinationReport::from).collect(),
             lp_solves: d.lp_solves,
         }

@@ -261,17 +261,9 @@ pub fn parse<T: serde::de::DeserializeOwned>(path: &Path, text: &str) -> Result<
     }
 }
 
-/// Read a file into a string.
-pub fn read_text(path: &Path) -> Result<String> {
-    std::fs::read_to_string(path).map_err(|error| Error::Io {
-        path: path.to_path_buf(),
-        error,
-    })
-}
-
 /// Load and validate a scene file.
 pub fn load_scene(path: &Path) -> Result<Scene> {
-    let text = read_text(path)?;
+    let text = super::bounded::read_text(path)?;
     let spec: SceneSpec = parse(path, &text)?;
     spec.to_scene().map_err(|e| e.in_file(path))
 }

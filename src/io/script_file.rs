@@ -67,6 +67,27 @@ pub struct EnvironmentSection {
     pub cone_edges: usize,
 }
 
+impl EnvironmentSection {
+    /// The contact parameters of this `[environment]` with the fingers' `friction` and
+    /// `max_normal_force`, validated by the same rules for tasks and scripts (fields named as in
+    /// both files): gravity in (0, 1000] m/s^2, frictions and the force limit finite and >= 0, the
+    /// cone edges within their range.
+    pub fn contact_params(
+        &self,
+        finger_friction: f64,
+        max_normal_force: f64,
+    ) -> crate::error::Result<crate::states::ContactParams> {
+        use crate::validate::{in_range, nonneg};
+        Ok(crate::states::ContactParams {
+            gravity: in_range("environment.gravity", self.gravity, 0.0, 1000.0, "m/s^2")?,
+            table_friction: nonneg("environment.friction", self.friction)?,
+            finger_friction: nonneg("fingers.friction", finger_friction)?,
+            max_normal_force: nonneg("fingers.max_normal_force", max_normal_force)?,
+            cone_edges: crate::validate::cone_edges("environment.cone_edges", self.cone_edges)?,
+        })
+    }
+}
+
 /// The fingers of a script.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]

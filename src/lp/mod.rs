@@ -6,8 +6,8 @@ mod feasibility;
 mod problem;
 
 pub use clarabel::{CHECK_TOLERANCE, SolveLimits, solve, solve_with};
-pub use feasibility::{
-    Basis, DENSE_LIMIT, DenseProgram, DenseSystem, Failure, SmallLpResult, solve_dense,
+pub(crate) use feasibility::{
+    Basis, DenseProgram, DenseSystem, Failure, SmallLpResult, solve_dense,
 };
 pub use problem::{LinearProgram, LpOutcome, Row};
 

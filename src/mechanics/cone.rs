@@ -25,7 +25,7 @@ pub const MAX_EFFECTIVE_FRICTION: f64 = 1000.0;
 /// The `s` unit edge vectors of the polyhedral friction cone at a sticking contact:
 /// `c_i = (n + mu (cos th_i t1 + sin th_i t2)) / sqrt(1 + mu^2)`, `th_i = 2 pi i / s`.
 ///
-/// `n` must be a unit vector (inward normal), `mu >= 0` (capped at [`MAX_EFFECTIVE_FRICTION`]).
+/// `n` must be a unit vector (inward normal), `mu >= 0` (capped at `MAX_EFFECTIVE_FRICTION`).
 pub fn cone_edges(n: &Vector3<f64>, mu: f64, s: usize) -> Vec<Vector3<f64>> {
     let mu = mu.min(MAX_EFFECTIVE_FRICTION);
     let (t1, t2) = tangent_basis(n);

@@ -3,6 +3,7 @@
 use nalgebra::Vector6;
 use serde::Serialize;
 
+use super::choice::ModeChoice;
 use super::internal_force::excessive_internal_force;
 use super::mode::{Mode, enumerate_mode_vectors, mode_string};
 use super::stability::{
@@ -32,18 +33,72 @@ pub enum Status {
     Infeasible,
 }
 
-/// The result for one mode vector.
+/// The result for one mode vector: its modes and what determination did with it.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Combination {
     /// One mode per finger, in scene order.
     pub modes: Vec<Mode>,
-    /// What was done with it.
-    pub status: Status,
-    /// Stability value `z` (radius of the disturbance ball resisted, R-norm: N, with moments scaled by
-    /// `sqrt(M J^-1)`), present when `status` is `Evaluated`.
-    pub stability: Option<f64>,
-    /// Commanded normal force per finger (N; `None` for position fingers), when `Evaluated`.
-    pub forces: Option<Vec<Option<f64>>>,
+    /// What was done with it, with the stability and forces when it was evaluated.
+    pub outcome: Outcome,
+}
+
+/// What determination did with one mode vector.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Outcome {
+    /// The stability LP was solved.
+    Evaluated {
+        /// Stability value `z` (radius of the disturbance ball resisted, R-norm: N, with moments
+        /// scaled by `sqrt(M J^-1)`).
+        stability: f64,
+        /// Commanded normal force per finger (N; `None` for position fingers).
+        forces: Vec<Option<f64>>,
+    },
+    /// Skipped by monotonicity (see [`Status::Pruned`]).
+    Pruned,
+    /// The position fingers and the environment allow unbounded internal force.
+    ExcessiveInternalForce,
+    /// No equilibrium (or the required stability is unreachable).
+    Infeasible,
+}
+
+impl Combination {
+    /// The status this outcome reports as.
+    pub fn status(&self) -> Status {
+        match self.outcome {
+            Outcome::Evaluated { .. } => Status::Evaluated,
+            Outcome::Pruned => Status::Pruned,
+            Outcome::ExcessiveInternalForce => Status::ExcessiveInternalForce,
+            Outcome::Infeasible => Status::Infeasible,
+        }
+    }
+
+    /// The stability value, when evaluated.
+    pub fn stability(&self) -> Option<f64> {
+        match self.outcome {
+            Outcome::Evaluated { stability, .. } => Some(stability),
+            _ => None,
+        }
+    }
+
+    /// The commanded forces, when evaluated.
+    pub fn forces(&self) -> Option<&[Option<f64>]> {
+        match &self.outcome {
+            Outcome::Evaluated { forces, .. } => Some(forces),
+            _ => None,
+        }
+    }
+
+    /// The vector as a choice (modes, forces, stability), when evaluated.
+    pub fn choice(&self) -> Option<ModeChoice> {
+        match &self.outcome {
+            Outcome::Evaluated { stability, forces } => Some(ModeChoice {
+                modes: self.modes.clone(),
+                forces: forces.clone(),
+                stability: *stability,
+            }),
+            _ => None,
+        }
+    }
 }
 
 /// What to determine.
@@ -91,7 +146,7 @@ impl Determination {
     /// `true` when a vector was chosen and its stability is positive.
     pub fn stable(&self) -> bool {
         self.best()
-            .and_then(|c| c.stability)
+            .and_then(Combination::stability)
             .is_some_and(|z| z > 0.0)
     }
 }
@@ -267,11 +322,18 @@ impl Analyzer {
 
     /// Stability LP (eq. 5) only, ignoring internal force: the largest `z` and, among the optimal
     /// commands, the smallest force sum. `None` when there is no equilibrium.
-    pub fn stability(&self, modes: &[Mode]) -> Result<Option<(f64, Vec<Option<f64>>)>> {
+    pub fn stability(&self, modes: &[Mode]) -> Result<Option<ModeChoice>> {
         let mut n = 0;
         Ok(
             match self.stability_lp(modes, Objective::MaxStability, &[], &mut n)? {
-                StabilityOutcome::Optimal(p) => Some(tidy(p)),
+                StabilityOutcome::Optimal(p) => {
+                    let (stability, forces) = tidy(p);
+                    Some(ModeChoice {
+                        modes: modes.to_vec(),
+                        forces,
+                        stability,
+                    })
+                }
                 _ => None,
             },
         )
@@ -358,9 +420,7 @@ impl Analyzer {
             if dominated && !options.exhaustive {
                 combinations.push(Combination {
                     modes,
-                    status: Status::Pruned,
-                    stability: None,
-                    forces: None,
+                    outcome: Outcome::Pruned,
                 });
                 continue;
             }
@@ -370,22 +430,17 @@ impl Analyzer {
             } else {
                 self.evaluate_counted(&modes, options.criterion, &mut solves)?
             };
-            let (status, stability, forces) = match evaluation {
-                Evaluation::ExcessiveInternalForce => (Status::ExcessiveInternalForce, None, None),
-                Evaluation::Infeasible => (Status::Infeasible, None, None),
+            let outcome = match evaluation {
+                Evaluation::ExcessiveInternalForce => Outcome::ExcessiveInternalForce,
+                Evaluation::Infeasible => Outcome::Infeasible,
                 Evaluation::Stable { stability, forces } => {
-                    (Status::Evaluated, Some(stability), Some(forces))
+                    Outcome::Evaluated { stability, forces }
                 }
             };
-            if status != Status::ExcessiveInternalForce {
+            if outcome != Outcome::ExcessiveInternalForce {
                 bounded_sets.push(mask);
             }
-            combinations.push(Combination {
-                modes,
-                status,
-                stability,
-                forces,
-            });
+            combinations.push(Combination { modes, outcome });
         }
         let best = choose(&combinations, options.criterion);
         Ok(Determination {
@@ -405,7 +460,7 @@ fn force_mask(modes: &[Mode]) -> u32 {
 }
 
 fn force_sum(c: &Combination) -> f64 {
-    c.forces.iter().flatten().flatten().sum()
+    c.forces().into_iter().flatten().flatten().sum()
 }
 
 /// Pick the best evaluated combination; `combinations` is in enumeration order, so the first within
@@ -415,16 +470,16 @@ fn choose(combinations: &[Combination], criterion: Criterion) -> Option<usize> {
         combinations
             .iter()
             .enumerate()
-            .filter(|(_, c)| c.status == Status::Evaluated)
+            .filter(|(_, c)| c.status() == Status::Evaluated)
     };
     match criterion {
         Criterion::MaxStability => {
             let zmax = evaluated()
-                .filter_map(|(_, c)| c.stability)
+                .filter_map(|(_, c)| c.stability())
                 .fold(f64::NEG_INFINITY, f64::max);
             let tol = TIE_TOLERANCE * zmax.abs().max(1e-9);
             evaluated()
-                .find(|(_, c)| c.stability.is_some_and(|z| z >= zmax - tol))
+                .find(|(_, c)| c.stability().is_some_and(|z| z >= zmax - tol))
                 .map(|(i, _)| i)
         }
         Criterion::MinForce { .. } => {

@@ -3,6 +3,7 @@
 
 mod acceptance;
 mod analyzer;
+mod choice;
 mod equilibrium;
 mod internal_force;
 mod lazy;
@@ -11,9 +12,10 @@ mod stability;
 
 pub use acceptance::{STABILITY_SLACK, meets_stability};
 pub use analyzer::{
-    Analyzer, Combination, Criterion, Determination, DetermineOptions, Evaluation, Status,
+    Analyzer, Combination, Criterion, Determination, DetermineOptions, Evaluation, Outcome, Status,
     Strategy, TIE_TOLERANCE,
 };
+pub use choice::ModeChoice;
 pub use equilibrium::{contact_system, no_equilibrium};
 pub use internal_force::EXCESS_THRESHOLD;
 pub use lazy::VERIFY_SLACK;

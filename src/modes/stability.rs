@@ -7,7 +7,7 @@ use crate::error::Result;
 use crate::lp::{self, LinearProgram, LpOutcome, Row, SolveLimits};
 use crate::mechanics::Statics;
 
-/// Weight (per newton of commanded force) of the tie-break term in [`Objective::MaxStability`]:
+/// Weight (per newton of commanded force) of the tie-break term in `Objective::MaxStability`:
 /// the LP maximises `z - TIE_WEIGHT * sum f_com`. An LP has finitely many vertices, so for a small
 /// enough weight this is exactly the lexicographic optimum (largest `z`, then smallest force sum);
 /// `1e-7` costs at most `1e-7 * sum f_max` of `z` in the worst case.

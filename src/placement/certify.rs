@@ -2,24 +2,13 @@
 
 use crate::error::Result;
 use crate::mechanics::Scene;
-use crate::modes::{Analyzer, DetermineOptions, Mode, Status, meets_stability};
-
-/// One admissible mode vector at an instant.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Choice {
-    /// Modes, one per finger.
-    pub modes: Vec<Mode>,
-    /// Stability value (dimensionless, the radius of the certified ball in scaled wrench space).
-    pub stability: f64,
-    /// Commanded normal forces (N), `None` for position fingers.
-    pub forces: Vec<Option<f64>>,
-}
+use crate::modes::{Analyzer, Combination, DetermineOptions, ModeChoice, meets_stability};
 
 /// What the mode engine found for one scene.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Certificate {
     /// The admissible mode vectors (stable, reaching the required stability), in enumeration order.
-    pub choices: Vec<Choice>,
+    pub choices: Vec<ModeChoice>,
     /// The best stability of any vector without excessive internal force (`None`: no equilibrium).
     pub best: Option<f64>,
     /// LPs solved.
@@ -41,7 +30,7 @@ pub fn certify(
         deadline,
         ..Default::default()
     })?;
-    let best = quick.best().and_then(|c| c.stability);
+    let best = quick.best().and_then(Combination::stability);
     if !best.is_some_and(|z| meets_stability(z, min)) {
         return Ok(Certificate {
             choices: Vec::new(),
@@ -57,15 +46,8 @@ pub fn certify(
     let choices = d
         .combinations
         .iter()
-        .filter(|c| c.status == Status::Evaluated)
-        .filter_map(|c| {
-            let z = c.stability?;
-            meets_stability(z, min).then(|| Choice {
-                modes: c.modes.clone(),
-                stability: z,
-                forces: c.forces.clone().unwrap_or_default(),
-            })
-        })
+        .filter_map(Combination::choice)
+        .filter(|c| meets_stability(c.stability, min))
         .collect();
     Ok(Certificate {
         choices,

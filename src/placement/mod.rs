@@ -6,7 +6,7 @@
 //!
 //! 1. the finger rules per candidate (not on a face touching the table, above the table at every
 //!    instant), computed once per motion;
-//! 2. cuts (see [`bound`]): necessary conditions `sum_i h_i(y) >= y . t` left by earlier failures,
+//! 2. cuts (see the `bound` module): necessary conditions `sum_i h_i(y) >= y . t` left by earlier failures,
 //!    which also prune *partial* sets during the enumeration (the `r` largest remaining gains bound
 //!    any completion);
 //! 3. the all-position check at `min_stability`: an upper bound of every mode vector's stability,
@@ -20,15 +20,13 @@
 //! `min_stability - 1e-6 max(1, min_stability)` (a slack wider than the engine's accuracy), so every
 //! set the engine would admit survives them.
 
-pub mod bound;
+pub(crate) mod bound;
 mod certify;
 mod finger_set;
 mod motion_key;
 mod placer;
 
-pub use certify::{Certificate, Choice, certify};
+pub use certify::{Certificate, certify};
 pub use finger_set::{Combinations, FingerSet, set_count};
 pub use motion_key::MotionKey;
-pub use placer::{
-    BestSet, LimitReached, MotionId, PlacementLimits, PlacementStats, Placer, SetRejection,
-};
+pub use placer::{BestSet, LimitReached, MotionId, PlacementLimits, PlacementStats, Placer};

@@ -2,7 +2,7 @@
 
 use std::time::Instant as Clock;
 
-use super::model::{AnalysisRecord, Plan, PlanStatus, StepList, clean_scene};
+use super::model::{AnalysisRecord, Plan, PlanStatus, StepList, Totals, clean_scene};
 use super::script::{Expansion, Script};
 use crate::error::Result;
 use crate::geometry::RigidObject;
@@ -39,12 +39,10 @@ pub fn analyse(script: &Script, expansion: &Expansion) -> Result<Plan> {
     for (e, r) in items.iter().zip(results) {
         let (scene, d) = r?;
         lp_solves += d.lp_solves;
-        let best = d
-            .best()
-            .and_then(|c| Some((c.modes.clone(), c.forces.clone()?, c.stability?)));
+        let best = d.best().and_then(crate::modes::Combination::choice);
         all_ok &= best
             .as_ref()
-            .is_some_and(|b| crate::modes::meets_stability(b.2, script.min_stability));
+            .is_some_and(|b| crate::modes::meets_stability(b.stability, script.min_stability));
         steps.push(&e.instant, e.record.clone(), &e.fingers, scene, best);
     }
     let cost = expansion.motion_cost
@@ -65,9 +63,11 @@ pub fn analyse(script: &Script, expansion: &Expansion) -> Result<Plan> {
             script.mode_switch_cost,
             script.relocation_cost,
         ),
-        cost,
-        0,
-        lp_solves,
-        clock.elapsed().as_secs_f64(),
+        Totals {
+            cost,
+            expanded: 0,
+            lp_solves,
+            seconds: clock.elapsed().as_secs_f64(),
+        },
     ))
 }

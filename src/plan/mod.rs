@@ -9,7 +9,7 @@ mod sweep;
 pub use analyse::{analyse, analyse_instant};
 pub use model::{
     AnalysisRecord, ClosestRecord, FingerRecord, NoPlanRecord, PLAN_FORMAT, Plan, PlanObject,
-    PlanStatus, PoseRecord, Step, StepList, StopKind, Summary, SupportRecord, clean_scene,
+    PlanStatus, PoseRecord, Step, StepList, StopKind, Summary, SupportRecord, Totals, clean_scene,
 };
 pub use motion_record::{MotionParams, MotionRecord, motion_records};
 pub use script::{ExpandedInstant, Expansion, Script, place_fingers, resolve_face};

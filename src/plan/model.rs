@@ -5,7 +5,7 @@ use serde::{Deserialize, Serialize};
 use super::motion_record::MotionRecord;
 use crate::geometry::RigidObject;
 use crate::io::SceneSpec;
-use crate::modes::Mode;
+use crate::modes::{Mode, ModeChoice};
 use crate::numeric::{clean, clean3};
 use crate::states::{ContactParams, CostWeights, FingerPlacement, Instant, Primitive, SupportKind};
 
@@ -269,11 +269,11 @@ impl Step {
         motion: MotionRecord,
         fingers: &[FingerPlacement],
         scene: SceneSpec,
-        best: Option<(Vec<Mode>, Vec<Option<f64>>, f64)>,
+        best: Option<ModeChoice>,
         mode_switches: usize,
     ) -> Step {
         let (modes, forces, stability) = match best {
-            Some((m, f, z)) => (Some(m), Some(f), Some(z)),
+            Some(c) => (Some(c.modes), Some(c.forces), Some(c.stability)),
             None => (None, None, None),
         };
         Step {
@@ -302,6 +302,19 @@ impl Step {
     }
 }
 
+/// What a plan's summary records besides its steps: the cost (of a found plan) and the work done.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Totals {
+    /// Motion cost plus switch and relocation costs (ignored for `no_plan`).
+    pub cost: f64,
+    /// Search states expanded (0 for a script).
+    pub expanded: usize,
+    /// LPs solved.
+    pub lp_solves: usize,
+    /// Wall-clock seconds.
+    pub seconds: f64,
+}
+
 /// The steps of a plan as they are recorded: numbered in order, each with its mode switches against
 /// the previous step.
 #[derive(Debug, Default)]
@@ -316,23 +329,22 @@ impl StepList {
         StepList::default()
     }
 
-    /// Record an analysed instant with its chosen `(modes, forces, stability)` (`None`: no admissible
-    /// mode vector).
+    /// Record an analysed instant with its chosen mode vector (`None`: no admissible mode vector).
     pub fn push(
         &mut self,
         instant: &Instant,
         motion: MotionRecord,
         fingers: &[FingerPlacement],
         scene: SceneSpec,
-        best: Option<(Vec<Mode>, Vec<Option<f64>>, f64)>,
+        best: Option<ModeChoice>,
     ) {
         let switches = match (&self.previous, &best) {
-            (Some(p), Some((m, _, _))) if p.len() == m.len() => {
-                p.iter().zip(m).filter(|(a, b)| a != b).count()
+            (Some(p), Some(c)) if p.len() == c.modes.len() => {
+                p.iter().zip(&c.modes).filter(|(a, b)| a != b).count()
             }
             _ => 0,
         };
-        self.previous = best.as_ref().map(|b| b.0.clone());
+        self.previous = best.as_ref().map(|c| c.modes.clone());
         let index = self.steps.len();
         self.steps.push(Step::record(
             index, instant, motion, fingers, scene, best, switches,
@@ -344,19 +356,22 @@ impl StepList {
         self.steps.iter().map(|s| s.mode_switches).sum()
     }
 
-    /// The plan of these steps; the summary's counts are taken from the steps.
-    #[allow(clippy::too_many_arguments)]
+    /// The plan of these steps; the summary's counts are taken from the steps, the cost and the
+    /// work done from `totals`.
     pub fn into_plan(
         self,
         task: &str,
         status: PlanStatus,
         object: &RigidObject,
         analysis: AnalysisRecord,
-        cost: f64,
-        expanded: usize,
-        lp_solves: usize,
-        seconds: f64,
+        totals: Totals,
     ) -> Plan {
+        let Totals {
+            cost,
+            expanded,
+            lp_solves,
+            seconds,
+        } = totals;
         let steps = self.steps;
         let min_stability = steps
             .iter()

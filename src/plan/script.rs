@@ -211,17 +211,11 @@ impl Script {
         let mass = spec.object.mass_spec()?;
         let (object, warnings) = load_object(&base.join(&spec.object.model), mass)
             .map_err(|e| Error::invalid("object.model", e.to_string()))?;
-        let env = &spec.environment;
-        let params = ContactParams {
-            gravity: positive("environment.gravity", env.gravity)?,
-            table_friction: nonneg("environment.friction", env.friction)?,
-            finger_friction: nonneg("fingers.friction", spec.fingers.friction)?,
-            max_normal_force: nonneg("fingers.max_normal_force", spec.fingers.max_normal_force)?,
-            cone_edges: env.cone_edges,
-        };
+        let params = spec
+            .environment
+            .contact_params(spec.fingers.friction, spec.fingers.max_normal_force)?;
         let a = &spec.analysis;
         crate::validate::substeps("analysis.tumble_substeps", a.tumble_substeps)?;
-        crate::validate::cone_edges("environment.cone_edges", env.cone_edges)?;
         let face = resolve_face(&object, "start", spec.start.face, spec.start.down)?;
         let start = Placement::resting(
             &object,

@@ -81,8 +81,8 @@ pub fn sweep(
             Ok(SweepRow {
                 angle_deg: tidy(inst.angle.to_degrees()),
                 modes: best.map(|c| c.modes.clone()),
-                commanded_normal_forces: best.and_then(|c| c.forces.clone()),
-                stability: best.and_then(|c| c.stability),
+                commanded_normal_forces: best.and_then(|c| c.forces().map(<[_]>::to_vec)),
+                stability: best.and_then(|c| c.stability()),
             })
         })
         .collect::<Result<Vec<_>>>()?;

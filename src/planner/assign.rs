@@ -4,8 +4,8 @@
 //! switches are free: the largest sum of stability values, sums within a relative 1e-7 being equal;
 //! then the fewest switches).
 
-use crate::modes::Mode;
-use crate::placement::{Choice, FingerSet};
+use crate::modes::{Mode, ModeChoice};
+use crate::placement::FingerSet;
 use crate::states::Motion;
 use crate::states::{Instant, Placement};
 
@@ -25,7 +25,7 @@ pub struct PlannedMotion {
     /// The finger set in effect.
     pub fingers: FingerSet,
     /// The mode vector used at each instant.
-    pub choices: Vec<Choice>,
+    pub choices: Vec<ModeChoice>,
     /// Motion cost.
     pub motion_cost: f64,
     /// Other cost (relocation).
@@ -56,7 +56,7 @@ pub struct SegmentMotion<'a> {
     /// Other cost.
     pub extra_cost: f64,
     /// `choices[s][i]`: the admissible vectors of set `s` (of the segment) at instant `i`.
-    pub choices: Vec<Vec<&'a [Choice]>>,
+    pub choices: Vec<Vec<&'a [ModeChoice]>>,
 }
 
 /// A run of motions with one finger set (between relocations).
@@ -78,7 +78,7 @@ pub fn assign(segments: &[Segment], switch_cost: f64) -> Option<PlannedPath> {
     struct Layer<'a> {
         segment: usize,
         motion: usize,
-        options: Vec<(usize, usize, &'a Choice)>,
+        options: Vec<(usize, usize, &'a ModeChoice)>,
     }
     let mut layers: Vec<Layer> = Vec::new();
     for (si, seg) in segments.iter().enumerate() {

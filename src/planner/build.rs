@@ -9,7 +9,7 @@ use super::search::SearchResult;
 use super::task::Task;
 use crate::io::SceneSpec;
 use crate::plan::{
-    AnalysisRecord, MotionParams, NoPlanRecord, Plan, PlanStatus, StepList, clean_scene,
+    AnalysisRecord, MotionParams, NoPlanRecord, Plan, PlanStatus, StepList, Totals, clean_scene,
     motion_records,
 };
 use crate::states::FingerPlacement;
@@ -35,17 +35,12 @@ pub fn plan_of(
         before = fingers.clone();
         for ((inst, choice), record) in m.instants.iter().zip(&m.choices).zip(records) {
             let scene = inst.scene(&task.object, &fingers, &task.params)?;
-            let best = (
-                choice.modes.clone(),
-                choice.forces.clone(),
-                choice.stability,
-            );
             steps.push(
                 inst,
                 record,
                 &fingers,
                 clean_scene(SceneSpec::from(&scene)),
-                Some(best),
+                Some(choice.clone()),
             );
         }
     }
@@ -66,10 +61,12 @@ pub fn plan_of(
                 task.relocation_cost,
             )
         },
-        cost,
-        expanded,
-        lp_solves,
-        seconds,
+        Totals {
+            cost,
+            expanded,
+            lp_solves,
+            seconds,
+        },
     ))
 }
 
@@ -77,12 +74,12 @@ pub fn plan_of(
 pub fn build_plan(task: &Task, result: &SearchResult, seconds: f64) -> crate::error::Result<Plan> {
     let mut plan = plan_of(
         task,
-        result.path.as_ref(),
+        result.found.as_ref().map(|f| &f.path),
         result.stats.expanded,
         result.stats.lp_solves,
         seconds,
     )?;
-    if result.path.is_some() {
+    if result.found.is_some() {
         plan.summary.cost_lower_bound = result.lower_bound.map(crate::numeric::tidy);
     } else if let Some(stop) = &result.stop {
         plan.summary.no_plan = Some(NoPlanRecord {
@@ -102,7 +99,7 @@ pub fn build_plan(task: &Task, result: &SearchResult, seconds: f64) -> crate::er
 pub fn to_dot(task: &Task, result: &SearchResult) -> String {
     let n = result.nodes.len();
     let mut on_path = vec![false; n];
-    let mut cur = result.goal;
+    let mut cur = result.found.as_ref().map(|f| f.goal);
     while let Some(i) = cur {
         on_path[i] = true;
         cur = result.nodes[i].parent;

@@ -13,7 +13,8 @@ use super::stop::{Budget, StopReason};
 use super::task::Task;
 use crate::error::Result;
 use crate::modes::Mode;
-use crate::placement::{Choice, Combinations, FingerSet, MotionKey, certify};
+use crate::modes::ModeChoice;
+use crate::placement::{Combinations, FingerSet, MotionKey, certify};
 use crate::states::Motion;
 use crate::states::{FingerPlacement, Instant};
 
@@ -51,7 +52,10 @@ fn combinations(n: usize, k: usize) -> Vec<FingerSet> {
 }
 
 /// Per final mode vector of a motion with `set`, the fewest switches from `start` and the choices.
-fn best_per_final(layers: &[Vec<Choice>], start: &Option<Vec<Mode>>) -> Vec<(usize, Vec<Choice>)> {
+fn best_per_final(
+    layers: &[Vec<ModeChoice>],
+    start: &Option<Vec<Mode>>,
+) -> Vec<(usize, Vec<ModeChoice>)> {
     let mut best: Vec<(usize, f64, Vec<usize>)> = layers[0]
         .iter()
         .enumerate()
@@ -100,7 +104,7 @@ pub fn plan_exhaustive(
     let clock = std::time::Instant::now();
     let lattice = Lattice::new(task);
     let sets = combinations(task.candidates.len(), task.finger_count);
-    let mut cache: HashMap<(MotionKey, FingerSet), Option<Vec<Vec<Choice>>>> = HashMap::new();
+    let mut cache: HashMap<(MotionKey, FingerSet), Option<Vec<Vec<ModeChoice>>>> = HashMap::new();
     let mut stats = SearchStats::default();
     let mut nodes: Vec<Node> = Vec::new();
     let mut heap = BinaryHeap::new();
@@ -127,7 +131,7 @@ pub fn plan_exhaustive(
     let mut choices_of = |instants: &[Instant],
                           set: &FingerSet,
                           stats: &mut SearchStats|
-     -> Result<Option<Vec<Vec<Choice>>>> {
+     -> Result<Option<Vec<Vec<ModeChoice>>>> {
         let key = (MotionKey::of(instants), set.clone());
         if let Some(c) = cache.get(&key) {
             return Ok(c.clone());

@@ -17,15 +17,17 @@ mod stop;
 mod task;
 
 pub use assign::{PlannedMotion, PlannedPath, mode_switches};
-pub use build::{build_plan, plan_of, to_dot};
+pub use build::{build_plan, to_dot};
 pub use diagnosis::{Diagnosis, Limitation};
 pub use edge::EdgeRecord;
 pub use exhaustive::{EXHAUSTIVE_MAX_EXPANSIONS, ExhaustiveResult, plan_exhaustive, plan_switches};
 pub use face_graph::{FaceGraph, Tumble};
-pub use heuristic::{Coverage, Heuristic};
+pub use heuristic::Heuristic;
 pub use lattice::{KEY_RESOLUTION, Lattice, MotionEdge, ObjectState, wrap};
 pub use rejection::{Rejection, SearchStats};
-pub use search::{ASSIGN_SETS, MAX_EDGES, Node, Search, SearchResult, WEIGHT, WEIGHTED_AFTER};
+pub use search::{
+    ASSIGN_SETS, Found, MAX_EDGES, Node, Search, SearchResult, WEIGHT, WEIGHTED_AFTER,
+};
 pub use stop::{Budget, StopKind, StopReason};
 pub use task::{Goal, Primitives, Task};
 

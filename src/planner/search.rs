@@ -95,14 +95,22 @@ struct Tentative {
     end: ObjectState,
 }
 
+/// What a heap entry stands for.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Item {
+    /// An edge pushed with its optimistic cost, checked when popped (index into the tentatives).
+    Tentative(usize),
+    /// A checked node (index into the nodes).
+    Node(usize),
+}
+
 #[derive(PartialEq)]
 struct Entry {
     f: f64,
     g: f64,
     h: f64,
     tick: u64,
-    tentative: bool,
-    index: usize,
+    item: Item,
 }
 
 /// `f` to 1e-9: values that differ only by rounding are ties.
@@ -132,10 +140,8 @@ impl PartialOrd for Entry {
 pub struct SearchResult {
     /// All checked nodes (the explored graph).
     pub nodes: Vec<Node>,
-    /// The terminal node of the plan, if one was found.
-    pub goal: Option<usize>,
-    /// The plan: fingers and modes along the path.
-    pub path: Option<PlannedPath>,
+    /// The plan, if one was found.
+    pub found: Option<Found>,
     /// A lower bound of the optimal cost: the motion + relocation cost of the first goal reached,
     /// divided by `weight`.
     pub lower_bound: Option<f64>,
@@ -150,6 +156,68 @@ pub struct SearchResult {
     pub closest: Option<ClosestRecord>,
     /// What blocked the search, when there is no plan.
     pub diagnosis: Option<Diagnosis>,
+}
+
+/// A plan the search found.
+#[derive(Debug)]
+pub struct Found {
+    /// Its terminal node.
+    pub goal: usize,
+    /// Fingers and modes along the path.
+    pub path: PlannedPath,
+}
+
+/// The search's growing state: the explored graph, the open list and what was found so far.
+#[derive(Default)]
+struct Frontier {
+    nodes: Vec<Node>,
+    tentatives: Vec<Tentative>,
+    heap: BinaryHeap<Entry>,
+    tick: u64,
+    /// The heuristic's weight: 1, or [`WEIGHT`] once the search went weighted.
+    weight: f64,
+    /// The cheapest plan so far.
+    best: Option<Found>,
+    /// The motion + relocation cost of the first goal the whole-lattice phase popped.
+    first_goal: Option<f64>,
+    /// The least unweighted `f` left unexpanded when the whole-lattice phase stopped.
+    open_bound: Option<f64>,
+    /// Tentatives that no finger set could do (for the diagnosis).
+    rejected: Vec<usize>,
+    /// The checked state with the least cost-to-go bound, and that bound.
+    closest: Option<(f64, usize)>,
+    stats: SearchStats,
+}
+
+impl Frontier {
+    /// Push `item` with cost so far `g` and cost-to-go bound `h`.
+    fn push(&mut self, g: f64, h: f64, item: Item) {
+        self.heap.push(Entry {
+            f: g + self.weight * h,
+            g,
+            h,
+            tick: self.tick,
+            item,
+        });
+        self.tick += 1;
+    }
+
+    fn best_cost(&self) -> Option<f64> {
+        self.best.as_ref().map(|b| b.path.cost)
+    }
+
+    /// From now on the priority is `g + WEIGHT h` (see the module docs).
+    fn go_weighted(&mut self) {
+        self.weight = WEIGHT;
+        let w = self.weight;
+        self.heap = std::mem::take(&mut self.heap)
+            .into_iter()
+            .map(|e| Entry {
+                f: e.g + w * e.h,
+                ..e
+            })
+            .collect();
+    }
 }
 
 /// The planner's search engine for one task.
@@ -243,31 +311,25 @@ impl<'a> Search<'a> {
         }
     }
 
-    /// The lower bound stated with a plan of cost `best`: the motion + relocation cost of the first
-    /// goal the whole-lattice phase popped; when it popped none (the skeleton's plan stood), the
-    /// least unweighted `f` it left unexpanded (no unfound plan costs less), at most `best`.
+    /// The lower bound stated with the plan found: the motion + relocation cost of the first goal
+    /// the whole-lattice phase popped; when it popped none (the skeleton's plan stood), the least
+    /// unweighted `f` it left unexpanded (no unfound plan costs less), at most the plan's cost.
     /// Divided by the weight once the search went weighted.
-    fn stated_bound(
-        &self,
-        first_goal: Option<f64>,
-        open_bound: Option<f64>,
-        heap: &BinaryHeap<Entry>,
-        best: Option<f64>,
-        weight: f64,
-    ) -> Option<f64> {
-        let best = best?;
-        let b = match first_goal {
+    fn stated_bound(fr: &Frontier) -> Option<f64> {
+        let best = fr.best_cost()?;
+        let b = match fr.first_goal {
             Some(g) => g,
             None => {
-                let open = heap
+                let open = fr
+                    .heap
                     .iter()
                     .map(|e| e.g + e.h)
-                    .chain(open_bound)
+                    .chain(fr.open_bound)
                     .fold(f64::INFINITY, f64::min);
                 open.min(best)
             }
         };
-        Some(b / weight)
+        Some(b / fr.weight)
     }
 
     /// The progress record of state `s` whose cost-to-go bound is `h`.
@@ -590,20 +652,12 @@ impl<'a> Search<'a> {
 
     /// Run the search. `progress` is called after every expansion with the expansion count.
     pub fn run(&mut self, progress: &mut dyn FnMut(usize)) -> Result<SearchResult> {
-        let task = self.task;
-        let mut stats = SearchStats::default();
-        let mut nodes: Vec<Node> = Vec::new();
-        let mut tentatives: Vec<Tentative> = Vec::new();
-        let mut heap = BinaryHeap::new();
-        let mut tick = 0u64;
-        let mut best: Option<(usize, PlannedPath)> = None;
-        let mut lower_bound = None;
-        let mut stop: Option<StopReason> = None;
-        let mut weight = 1.0;
-        let mut rejected: Vec<usize> = Vec::new();
-        let mut closest: Option<(f64, usize)> = None;
+        let mut fr = Frontier {
+            weight: 1.0,
+            ..Frontier::default()
+        };
         let start = self.lattice.start();
-        let proof = self.prove_unreachable(&mut stats)?;
+        let proof = self.prove_unreachable(&mut fr.stats)?;
         let h0 = self.h(&start);
         let proof = proof.or_else(|| {
             (!h0.is_finite()).then(|| {
@@ -616,21 +670,10 @@ impl<'a> Search<'a> {
             })
         });
         if let Some((why, diagnosis)) = proof {
-            stats.placement = self.placer.stats().clone();
-            stats.lp_solves = stats.placement.lp_solves;
-            return Ok(SearchResult {
-                nodes: Vec::new(),
-                goal: None,
-                path: None,
-                lower_bound: None,
-                weight: 1.0,
-                stats,
-                stop: Some(StopReason::Infeasible(why)),
-                closest: None,
-                diagnosis,
-            });
+            self.count_placement(&mut fr.stats);
+            return Ok(self.finish(fr, Some(StopReason::Infeasible(why)), diagnosis));
         }
-        nodes.push(Node {
+        fr.nodes.push(Node {
             state: start,
             g: 0.0,
             parent: None,
@@ -642,214 +685,238 @@ impl<'a> Search<'a> {
         // The skeleton first (a plan to beat, found in few expansions when the route is the face
         // graph's), then the whole lattice, pruned by that plan's cost. Without tumbles, slides or
         // rotations there is no skeleton.
-        let p = task.primitives;
-        let phases: &[bool] = if (p.tumble || p.slide || p.rotate) && self.heuristic {
-            &[true, false]
+        let p = self.task.primitives;
+        let phases: &[Phase] = if (p.tumble || p.slide || p.rotate) && self.heuristic {
+            &[Phase::Skeleton, Phase::Lattice]
         } else {
-            &[false]
+            &[Phase::Lattice]
         };
-        // The least unweighted f left unexpanded when the whole-lattice phase stopped.
-        let mut open_bound: Option<f64> = None;
-        'phases: for &skeleton in phases {
-            heap.clear();
-            let mut seen = Dominance::default();
-            let mut closed = Dominance::default();
-            heap.push(Entry {
-                f: h0,
-                g: 0.0,
-                h: h0,
-                tick,
-                tentative: false,
-                index: 0,
-            });
-            tick += 1;
-            let mut phase_expanded = 0usize;
-            while let Some(entry) = heap.pop() {
-                if let Some((_, p)) = &best
-                    && entry.f >= p.cost - 1e-12
-                {
-                    if !skeleton {
-                        open_bound = Some(entry.g + entry.h);
-                    }
-                    break;
-                }
-                if let Some(b) = self.placer_budget() {
-                    stop = Some(StopReason::Budget(b));
-                    break 'phases;
-                }
-                if entry.tentative {
-                    let t = &tentatives[entry.index];
-                    let (parent, edge, end) = (t.parent, t.edge.clone(), t.end.clone());
-                    let Some((constraints, witness)) =
-                        self.check(&nodes[parent], &edge, &mut stats)?
-                    else {
-                        rejected.push(entry.index);
-                        continue;
-                    };
-                    let terminal = edge.motion == Motion::Rest;
-                    let g = nodes[parent].g + edge.motion_cost + edge.extra_cost;
-                    let constraints = Rc::new(constraints);
-                    if !seen.admit((end.key(), terminal), &constraints, g) {
-                        continue;
-                    }
-                    let h = if terminal { 0.0 } else { self.h(&end) };
-                    if !h.is_finite() {
-                        continue;
-                    }
-                    if !terminal && closest.is_none_or(|(b, _)| h < b - 1e-12) {
-                        closest = Some((h, nodes.len()));
-                    }
-                    nodes.push(Node {
-                        state: end,
-                        g,
-                        parent: Some(parent),
-                        edge: Some(edge),
-                        constraints,
-                        witness: Some(witness),
-                        terminal,
-                    });
-                    heap.push(Entry {
-                        f: g + weight * h,
-                        g,
-                        h,
-                        tick,
-                        tentative: false,
-                        index: nodes.len() - 1,
-                    });
-                    tick += 1;
-                    continue;
-                }
-                let index = entry.index;
-                if nodes[index].terminal {
-                    if !skeleton {
-                        lower_bound.get_or_insert(nodes[index].g);
-                    }
-                    if let Some(p) = self.complete(&nodes, index)?
-                        && best.as_ref().is_none_or(|(_, b)| p.cost < b.cost - 1e-12)
-                    {
-                        best = Some((index, p));
-                    }
-                    continue;
-                }
-                let n = &nodes[index];
-                if !closed.admit((n.state.key(), false), &n.constraints, n.g) {
-                    continue;
-                }
-                if stats.expanded >= task.max_expansions {
-                    stop = Some(StopReason::Budget(Budget::Expansions(task.max_expansions)));
-                    if !skeleton {
-                        open_bound = Some(entry.g + entry.h);
-                    }
-                    break 'phases;
-                }
-                if tentatives.len() >= MAX_EDGES {
-                    stop = Some(StopReason::Budget(Budget::Motions(MAX_EDGES)));
-                    break 'phases;
-                }
-                if skeleton && phase_expanded >= SKELETON_EXPANSIONS {
-                    break;
-                }
-                if !skeleton && best.is_some() && phase_expanded >= IMPROVE_EXPANSIONS {
-                    // A plan to beat exists: stop improving it, stating the least f left open.
-                    open_bound = Some(entry.g + entry.h);
-                    break;
-                }
-                stats.expanded += 1;
-                phase_expanded += 1;
-                progress(stats.expanded);
-                if !skeleton && phase_expanded == WEIGHTED_AFTER && best.is_none() && self.heuristic
-                {
-                    // Not found among the cheapest: go on as weighted A* (see the module docs).
-                    weight = WEIGHT;
-                    heap = heap
-                        .into_iter()
-                        .map(|e| Entry {
-                            f: e.g + weight * e.h,
-                            ..e
-                        })
-                        .collect();
-                }
-                let placed = nodes[index].witness.is_some();
-                let g = nodes[index].g;
-                let successors = if skeleton {
-                    self.lattice
-                        .skeleton_successors(&nodes[index].state, placed, &mut stats)
-                } else {
-                    self.lattice
-                        .successors(&nodes[index].state, placed, &mut stats)
-                };
-                for e in successors {
-                    let h = self.h(&e.end);
-                    if !h.is_finite() {
-                        continue;
-                    }
-                    let f = g + e.motion_cost + e.extra_cost + weight * h;
-                    let motion_id = self.placer.motion(&e.instants);
-                    tentatives.push(Tentative {
-                        parent: index,
-                        end: e.end,
-                        edge: Rc::new(EdgeRecord {
-                            motion: e.motion,
-                            motion_id,
-                            motion_cost: e.motion_cost,
-                            extra_cost: e.extra_cost,
-                        }),
-                    });
-                    heap.push(Entry {
-                        f,
-                        g: g + e.motion_cost + e.extra_cost,
-                        h,
-                        tick,
-                        tentative: true,
-                        index: tentatives.len() - 1,
-                    });
-                    tick += 1;
-                }
+        let mut stop = None;
+        for &phase in phases {
+            stop = self.run_phase(&mut fr, phase, h0, progress)?;
+            if stop.is_some() {
+                break;
             }
         }
-        if best.is_none() && stop.is_none() {
+        if fr.best.is_none() && stop.is_none() {
             stop = Some(StopReason::Infeasible(
                 "every reachable state was explored: no finger set (or sequence of sets with \
                  relocations) makes any route to the goal stable"
                     .into(),
             ));
         }
-        stats.placement = self.placer.stats().clone();
-        stats.lp_solves = stats.placement.lp_solves;
-        let diagnosis = if best.is_none() {
-            self.blocked_motion(&tentatives, &rejected)?
-                .map(|t| {
-                    let instants = self
-                        .lattice
-                        .instants(&nodes[t.parent].state, &t.edge.motion)?;
-                    diagnose(
-                        task,
-                        &mut self.placer,
-                        &nodes[t.parent].state,
-                        &t.edge,
-                        &instants,
-                    )
-                })
-                .transpose()?
+        // The counters are the search's; the diagnosis' own work is not counted.
+        self.count_placement(&mut fr.stats);
+        let diagnosis = if fr.best.is_none() {
+            self.diagnose_search(&fr)?
         } else {
             None
         };
-        let closest = closest.map(|(h, i)| self.closest_record(&nodes[i].state, h));
-        let best_cost = best.as_ref().map(|(_, p)| p.cost);
-        let (goal, path) = match best {
-            Some((g, p)) => (Some(g), Some(p)),
-            None => (None, None),
+        Ok(self.finish(fr, stop, diagnosis))
+    }
+
+    /// One phase of the search from the root; `Some` when a budget ends the whole search.
+    fn run_phase(
+        &mut self,
+        fr: &mut Frontier,
+        phase: Phase,
+        h0: f64,
+        progress: &mut dyn FnMut(usize),
+    ) -> Result<Option<StopReason>> {
+        let lattice_phase = phase == Phase::Lattice;
+        fr.heap.clear();
+        let mut seen = Dominance::default();
+        let mut closed = Dominance::default();
+        fr.push(0.0, h0, Item::Node(0));
+        let mut expanded = 0usize;
+        while let Some(entry) = fr.heap.pop() {
+            if fr.best_cost().is_some_and(|c| entry.f >= c - 1e-12) {
+                if lattice_phase {
+                    fr.open_bound = Some(entry.g + entry.h);
+                }
+                return Ok(None);
+            }
+            if let Some(b) = self.placer_budget() {
+                return Ok(Some(StopReason::Budget(b)));
+            }
+            let index = match entry.item {
+                Item::Tentative(t) => {
+                    self.accept(fr, &mut seen, t)?;
+                    continue;
+                }
+                Item::Node(i) if fr.nodes[i].terminal => {
+                    self.reach_goal(fr, i, lattice_phase)?;
+                    continue;
+                }
+                Item::Node(i) => i,
+            };
+            let n = &fr.nodes[index];
+            if !closed.admit((n.state.key(), false), &n.constraints, n.g) {
+                continue;
+            }
+            if fr.stats.expanded >= self.task.max_expansions {
+                if lattice_phase {
+                    fr.open_bound = Some(entry.g + entry.h);
+                }
+                return Ok(Some(StopReason::Budget(Budget::Expansions(
+                    self.task.max_expansions,
+                ))));
+            }
+            if fr.tentatives.len() >= MAX_EDGES {
+                return Ok(Some(StopReason::Budget(Budget::Motions(MAX_EDGES))));
+            }
+            if phase == Phase::Skeleton && expanded >= SKELETON_EXPANSIONS {
+                return Ok(None);
+            }
+            if lattice_phase && fr.best.is_some() && expanded >= IMPROVE_EXPANSIONS {
+                // A plan to beat exists: stop improving it, stating the least f left open.
+                fr.open_bound = Some(entry.g + entry.h);
+                return Ok(None);
+            }
+            fr.stats.expanded += 1;
+            expanded += 1;
+            progress(fr.stats.expanded);
+            if lattice_phase && expanded == WEIGHTED_AFTER && fr.best.is_none() && self.heuristic {
+                fr.go_weighted();
+            }
+            self.expand(fr, index, phase);
+        }
+        Ok(None)
+    }
+
+    /// Push the successors of node `index` as tentatives.
+    fn expand(&mut self, fr: &mut Frontier, index: usize, phase: Phase) {
+        let node = &fr.nodes[index];
+        let placed = node.witness.is_some();
+        let g = node.g;
+        let successors = match phase {
+            Phase::Skeleton => self
+                .lattice
+                .skeleton_successors(&node.state, placed, &mut fr.stats),
+            Phase::Lattice => self.lattice.successors(&node.state, placed, &mut fr.stats),
         };
-        Ok(SearchResult {
-            nodes,
-            goal,
-            path,
-            lower_bound: self.stated_bound(lower_bound, open_bound, &heap, best_cost, weight),
-            weight,
-            stats,
+        for e in successors {
+            let h = self.h(&e.end);
+            if !h.is_finite() {
+                continue;
+            }
+            let motion_id = self.placer.motion(&e.instants);
+            fr.tentatives.push(Tentative {
+                parent: index,
+                end: e.end,
+                edge: Rc::new(EdgeRecord {
+                    motion: e.motion,
+                    motion_id,
+                    motion_cost: e.motion_cost,
+                    extra_cost: e.extra_cost,
+                }),
+            });
+            let t = fr.tentatives.len() - 1;
+            fr.push(g + e.motion_cost + e.extra_cost, h, Item::Tentative(t));
+        }
+    }
+
+    /// Check the popped tentative `t`; a motion some finger set can do becomes a node.
+    fn accept(&mut self, fr: &mut Frontier, seen: &mut Dominance, t: usize) -> Result<()> {
+        let (parent, edge, end) = {
+            let t = &fr.tentatives[t];
+            (t.parent, t.edge.clone(), t.end.clone())
+        };
+        let Some((constraints, witness)) = self.check(&fr.nodes[parent], &edge, &mut fr.stats)?
+        else {
+            fr.rejected.push(t);
+            return Ok(());
+        };
+        let terminal = edge.motion == Motion::Rest;
+        let g = fr.nodes[parent].g + edge.motion_cost + edge.extra_cost;
+        let constraints = Rc::new(constraints);
+        if !seen.admit((end.key(), terminal), &constraints, g) {
+            return Ok(());
+        }
+        let h = if terminal { 0.0 } else { self.h(&end) };
+        if !h.is_finite() {
+            return Ok(());
+        }
+        if !terminal && fr.closest.is_none_or(|(b, _)| h < b - 1e-12) {
+            fr.closest = Some((h, fr.nodes.len()));
+        }
+        fr.nodes.push(Node {
+            state: end,
+            g,
+            parent: Some(parent),
+            edge: Some(edge),
+            constraints,
+            witness: Some(witness),
+            terminal,
+        });
+        fr.push(g, h, Item::Node(fr.nodes.len() - 1));
+        Ok(())
+    }
+
+    /// A terminal node popped: complete it with fingers and modes; keep it if it is cheaper.
+    fn reach_goal(&mut self, fr: &mut Frontier, index: usize, lattice_phase: bool) -> Result<()> {
+        if lattice_phase {
+            fr.first_goal.get_or_insert(fr.nodes[index].g);
+        }
+        if let Some(path) = self.complete(&fr.nodes, index)?
+            && fr.best_cost().is_none_or(|c| path.cost < c - 1e-12)
+        {
+            fr.best = Some(Found { goal: index, path });
+        }
+        Ok(())
+    }
+
+    /// The diagnosis of a search without a plan: the first rejected motion no set can do alone.
+    fn diagnose_search(&mut self, fr: &Frontier) -> Result<Option<Diagnosis>> {
+        let Some(t) = self.blocked_motion(&fr.tentatives, &fr.rejected)? else {
+            return Ok(None);
+        };
+        let from = &fr.nodes[t.parent].state;
+        let instants = self.lattice.instants(from, &t.edge.motion)?;
+        Ok(Some(diagnose(
+            self.task,
+            &mut self.placer,
+            from,
+            &t.edge,
+            &instants,
+        )?))
+    }
+
+    /// Copy the placement module's counters into `stats`.
+    fn count_placement(&self, stats: &mut SearchStats) {
+        stats.placement = self.placer.stats().clone();
+        stats.lp_solves = stats.placement.lp_solves;
+    }
+
+    /// The result of the search that ended with `stop`.
+    fn finish(
+        &self,
+        fr: Frontier,
+        stop: Option<StopReason>,
+        diagnosis: Option<Diagnosis>,
+    ) -> SearchResult {
+        let closest = fr
+            .closest
+            .map(|(h, i)| self.closest_record(&fr.nodes[i].state, h));
+        let lower_bound = Self::stated_bound(&fr);
+        SearchResult {
+            nodes: fr.nodes,
+            found: fr.best,
+            lower_bound,
+            weight: fr.weight,
+            stats: fr.stats,
             stop,
             closest,
             diagnosis,
-        })
+        }
     }
+}
+
+/// The two phases of a search (see the module docs).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Phase {
+    /// Tumbles, direct motions and relocations only, at most [`SKELETON_EXPANSIONS`].
+    Skeleton,
+    /// The whole lattice, pruned by the skeleton's plan.
+    Lattice,
 }

@@ -161,22 +161,9 @@ impl Task {
             .map_err(|e| Error::invalid("object.model", e.to_string()))?;
         let p = &spec.planner;
         let workspace = crate::states::table_reach(&object);
-        let params = ContactParams {
-            gravity: in_range(
-                "environment.gravity",
-                spec.environment.gravity,
-                0.0,
-                1000.0,
-                "m/s^2",
-            )?,
-            table_friction: nonneg("environment.friction", spec.environment.friction)?,
-            finger_friction: nonneg("fingers.friction", spec.fingers.friction)?,
-            max_normal_force: nonneg("fingers.max_normal_force", spec.fingers.max_normal_force)?,
-            cone_edges: crate::validate::cone_edges(
-                "environment.cone_edges",
-                spec.environment.cone_edges,
-            )?,
-        };
+        let params = spec
+            .environment
+            .contact_params(spec.fingers.friction, spec.fingers.max_normal_force)?;
         let f = &spec.fingers;
         if f.count == 0 || f.count > 4 {
             return Err(Error::invalid(

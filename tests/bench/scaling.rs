@@ -128,9 +128,9 @@ fn main() {
                 let r = Search::new(&task).run(&mut |_| {}).unwrap();
                 let seconds = t.elapsed().as_secs_f64();
                 let cost = r
-                    .path
+                    .found
                     .as_ref()
-                    .map_or("-".to_string(), |p| format!("{:.4}", p.cost));
+                    .map_or("-".to_string(), |f| format!("{:.4}", f.path.cost));
                 let lattice = Lattice::new(&task)
                     .optimum(200_000)
                     .map_or("-".to_string(), |c| format!("{c:.4}"));
