@@ -26,6 +26,10 @@ Models written:
 - ``cylinder.urdf``: one link whose collision geometry is ``<cylinder radius="0.05"
   length="0.2"/>``, with an ``<inertial>`` of 0.5 kg and the solid cylinder's inertia
   (ixx = iyy = m (3 r^2 + l^2) / 12, izz = m r^2 / 2).
+- Meshes as users have them: ``t_block.obj`` (a T lying flat, non-convex), ``mug.obj`` (a 24-gon
+  body with a solid handle block, non-convex), ``hollow_box.obj`` (a closed box with a cubic
+  cavity: two shells), ``sphere_jittered.obj`` (a 40 x 30 UV sphere with +-1% radii, seeded),
+  ``sheet_300x200x2.obj`` (a 2 mm sheet), ``cylinder_2000.obj`` (a 2000-sided prism).
 """
 
 import itertools
@@ -76,6 +80,10 @@ def recentre(verts, tris):
     vol, com = centre_of_mass(verts, tris)
     assert vol > 0, "mesh is wound inside out"
     return [sub(v, com) for v in verts]
+
+
+def recentre_pair(verts, tris):
+    return recentre(verts, tris), tris
 
 
 def check_closed(tris):
@@ -225,6 +233,100 @@ def tetrahedron(edge):
     return verts, tris
 
 
+# ---------------------------------------------------------------------------------------------
+# non-convex and finely tessellated solids
+
+def ear_clip(poly):
+    """Triangles (counter-clockwise) of a simple counter-clockwise polygon, by ear clipping."""
+    idx = list(range(len(poly)))
+    tris = []
+
+    def area2(a, b, c):
+        return (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])
+
+    while len(idx) > 3:
+        for k in range(len(idx)):
+            i, j, l = idx[k - 1], idx[k], idx[(k + 1) % len(idx)]
+            a, b, c = poly[i], poly[j], poly[l]
+            if area2(a, b, c) <= 1e-15:
+                continue
+            inside = any(
+                area2(a, b, poly[m]) >= 0 and area2(b, c, poly[m]) >= 0 and area2(c, a, poly[m]) >= 0
+                for m in idx if m not in (i, j, l))
+            if not inside:
+                tris.append((i, j, l))
+                idx.pop(k)
+                break
+        else:
+            raise ValueError("polygon is not simple")
+    tris.append(tuple(idx))
+    return tris
+
+
+def extrude(poly, height):
+    """A closed solid: the simple counter-clockwise polygon `poly` (x, y) extruded along z."""
+    n = len(poly)
+    verts = [(x, y, 0.0) for x, y in poly] + [(x, y, height) for x, y in poly]
+    tris = []
+    for a, b, c in ear_clip(poly):
+        tris.append((a, c, b))               # bottom, seen from below
+        tris.append((n + a, n + b, n + c))   # top
+    for k in range(n):
+        a, b = k, (k + 1) % n
+        tris.append((a, b, n + b))
+        tris.append((a, n + b, n + a))
+    return verts, tris
+
+
+def hollow_box(outer, wall):
+    """A closed box with a closed box-shaped cavity (two shells, the inner one wound inwards)."""
+    v, t = box(outer, outer, outer)
+    inner = outer - 2 * wall
+    vi, ti = box(inner, inner, inner)
+    n = len(v)
+    return v + vi, t + [(n + a, n + c, n + b) for a, b, c in ti]
+
+
+def uv_sphere(radius, sectors, rings, jitter, seed):
+    """A closed UV sphere; each vertex's radius varied by up to +-jitter/2 (seeded)."""
+    rng = random.Random(seed)
+    verts = [(0.0, 0.0, radius)]
+    for i in range(1, rings):
+        th = math.pi * i / rings
+        for j in range(sectors):
+            ph = 2 * math.pi * j / sectors
+            r = radius * (1 + jitter * (rng.random() - 0.5))
+            verts.append((r * math.sin(th) * math.cos(ph), r * math.sin(th) * math.sin(ph), r * math.cos(th)))
+    verts.append((0.0, 0.0, -radius))
+    south = len(verts) - 1
+    tris = [(0, 1 + j, 1 + (j + 1) % sectors) for j in range(sectors)]
+    for i in range(rings - 2):
+        for j in range(sectors):
+            a, b = 1 + i * sectors + j, 1 + i * sectors + (j + 1) % sectors
+            tris.append((a, a + sectors, b + sectors))
+            tris.append((a, b + sectors, b))
+    last = 1 + (rings - 2) * sectors
+    tris += [(south, last + (j + 1) % sectors, last + j) for j in range(sectors)]
+    return verts, tris
+
+
+def mug(radius, height, sides, handle):
+    """A cylinder-like body (a `sides`-gon) with a solid handle block on +x, extruded along z."""
+    hw, hl = handle
+    poly = []
+    for k in range(sides):
+        a = 2 * math.pi * k / sides
+        x, y = radius * math.cos(a), radius * math.sin(a)
+        poly.append((x, y))
+    # Replace the arc near +x by the handle: the polygon runs counter-clockwise from angle 0.
+    keep = [p for p in poly if not (p[0] > 0 and abs(p[1]) < hw / 2)]
+    start = next(i for i, p in enumerate(keep) if p[1] > 0)
+    keep = keep[start:] + keep[:start]
+    x0 = math.sqrt(radius ** 2 - (hw / 2) ** 2) * 0.98
+    outline = keep + [(x0, -hw / 2), (radius + hl, -hw / 2), (radius + hl, hw / 2), (x0, hw / 2)]
+    return extrude(outline, height)
+
+
 def cylinder_urdf(radius, length, mass):
     ixx = mass * (3 * radius ** 2 + length ** 2) / 12.0
     izz = mass * radius ** 2 / 2.0
@@ -272,6 +374,31 @@ def main():
     write_obj("tetrahedron.obj",
               "A regular tetrahedron of edge 0.2 m, base face down (outward normal -z), centred on\n"
               "its centre of mass.", v, t)
+    t_outline = [(-0.03, 0.0), (0.03, 0.0), (0.03, 0.1), (0.15, 0.1), (0.15, 0.16), (-0.15, 0.16),
+                 (-0.15, 0.1), (-0.03, 0.1)]
+    v, t = extrude(t_outline, 0.05)
+    write_obj("t_block.obj",
+              "A T-shaped block lying flat: a 0.3 x 0.06 m bar on a 0.06 x 0.1 m stem, 0.05 m thick\n"
+              "(non-convex: its hull bridges the gaps beside the stem); centred on its centre of mass.",
+              *recentre_pair(v, t))
+    v, t = mug(0.04, 0.1, 24, (0.02, 0.03))
+    write_obj("mug.obj",
+              "A mug-like solid: a 24-gon body of radius 0.04 m with a solid 0.02 x 0.03 m handle block,\n"
+              "0.1 m tall (non-convex beside the handle); centred on its centre of mass.", *recentre_pair(v, t))
+    v, t = hollow_box(0.2, 0.02)
+    write_obj("hollow_box.obj",
+              "A closed 0.2 m box with a 0.16 m cubic cavity (walls 0.02 m): hull and surface agree,\n"
+              "the mass is that of the walls; centred on its centre of mass.", *recentre_pair(v, t))
+    v, t = uv_sphere(0.08, 40, 30, 0.02, 2040)
+    write_obj("sphere_jittered.obj",
+              "A scanned-like ball: a 40 x 30 UV sphere of radius 0.08 m whose vertex radii vary by\n"
+              "+-1% (seed 2040); closed, slightly non-convex; centred on its centre of mass.", *recentre_pair(v, t))
+    v, t = box(0.3, 0.2, 0.002)
+    write_obj("sheet_300x200x2.obj", "A thin sheet, 0.3 x 0.2 x 0.002 m, centred on its centre of mass.", v, t)
+    v, t = prism(0.05, 0.1, 2000)
+    write_obj("cylinder_2000.obj",
+              "A finely tessellated cylinder: a 2000-sided prism, radius 0.05 m, length 0.1 m, axis\n"
+              "along z; centred on its centre of mass.", v, t)
     with open(os.path.join(HERE, "cylinder.urdf"), "w") as f:
         f.write(cylinder_urdf(0.05, 0.2, 0.5))
     print("wrote cylinder.urdf")

@@ -424,3 +424,286 @@ fn open_mesh_uses_its_hull_for_mass_properties() {
     assert!((o.mass.inertia[(2, 2)] - 2.0 / 3.0).abs() < 1e-9);
     assert!((o.mass.inertia[(0, 0)] - 5.0 / 12.0).abs() < 1e-9);
 }
+
+/// Writes a mesh as OBJ text.
+fn obj_text(v: &[[f64; 3]], t: &[[usize; 3]]) -> Vec<u8> {
+    let mut s = String::new();
+    for p in v {
+        s += &format!("v {} {} {}\n", p[0], p[1], p[2]);
+    }
+    for f in t {
+        s += &format!("f {} {} {}\n", f[0] + 1, f[1] + 1, f[2] + 1);
+    }
+    s.into_bytes()
+}
+
+/// A closed prism of `n` sides (radius `r`, length `l`, axis z).
+fn prism(n: usize, r: f64, l: f64) -> (Vec<[f64; 3]>, Vec<[usize; 3]>) {
+    let mut v = Vec::new();
+    for z in [-l / 2.0, l / 2.0] {
+        for k in 0..n {
+            let a = std::f64::consts::TAU * k as f64 / n as f64;
+            v.push([r * a.cos(), r * a.sin(), z]);
+        }
+    }
+    let mut t = Vec::new();
+    for k in 0..n {
+        let (a, b) = (k, (k + 1) % n);
+        t.push([a, b, n + b]);
+        t.push([a, n + b, n + a]);
+    }
+    for k in 1..n - 1 {
+        t.push([0, k + 1, k]);
+        t.push([n, n + k, n + k + 1]);
+    }
+    (v, t)
+}
+
+/// A closed UV sphere (`sectors` x `rings`), radii varied by `jitter` (relative, seeded).
+fn uv_sphere(sectors: usize, rings: usize, jitter: f64) -> (Vec<[f64; 3]>, Vec<[usize; 3]>) {
+    let mut rng = common::Rng(7);
+    let mut v = vec![[0.0, 0.0, 1.0]];
+    for i in 1..rings {
+        let th = std::f64::consts::PI * i as f64 / rings as f64;
+        for j in 0..sectors {
+            let ph = std::f64::consts::TAU * j as f64 / sectors as f64;
+            let r = 1.0 + jitter * (rng.below(1000) as f64 / 1000.0 - 0.5);
+            v.push([
+                r * th.sin() * ph.cos(),
+                r * th.sin() * ph.sin(),
+                r * th.cos(),
+            ]);
+        }
+    }
+    v.push([0.0, 0.0, -1.0]);
+    let s = v.len() - 1;
+    let mut t: Vec<[usize; 3]> = (0..sectors)
+        .map(|j| [0, 1 + j, 1 + (j + 1) % sectors])
+        .collect();
+    for i in 0..rings - 2 {
+        for j in 0..sectors {
+            let (a, b) = (1 + i * sectors + j, 1 + i * sectors + (j + 1) % sectors);
+            t.push([a, a + sectors, b + sectors]);
+            t.push([a, b + sectors, b]);
+        }
+    }
+    let last = 1 + (rings - 2) * sectors;
+    t.extend((0..sectors).map(|j| [s, last + (j + 1) % sectors, last + j]));
+    (v, t)
+}
+
+/// Meshes that used to be refused or to blow up load, with the faces they have: finely
+/// tessellated cylinders (n + 2 faces), a 2 m x 4 mm cone and a 2 mm sheet (thin solids), a
+/// 300 x 250 UV sphere (its poles kept), a jittered 100k-triangle ball, and near-coplanar
+/// triangles 0.0009 deg apart (merged or kept apart, never a refused face).
+#[test]
+fn hulls_of_meshes_as_users_have_them() {
+    for n in [400, 2000, 5000] {
+        let (v, t) = prism(n, 0.06, 0.25);
+        let p = temp(&format!("prism{n}.obj"), &obj_text(&v, &t));
+        let o = object_at(&p);
+        assert_eq!(o.hull.faces.len(), n + 2, "{n}-sided prism");
+        assert!(!o.hulled);
+    }
+    let mut cone: Vec<[f64; 3]> = (0..24)
+        .map(|k| {
+            let a = std::f64::consts::TAU * k as f64 / 24.0;
+            [a.cos(), a.sin(), 0.0]
+        })
+        .collect();
+    cone.extend([[0.0, 0.0, 0.004], [0.0, 0.0, 0.0]]);
+    let tris: Vec<[usize; 3]> = (0..24)
+        .flat_map(|k| [[k, (k + 1) % 24, 24], [(k + 1) % 24, k, 25]])
+        .collect();
+    let o = object_at(&temp("thin_cone.obj", &obj_text(&cone, &tris)));
+    assert_eq!(o.hull.faces.len(), 25, "24 sides and the base");
+    let o = object_at(&model("sheet_300x200x2.obj"));
+    assert_eq!(o.hull.faces.len(), 6);
+    let (v, t) = uv_sphere(300, 250, 0.0);
+    let o = object_at(&temp("uv_sphere.obj", &obj_text(&v, &t)));
+    assert!(
+        o.hull.vertices.len() >= 300 * 249,
+        "{}",
+        o.hull.vertices.len()
+    );
+    let (v, t) = uv_sphere(250, 201, 0.02);
+    assert!(t.len() >= 99_000);
+    let o = object_at(&temp("ball_100k.obj", &obj_text(&v, &t)));
+    assert!(
+        o.hull.volume() > 4.0 && o.hull.volume() < 4.3,
+        "{}",
+        o.hull.volume()
+    );
+    // A cube whose top face is folded by 5e-7 m at one corner (0.00006 deg).
+    let mut v: Vec<[f64; 3]> = (0..8)
+        .map(|i| {
+            [
+                (i & 1) as f64 - 0.5,
+                ((i >> 1) & 1) as f64 - 0.5,
+                ((i >> 2) & 1) as f64 - 0.5,
+            ]
+        })
+        .collect();
+    v[7][2] += 5e-7;
+    let t = [
+        [0, 2, 3],
+        [0, 3, 1],
+        [4, 5, 7],
+        [4, 7, 6],
+        [0, 1, 5],
+        [0, 5, 4],
+        [2, 6, 7],
+        [2, 7, 3],
+        [0, 4, 6],
+        [0, 6, 2],
+        [1, 3, 7],
+        [1, 7, 5],
+    ];
+    let o = object_at(&temp("folded_cube.obj", &obj_text(&v, &t)));
+    assert!(
+        (6..=7).contains(&o.hull.faces.len()),
+        "{}",
+        o.hull.faces.len()
+    );
+}
+
+fn object_at(p: &Path) -> RigidObject {
+    load_object(p, Some(MassSpec::Mass(1.0)))
+        .unwrap_or_else(|e| panic!("{}: {e}", p.display()))
+        .0
+}
+
+/// Non-convex meshes: fingers only where the real surface is. Generated candidates on the L, T and
+/// mug all have material under them, none on a hull face that bridges a gap; a given point there is
+/// an input error naming it; a plan whose finger is moved there fails `verify`.
+#[test]
+fn fingers_only_on_the_real_surface() {
+    for name in ["l_block.obj", "t_block.obj", "mug.obj", "hollow_box.obj"] {
+        let o = object(name, Some(MassSpec::Mass(1.0)));
+        let material = o.material.as_ref().expect("non-convex: material");
+        let empty: Vec<usize> = (0..o.hull.faces.len())
+            .filter(|&f| material.coverage(&o.hull, f) == 0.0)
+            .collect();
+        assert_eq!(
+            !empty.is_empty(),
+            name != "hollow_box.obj",
+            "{name}: {empty:?}"
+        );
+        for grid in 1..=4 {
+            let c = graspless::states::finger_candidates(&o, grid);
+            assert!(!c.is_empty());
+            for f in &c {
+                assert!(
+                    !empty.contains(&f.face),
+                    "{name}: candidate on an empty face"
+                );
+                assert!(o.has_material(f.face, &f.point), "{name}: {:?}", f.point);
+            }
+        }
+        // A given point on an empty face (its centroid, model frame).
+        for &f in &empty {
+            let face = &o.hull.faces[f];
+            let c = face
+                .vertices
+                .iter()
+                .map(|&i| o.hull.vertices[i])
+                .sum::<nalgebra::Vector3<f64>>()
+                / face.vertices.len() as f64
+                + o.mass.center_of_mass;
+            let e = place_fingers(&o, "fingers.candidates", &[[c.x, c.y, c.z]])
+                .unwrap_err()
+                .to_string();
+            assert!(
+                e.contains("fingers.candidates[0]") && e.contains("not on the object's surface"),
+                "{e}"
+            );
+        }
+    }
+    // The T-block plan: its object carries its material; a finger moved onto a bridging face fails.
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("plans/t_block_push_turn.plan.json");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let plan: graspless::plan::Plan = serde_json::from_str(&text).unwrap();
+    assert!(plan.object.material.is_some());
+    assert!(graspless::verify::verify_plan(&plan).is_empty());
+    let o = graspless::verify::plan_object(&plan.object).unwrap();
+    let m = o.material.as_ref().unwrap();
+    let f = (0..o.hull.faces.len())
+        .find(|&f| m.coverage(&o.hull, f) == 0.0)
+        .unwrap();
+    let face = &o.hull.faces[f];
+    let c = face
+        .vertices
+        .iter()
+        .map(|&i| o.hull.vertices[i])
+        .sum::<nalgebra::Vector3<f64>>()
+        / face.vertices.len() as f64;
+    let mut moved = plan.clone();
+    for s in &mut moved.steps {
+        s.fingers[0].point = [c.x, c.y, c.z];
+    }
+    let p = graspless::verify::verify_plan(&moved);
+    assert!(
+        p.iter().any(|m| m.contains("not on the object's surface")),
+        "{p:#?}"
+    );
+}
+
+/// A many-sided face rests on at most `MAX_SUPPORT_CONTACTS` of its vertices, an inscribed polygon:
+/// conservative, the stability with them is never above the exact one with every vertex, and on
+/// these cases within 5% of it.
+#[test]
+fn reduced_support_is_conservative() {
+    use graspless::geometry::MAX_SUPPORT_CONTACTS;
+    use graspless::modes::{Analyzer, DetermineOptions};
+    use graspless::states::{FingerPlacement, Primitive, slide};
+    for n in [24, 40, 64] {
+        let (v, t) = prism(n, 0.06, 0.2);
+        let o = object_at(&temp(&format!("support{n}.obj"), &obj_text(&v, &t)));
+        let cap = o
+            .hull
+            .faces
+            .iter()
+            .position(|f| f.normal.z < -0.999)
+            .unwrap();
+        let face = &o.hull.faces[cap];
+        assert_eq!(face.vertices.len(), n);
+        assert_eq!(face.support.len(), MAX_SUPPORT_CONTACTS.min(n));
+        assert!(face.support.iter().all(|s| face.vertices.contains(s)));
+        let params = ContactParams {
+            gravity: 9.8,
+            table_friction: 0.3,
+            finger_friction: 0.5,
+            max_normal_force: 10.0,
+            cone_edges: 6,
+        };
+        let side = |x: f64, y: f64| {
+            let (f, _) = FingerPlacement::snapped(&o, &nalgebra::Vector3::new(x, y, 0.03));
+            f
+        };
+        let fingers = [side(-0.07, 0.0), side(0.0, 0.07)];
+        let rest = Placement::resting(&o, cap, 0.0, [0.0, 0.0]);
+        let slid = slide(&o, &rest, [1.0, 0.0], 0.1).unwrap().0.remove(0);
+        for reduced in [rest.at_rest(&o, Primitive::Rest).unwrap(), slid] {
+            let mut exact = reduced.clone();
+            exact.support = face.vertices.clone();
+            exact.velocities = vec![reduced.velocities[0]; n];
+            let z = |i: &graspless::states::Instant| {
+                Analyzer::new(i.scene(&o, &fingers, &params).unwrap())
+                    .determine(&DetermineOptions::default())
+                    .unwrap()
+                    .best()
+                    .and_then(|c| c.stability())
+                    .unwrap_or(0.0)
+            };
+            let (zr, ze) = (z(&reduced), z(&exact));
+            assert!(
+                zr <= ze * (1.0 + 1e-6) + 1e-9,
+                "{n}-gon: reduced {zr} above exact {ze}"
+            );
+            assert!(
+                zr >= 0.95 * ze,
+                "{n}-gon: reduced {zr} far below exact {ze}"
+            );
+        }
+    }
+}

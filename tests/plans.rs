@@ -122,7 +122,7 @@ fn compare(name: &str, got: &Plan, want: &Plan) -> Vec<String> {
 fn reaches_goal(task: &Task, p: &Plan) -> Result<(), String> {
     let last = p.steps.last().ok_or("no steps")?;
     let g = &task.goal;
-    let mut want = task.object.hull.faces[g.face].vertices.clone();
+    let mut want = task.object.hull.faces[g.face].support.clone();
     let mut got = last.support.vertices.clone();
     want.sort();
     got.sort();

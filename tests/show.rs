@@ -316,15 +316,16 @@ fn storyboards_render_with_objects_and_mode_colours() {
         };
         let force = count(&pix, w, (top, u32::MAX), |p| near(p, FORCE, 40));
         let position = count(&pix, w, (top, u32::MAX), |p| near(p, POSITION, 40));
-        // A finger on a hidden face is drawn faded with a dashed outline: 20-40 pixels of its colour.
+        // A finger on a hidden face is drawn faded with a dashed outline: 20-40 pixels of its colour
+        // (a plan without the mode has none: 0 pixels on every plan measured).
         assert_eq!(
             uses("force"),
-            force > 30,
+            force > 15,
             "{name}: {force} force-coloured pixels"
         );
         assert_eq!(
             uses("position"),
-            position > 30,
+            position > 15,
             "{name}: {position} position-coloured pixels"
         );
         // A step fails without admissible modes or below the required stability (and at 0).

@@ -35,6 +35,8 @@ struct FaceJson {
     vertices: Vec<usize>,
     stable: bool,
     margin: f64,
+    /// Fraction of the face's area that is the object's real surface (fingers go only there).
+    material: f64,
 }
 
 #[derive(Serialize)]
@@ -93,6 +95,7 @@ pub(crate) fn run(args: &InspectArgs) -> Result<Outcome> {
                 vertices: f.vertices.clone(),
                 stable: f.is_stable(),
                 margin: clean(f.margin),
+                material: clean(object.material.as_ref().map_or(1.0, |m| m.coverage(h, i))),
             })
             .collect(),
         edges: h
@@ -124,7 +127,7 @@ pub(crate) fn run(args: &InspectArgs) -> Result<Outcome> {
         if m.hulled {
             writeln!(
                 out,
-                "  (non-convex input: its convex hull is used for contacts)"
+                "  (non-convex input: its convex hull is used for contacts with the table; fingers go only\n   on real surface, the `material` share of each face)"
             )?;
         }
         writeln!(out, "  vertices (object frame, m):")?;
@@ -138,19 +141,20 @@ pub(crate) fn run(args: &InspectArgs) -> Result<Outcome> {
         writeln!(out, "  faces:")?;
         writeln!(
             out,
-            "    {:>3}  {:<27} {:>9}  {:<7} {:>9}  vertices",
-            "#", "outward normal", "area m^2", "stable", "margin m"
+            "    {:>3}  {:<27} {:>9}  {:<7} {:>9}  {:>8}  vertices",
+            "#", "outward normal", "area m^2", "stable", "margin m", "material"
         )?;
         for f in &m.faces {
             let n = format!("[{:.4} {:.4} {:.4}]", f.normal[0], f.normal[1], f.normal[2]);
             writeln!(
                 out,
-                "    {:>3}  {:<27} {:>9.4}  {:<7} {:>9.4}  {:?}",
+                "    {:>3}  {:<27} {:>9.4}  {:<7} {:>9.4}  {:>7.0}%  {:?}",
                 f.index,
                 n,
                 f.area,
                 if f.stable { "yes" } else { "no" },
                 f.margin,
+                100.0 * f.material,
                 f.vertices
             )?;
         }

@@ -5,9 +5,8 @@
 use std::collections::BTreeMap;
 
 use nalgebra::Vector3;
-use parry3d_f64::math::Vector as PVec;
-use parry3d_f64::shape::ConvexPolyhedron;
 
+use super::hull::PLANAR_TOLERANCE;
 use crate::error::{Error, Result};
 
 /// A polygon face of the hull.
@@ -17,6 +16,10 @@ pub struct Face {
     pub normal: Vector3<f64>,
     /// Vertex indices, counter-clockwise seen from outside.
     pub vertices: Vec<usize>,
+    /// The vertices that touch the table when the object rests on this face: all of them, or for
+    /// a polygon of more than [`MAX_SUPPORT_CONTACTS`] vertices that many of them (see
+    /// [`support_subset`]).
+    pub support: Vec<usize>,
     /// Area (m^2).
     pub area: f64,
     /// Distance from the centre of mass to the face plane (m): the rest height on this face.
@@ -74,44 +77,9 @@ impl ConvexObject {
                 ),
             ));
         }
-        let pts: Vec<PVec> = points
-            .iter()
-            .map(|p| {
-                let q = p - center_of_mass;
-                PVec::new(q.x, q.y, q.z)
-            })
-            .collect();
-        let poly = ConvexPolyhedron::from_convex_hull(&pts).ok_or_else(|| {
-            Error::invalid(
-                "mesh",
-                "the convex hull could not be built (degenerate points)",
-            )
-        })?;
-        let vertices: Vec<Vector3<f64>> = poly
-            .points()
-            .iter()
-            .map(|p| Vector3::new(p.x, p.y, p.z))
-            .collect();
-        let polygons: Vec<Vec<usize>> = poly
-            .faces()
-            .iter()
-            .map(|f| {
-                let s = f.first_vertex_or_edge as usize;
-                let mut ids: Vec<usize> = poly.vertices_adj_to_face()
-                    [s..s + f.num_vertices_or_edges as usize]
-                    .iter()
-                    .map(|&i| i as usize)
-                    .collect();
-                // Newell's normal gives the winding; make it counter-clockwise about the outward
-                // normal.
-                let normal = Vector3::new(f.normal.x, f.normal.y, f.normal.z);
-                if polygon_area_vector(&ids, &vertices).dot(&normal) < 0.0 {
-                    ids.reverse();
-                }
-                ids
-            })
-            .collect();
-        ConvexObject::from_polygons(vertices, &polygons)
+        let about_com: Vec<Vector3<f64>> = points.iter().map(|p| p - center_of_mass).collect();
+        let hull = super::hull::hull_polygons(&about_com)?;
+        ConvexObject::from_polygons(hull.vertices, &hull.faces)
     }
 
     /// The hull given by its vertices (object frame, m) and its polygon faces (vertex indices,
@@ -143,15 +111,15 @@ impl ConvexObject {
             }
             let normal = newell / area;
             let height = normal.dot(&vertices[ids[0]]);
-            if ids
-                .iter()
-                .any(|&i| (normal.dot(&vertices[i]) - height).abs() > 1e-6 * size.max(1e-9))
-            {
+            if ids.iter().any(|&i| {
+                (normal.dot(&vertices[i]) - height).abs() > PLANAR_TOLERANCE * size.max(1e-9)
+            }) {
                 return Err(Error::invalid(format!("faces[{fi}]"), "is not planar"));
             }
             let margin = rest_margin(ids, &vertices, &normal, height);
             faces.push(Face {
                 normal,
+                support: support_subset(ids, &vertices, MAX_SUPPORT_CONTACTS),
                 vertices: ids.clone(),
                 area,
                 height,
@@ -257,21 +225,37 @@ impl ConvexObject {
 
 /// The convex hull of a mesh's vertices as a closed, outward-wound triangle mesh (model frame).
 pub fn hull_mesh(mesh: &crate::geometry::TriangleMesh) -> Result<crate::geometry::TriangleMesh> {
-    let pts: Vec<PVec> = mesh
-        .vertices
-        .iter()
-        .map(|p| PVec::new(p.x, p.y, p.z))
-        .collect();
-    let (v, t) = parry3d_f64::transformation::try_convex_hull(&pts).map_err(|_| {
-        Error::invalid(
-            "mesh",
-            "the convex hull could not be built (degenerate points)",
-        )
-    })?;
+    let hull = super::hull::hull_triangles(&mesh.vertices)?;
     Ok(crate::geometry::TriangleMesh {
-        vertices: v.iter().map(|p| Vector3::new(p.x, p.y, p.z)).collect(),
-        triangles: t,
+        vertices: hull.vertices,
+        triangles: hull.faces.iter().map(|t| t.map(|i| i as u32)).collect(),
     })
+}
+
+/// Most table contacts of a face the object rests on (see [`support_subset`]).
+pub const MAX_SUPPORT_CONTACTS: usize = 16;
+
+/// At most `k` vertices of the convex polygon `ids` (in its order) spanning an inscribed polygon of
+/// nearly its area: the vertex whose triangle with its two neighbours has the least area is removed
+/// until `k` remain (ties: the earliest). Conservative for contacts: the inscribed polygon's contact
+/// wrenches are a subset of the whole polygon's, so a stability found with them is never higher than
+/// the exact one; the area it loses is the error (a 2,000-gon of radius `r` keeps 97.4% of its area,
+/// the inscribed 16-gon, and its contacts lie within `r (1 - cos(pi / 16)) = 0.019 r` of the rim).
+pub fn support_subset(ids: &[usize], v: &[Vector3<f64>], k: usize) -> Vec<usize> {
+    let mut kept = ids.to_vec();
+    let k = k.max(3);
+    while kept.len() > k {
+        let n = kept.len();
+        let area = |j: usize| {
+            let (a, b, c) = (v[kept[(j + n - 1) % n]], v[kept[j]], v[kept[(j + 1) % n]]);
+            (b - a).cross(&(c - a)).norm()
+        };
+        let worst = (0..n)
+            .min_by(|&x, &y| area(x).total_cmp(&area(y)).then(x.cmp(&y)))
+            .unwrap_or(0);
+        kept.remove(worst);
+    }
+    kept
 }
 
 /// `sum (v_i x v_{i+1}) / 2`: normal times area of a planar polygon (sign gives the winding).

@@ -1,7 +1,10 @@
 //! A rigid object ready for contact analysis: mass properties plus its convex hull.
 
+use nalgebra::Vector3;
+
 use super::convex::ConvexObject;
 use super::mass::MassProperties;
+use super::material::Material;
 use super::mesh::TriangleMesh;
 use crate::error::Result;
 
@@ -14,6 +17,11 @@ pub struct RigidObject {
     pub hull: ConvexObject,
     /// True when the input mesh was not convex (its hull is used for contacts).
     pub hulled: bool,
+    /// For a non-convex mesh, where its real surface lies on each hull face (fingers are placed
+    /// only there); `None`: every hull face is material.
+    pub material: Option<Material>,
+    /// Largest distance from the centre of mass to a hull vertex (m), computed once.
+    radius: f64,
 }
 
 impl RigidObject {
@@ -21,16 +29,41 @@ impl RigidObject {
     pub fn new(mesh: &TriangleMesh, mass: MassProperties) -> Result<RigidObject> {
         let hull = ConvexObject::new(&mesh.vertices, &mass.center_of_mass)?;
         let mesh_volume = mesh.signed_volume().abs();
-        let hulled = hull.volume() > mesh_volume * (1.0 + 1e-6);
-        Ok(RigidObject { mass, hull, hulled })
+        let material = (hull.volume() > mesh_volume * (1.0 + 1e-6)).then(|| {
+            let c = mass.center_of_mass;
+            let v = |i: u32| mesh.vertices[i as usize] - c;
+            Material::of(&hull, mesh.triangles.iter().map(|t| t.map(v)))
+        });
+        Ok(RigidObject::from_parts(mass, hull, material))
+    }
+
+    /// An object from its mass properties, hull and (for a non-convex one) material; `hulled` is
+    /// whether there is material.
+    pub fn from_parts(
+        mass: MassProperties,
+        hull: ConvexObject,
+        material: Option<Material>,
+    ) -> RigidObject {
+        let radius = hull.vertices.iter().map(|v| v.norm()).fold(0.0, f64::max);
+        RigidObject {
+            mass,
+            hulled: material.is_some(),
+            hull,
+            material,
+            radius,
+        }
+    }
+
+    /// Whether `p` (object frame) on hull face `face` has material under it: always for a convex
+    /// object, else where a mesh triangle lies (see [`Material`]).
+    pub fn has_material(&self, face: usize, p: &Vector3<f64>) -> bool {
+        self.material
+            .as_ref()
+            .is_none_or(|m| m.contains(&self.hull, face, p))
     }
 
     /// Largest distance from the centre of mass to a hull vertex (m): the object's size.
     pub fn radius(&self) -> f64 {
-        self.hull
-            .vertices
-            .iter()
-            .map(|v| v.norm())
-            .fold(0.0, f64::max)
+        self.radius
     }
 }

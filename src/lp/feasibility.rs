@@ -79,6 +79,9 @@ pub enum Failure {
     Infeasible(f64),
     /// The pivot limit was reached.
     PivotLimit,
+    /// The tableau would exceed [`DENSE_LIMIT`] entries: not attempted (callers fall back to the
+    /// sparse solver).
+    TooLarge,
 }
 
 enum Stop {
@@ -235,7 +238,7 @@ impl DenseProgram {
                     })
             }
             Ok((_, true, _)) => Some(LpOutcome::Unbounded),
-            Err(Failure::PivotLimit) => None,
+            Err(Failure::PivotLimit | Failure::TooLarge) => None,
             Err(Failure::Infeasible(_)) => dual
                 .filter(|y| self.system.is_farkas(y, b_eq, b_le))
                 .map(|_| LpOutcome::Infeasible),
@@ -434,6 +437,10 @@ impl DenseSystem {
         let needs_art: Vec<bool> = (0..m).map(|i| i < me || b_le[i - me] < 0.0).collect();
         let n_art = needs_art.iter().filter(|b| **b).count();
         let width = n + ml + n_art + 1;
+        // Every dense solve is bounded: the tableau (plus its objective rows) stays within the cap.
+        if (m + 2).saturating_mul(width) > DENSE_LIMIT {
+            return Err(Failure::TooLarge);
+        }
         let rhs = width - 1;
         let mut t = Tableau::new(m, width);
         let mut basis = vec![0usize; m];

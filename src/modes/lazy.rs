@@ -165,7 +165,7 @@ impl<'a> Checker<'a> {
         let (k, basis) = match self.system.find_point(&b_eq, b_le) {
             Ok(found) => found,
             Err(Failure::Infeasible(v)) => return Err(v),
-            Err(Failure::PivotLimit) => return Err(f64::INFINITY),
+            Err(Failure::PivotLimit | Failure::TooLarge) => return Err(f64::INFINITY),
         };
         if !self.satisfies(&k, &b_eq) {
             return Err(f64::INFINITY);

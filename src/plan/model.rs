@@ -36,6 +36,10 @@ pub struct PlanObject {
     pub vertices: Vec<[f64; 3]>,
     /// Hull faces as vertex indices, counter-clockwise seen from outside.
     pub faces: Vec<Vec<usize>>,
+    /// For a non-convex object, per hull face the triangles of real surface on it (object frame,
+    /// m): fingers must lie on them. Absent for a convex object (every face is material).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub material: Option<Vec<Vec<[[f64; 3]; 3]>>>,
 }
 
 impl From<&RigidObject> for PlanObject {
@@ -46,6 +50,12 @@ impl From<&RigidObject> for PlanObject {
             inertia: [0, 1, 2].map(|r| [0, 1, 2].map(|c| clean(o.mass.inertia[(r, c)]))),
             vertices: o.hull.vertices.iter().map(clean3).collect(),
             faces: o.hull.faces.iter().map(|f| f.vertices.clone()).collect(),
+            material: o.material.as_ref().map(|m| {
+                m.faces
+                    .iter()
+                    .map(|ts| ts.iter().map(|t| t.map(|p| clean3(&p))).collect())
+                    .collect()
+            }),
         }
     }
 }

@@ -182,6 +182,16 @@ pub fn place_fingers(
                     format!("point {p:?} is {d:.6} m from the object's surface"),
                 ));
             }
+            if !object.has_material(f.face, &f.point) {
+                return Err(Error::invalid(
+                    format!("{field}[{i}]"),
+                    format!(
+                        "point {p:?} lies on the convex hull (face {}) but not on the object's \
+                         surface: the hull bridges a concave part there",
+                        f.face
+                    ),
+                ));
+            }
             Ok(f)
         })
         .collect()

@@ -168,7 +168,7 @@ impl Instant {
         for (i, f) in fingers.iter().enumerate() {
             if self.support_kind == SupportKind::Face {
                 let on_support = object.hull.faces[f.face]
-                    .vertices
+                    .support
                     .iter()
                     .all(|v| self.support.contains(v));
                 if on_support {

@@ -60,7 +60,7 @@ impl Placement {
     /// The instant "resting on the face, everything sticking".
     pub fn at_rest(&self, object: &RigidObject, primitive: Primitive) -> Result<Instant> {
         let face = self.face("a rest step")?;
-        let support = object.hull.faces[face].vertices.clone();
+        let support = object.hull.faces[face].support.clone();
         Ok(Instant {
             primitive,
             pose: self.pose,
@@ -105,7 +105,7 @@ pub fn slide(
     let d = d
         .try_normalize(1e-12)
         .ok_or_else(|| err("slide direction must be non-zero"))?;
-    let support = object.hull.faces[face].vertices.clone();
+    let support = object.hull.faces[face].support.clone();
     let instant = Instant {
         primitive: Primitive::Slide,
         pose: from.pose,
@@ -129,7 +129,7 @@ pub fn rotate(
 ) -> Result<(Vec<Instant>, Placement)> {
     let face = from.face("rotate")?;
     let c = Vector3::new(center[0], center[1], 0.0);
-    let support = object.hull.faces[face].vertices.clone();
+    let support = object.hull.faces[face].support.clone();
     let velocities = turning_velocities(object, &from.pose, &support, &c, angle);
     let instant = Instant {
         primitive: Primitive::Rotate,

@@ -127,6 +127,13 @@ pub(super) fn check_steps(
                         i,
                         format!("fingers[{k}].point is {d:.3e} m off the object's surface"),
                     );
+                } else if !object.has_material(fp.face, &fp.point) {
+                    p.step(
+                        i,
+                        format!(
+                            "fingers[{k}].point is on the convex hull but not on the object's surface"
+                        ),
+                    );
                 } else if !close3(&f.normal, &fp.normal) {
                     p.step(
                         i,
@@ -187,7 +194,7 @@ pub(super) fn check_steps(
         if s.support.kind == crate::states::SupportKind::Face {
             for (k, f) in placements.iter().enumerate() {
                 if object.hull.faces[f.face]
-                    .vertices
+                    .support
                     .iter()
                     .all(|v| s.support.vertices.contains(v))
                 {

@@ -4,7 +4,7 @@
 use nalgebra::Vector3;
 
 use crate::error::{Error, Result};
-use crate::geometry::{ConvexObject, MassProperties, RigidObject};
+use crate::geometry::{ConvexObject, MassProperties, Material, RigidObject};
 use crate::modes::Mode;
 use crate::plan::{MotionParams, PLAN_FORMAT, Plan, PlanObject};
 
@@ -17,11 +17,36 @@ pub fn plan_object(o: &PlanObject) -> crate::error::Result<RigidObject> {
         center_of_mass: Vector3::from(o.center_of_mass),
         inertia: nalgebra::Matrix3::from_fn(|r, c| o.inertia[r][c]),
     };
-    Ok(RigidObject {
-        mass,
-        hull,
-        hulled: false,
-    })
+    let material = match &o.material {
+        None => None,
+        Some(faces) if faces.len() != hull.faces.len() => {
+            return Err(Error::invalid(
+                "material",
+                format!("has {} entries for {} faces", faces.len(), hull.faces.len()),
+            ));
+        }
+        Some(faces) => {
+            if let Some(x) = faces
+                .iter()
+                .flatten()
+                .flatten()
+                .flatten()
+                .find(|x| !x.is_finite())
+            {
+                return Err(Error::invalid(
+                    "material",
+                    format!("{x} is not a finite number"),
+                ));
+            }
+            Some(Material {
+                faces: faces
+                    .iter()
+                    .map(|ts| ts.iter().map(|t| t.map(Vector3::from)).collect())
+                    .collect(),
+            })
+        }
+    };
+    Ok(RigidObject::from_parts(mass, hull, material))
 }
 
 /// Read a plan file and check its structure with [`check_structure`] (exit 2 on failure, naming
