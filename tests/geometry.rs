@@ -425,73 +425,6 @@ fn open_mesh_uses_its_hull_for_mass_properties() {
     assert!((o.mass.inertia[(0, 0)] - 5.0 / 12.0).abs() < 1e-9);
 }
 
-/// Writes a mesh as OBJ text.
-fn obj_text(v: &[[f64; 3]], t: &[[usize; 3]]) -> Vec<u8> {
-    let mut s = String::new();
-    for p in v {
-        s += &format!("v {} {} {}\n", p[0], p[1], p[2]);
-    }
-    for f in t {
-        s += &format!("f {} {} {}\n", f[0] + 1, f[1] + 1, f[2] + 1);
-    }
-    s.into_bytes()
-}
-
-/// A closed prism of `n` sides (radius `r`, length `l`, axis z).
-fn prism(n: usize, r: f64, l: f64) -> (Vec<[f64; 3]>, Vec<[usize; 3]>) {
-    let mut v = Vec::new();
-    for z in [-l / 2.0, l / 2.0] {
-        for k in 0..n {
-            let a = std::f64::consts::TAU * k as f64 / n as f64;
-            v.push([r * a.cos(), r * a.sin(), z]);
-        }
-    }
-    let mut t = Vec::new();
-    for k in 0..n {
-        let (a, b) = (k, (k + 1) % n);
-        t.push([a, b, n + b]);
-        t.push([a, n + b, n + a]);
-    }
-    for k in 1..n - 1 {
-        t.push([0, k + 1, k]);
-        t.push([n, n + k, n + k + 1]);
-    }
-    (v, t)
-}
-
-/// A closed UV sphere (`sectors` x `rings`), radii varied by `jitter` (relative, seeded).
-fn uv_sphere(sectors: usize, rings: usize, jitter: f64) -> (Vec<[f64; 3]>, Vec<[usize; 3]>) {
-    let mut rng = common::Rng(7);
-    let mut v = vec![[0.0, 0.0, 1.0]];
-    for i in 1..rings {
-        let th = std::f64::consts::PI * i as f64 / rings as f64;
-        for j in 0..sectors {
-            let ph = std::f64::consts::TAU * j as f64 / sectors as f64;
-            let r = 1.0 + jitter * (rng.below(1000) as f64 / 1000.0 - 0.5);
-            v.push([
-                r * th.sin() * ph.cos(),
-                r * th.sin() * ph.sin(),
-                r * th.cos(),
-            ]);
-        }
-    }
-    v.push([0.0, 0.0, -1.0]);
-    let s = v.len() - 1;
-    let mut t: Vec<[usize; 3]> = (0..sectors)
-        .map(|j| [0, 1 + j, 1 + (j + 1) % sectors])
-        .collect();
-    for i in 0..rings - 2 {
-        for j in 0..sectors {
-            let (a, b) = (1 + i * sectors + j, 1 + i * sectors + (j + 1) % sectors);
-            t.push([a, a + sectors, b + sectors]);
-            t.push([a, b + sectors, b]);
-        }
-    }
-    let last = 1 + (rings - 2) * sectors;
-    t.extend((0..sectors).map(|j| [s, last + (j + 1) % sectors, last + j]));
-    (v, t)
-}
-
 /// Meshes that used to be refused or to blow up load, with the faces they have: finely
 /// tessellated cylinders (n + 2 faces), a 2 m x 4 mm cone and a 2 mm sheet (thin solids), a
 /// 300 x 250 UV sphere (its poles kept), a jittered 100k-triangle ball, and near-coplanar
@@ -499,8 +432,8 @@ fn uv_sphere(sectors: usize, rings: usize, jitter: f64) -> (Vec<[f64; 3]>, Vec<[
 #[test]
 fn hulls_of_meshes_as_users_have_them() {
     for n in [400, 2000, 5000] {
-        let (v, t) = prism(n, 0.06, 0.25);
-        let p = temp(&format!("prism{n}.obj"), &obj_text(&v, &t));
+        let (v, t) = common::prism(n, 0.06, 0.25);
+        let p = temp(&format!("prism{n}.obj"), &common::obj_text(&v, &t));
         let o = object_at(&p);
         assert_eq!(o.hull.faces.len(), n + 2, "{n}-sided prism");
         assert!(!o.hulled);
@@ -515,20 +448,20 @@ fn hulls_of_meshes_as_users_have_them() {
     let tris: Vec<[usize; 3]> = (0..24)
         .flat_map(|k| [[k, (k + 1) % 24, 24], [(k + 1) % 24, k, 25]])
         .collect();
-    let o = object_at(&temp("thin_cone.obj", &obj_text(&cone, &tris)));
+    let o = object_at(&temp("thin_cone.obj", &common::obj_text(&cone, &tris)));
     assert_eq!(o.hull.faces.len(), 25, "24 sides and the base");
     let o = object_at(&model("sheet_300x200x2.obj"));
     assert_eq!(o.hull.faces.len(), 6);
-    let (v, t) = uv_sphere(300, 250, 0.0);
-    let o = object_at(&temp("uv_sphere.obj", &obj_text(&v, &t)));
+    let (v, t) = common::uv_sphere(300, 250, 0.0);
+    let o = object_at(&temp("uv_sphere.obj", &common::obj_text(&v, &t)));
     assert!(
         o.hull.vertices.len() >= 300 * 249,
         "{}",
         o.hull.vertices.len()
     );
-    let (v, t) = uv_sphere(250, 201, 0.02);
+    let (v, t) = common::uv_sphere(250, 201, 0.02);
     assert!(t.len() >= 99_000);
-    let o = object_at(&temp("ball_100k.obj", &obj_text(&v, &t)));
+    let o = object_at(&temp("ball_100k.obj", &common::obj_text(&v, &t)));
     assert!(
         o.hull.volume() > 4.0 && o.hull.volume() < 4.3,
         "{}",
@@ -559,7 +492,7 @@ fn hulls_of_meshes_as_users_have_them() {
         [1, 3, 7],
         [1, 7, 5],
     ];
-    let o = object_at(&temp("folded_cube.obj", &obj_text(&v, &t)));
+    let o = object_at(&temp("folded_cube.obj", &common::obj_text(&v, &t)));
     assert!(
         (6..=7).contains(&o.hull.faces.len()),
         "{}",
@@ -657,8 +590,8 @@ fn reduced_support_is_conservative() {
     use graspless::modes::{Analyzer, DetermineOptions};
     use graspless::states::{FingerPlacement, Primitive, slide};
     for n in [24, 40, 64] {
-        let (v, t) = prism(n, 0.06, 0.2);
-        let o = object_at(&temp(&format!("support{n}.obj"), &obj_text(&v, &t)));
+        let (v, t) = common::prism(n, 0.06, 0.2);
+        let o = object_at(&temp(&format!("support{n}.obj"), &common::obj_text(&v, &t)));
         let cap = o
             .hull
             .faces

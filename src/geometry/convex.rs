@@ -237,25 +237,47 @@ pub const MAX_SUPPORT_CONTACTS: usize = 16;
 
 /// At most `k` vertices of the convex polygon `ids` (in its order) spanning an inscribed polygon of
 /// nearly its area: the vertex whose triangle with its two neighbours has the least area is removed
-/// until `k` remain (ties: the earliest). Conservative for contacts: the inscribed polygon's contact
+/// until `k` remain (ties: the earliest; `O(n log n)` with a heap). Conservative for contacts: the inscribed polygon's contact
 /// wrenches are a subset of the whole polygon's, so a stability found with them is never higher than
 /// the exact one; the area it loses is the error (a 2,000-gon of radius `r` keeps 97.4% of its area,
 /// the inscribed 16-gon, and its contacts lie within `r (1 - cos(pi / 16)) = 0.019 r` of the rim).
 pub fn support_subset(ids: &[usize], v: &[Vector3<f64>], k: usize) -> Vec<usize> {
-    let mut kept = ids.to_vec();
+    let n = ids.len();
     let k = k.max(3);
-    while kept.len() > k {
-        let n = kept.len();
-        let area = |j: usize| {
-            let (a, b, c) = (v[kept[(j + n - 1) % n]], v[kept[j]], v[kept[(j + 1) % n]]);
-            (b - a).cross(&(c - a)).norm()
-        };
-        let worst = (0..n)
-            .min_by(|&x, &y| area(x).total_cmp(&area(y)).then(x.cmp(&y)))
-            .unwrap_or(0);
-        kept.remove(worst);
+    if n <= k {
+        return ids.to_vec();
     }
-    kept
+    // A ring with removals; a min-heap of (area, position) with stale entries skipped.
+    let mut prev: Vec<usize> = (0..n).map(|i| (i + n - 1) % n).collect();
+    let mut next: Vec<usize> = (0..n).map(|i| (i + 1) % n).collect();
+    let mut alive = vec![true; n];
+    let area = |p: usize, i: usize, q: usize| {
+        let (a, b, c) = (v[ids[p]], v[ids[i]], v[ids[q]]);
+        (b - a).cross(&(c - a)).norm()
+    };
+    let mut current: Vec<f64> = (0..n).map(|i| area(prev[i], i, next[i])).collect();
+    let mut heap: std::collections::BinaryHeap<std::cmp::Reverse<(u64, usize)>> = (0..n)
+        .map(|i| std::cmp::Reverse((current[i].to_bits(), i)))
+        .collect();
+    let mut left = n;
+    while left > k {
+        let Some(std::cmp::Reverse((bits, i))) = heap.pop() else {
+            break;
+        };
+        if !alive[i] || bits != current[i].to_bits() {
+            continue;
+        }
+        alive[i] = false;
+        left -= 1;
+        let (p, q) = (prev[i], next[i]);
+        next[p] = q;
+        prev[q] = p;
+        for j in [p, q] {
+            current[j] = area(prev[j], j, next[j]);
+            heap.push(std::cmp::Reverse((current[j].to_bits(), j)));
+        }
+    }
+    (0..n).filter(|&i| alive[i]).map(|i| ids[i]).collect()
 }
 
 /// `sum (v_i x v_{i+1}) / 2`: normal times area of a planar polygon (sign gives the winding).

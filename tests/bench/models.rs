@@ -1,7 +1,8 @@
 //! Benchmark of model loading and scripted analysis: `cargo bench --bench models`.
 //!
-//! For every file in `models/`: the median time to load it and build its object (mesh reading, mass
-//! properties, convex hull, faces, edges). For every script in `examples/scripts/`: the median time to
+//! For every model in `models/`, a 5,000-sided cylinder and a jittered 99,500-triangle ball
+//! (written to a temporary folder): the median time to load it and build its object (mesh reading,
+//! mass properties, convex hull, faces, edges, material). For every script in `examples/scripts/`: the median time to
 //! load, expand and analyse it (mode determination on every instant).
 
 #[path = "../common/mod.rs"]
@@ -26,7 +27,24 @@ fn main() {
         "{:<24} {:>10} {:>6} {:>6} {:>6}",
         "model", "ms", "verts", "faces", "edges"
     );
-    for p in common::project_files("models", None) {
+    // The models of `models/`, then meshes as users have them, written here: a 5,000-sided
+    // cylinder and a jittered ball of 99,500 triangles.
+    let dir = std::env::temp_dir().join(format!("graspless_models_bench_{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let mut models: Vec<_> = common::project_files("models", None)
+        .into_iter()
+        .filter(|p| {
+            p.extension()
+                .is_some_and(|e| ["obj", "stl", "urdf"].contains(&&*e.to_string_lossy()))
+        })
+        .collect();
+    let (v, t) = common::prism(5000, 0.06, 0.25);
+    models.push(dir.join("cylinder_5000.obj"));
+    std::fs::write(models.last().unwrap(), common::obj_text(&v, &t)).unwrap();
+    let (v, t) = common::uv_sphere(250, 201, 0.02);
+    models.push(dir.join("ball_99500.obj"));
+    std::fs::write(models.last().unwrap(), common::obj_text(&v, &t)).unwrap();
+    for p in models {
         let mut times = Vec::new();
         let mut counts = (0, 0, 0);
         for _ in 0..reps {

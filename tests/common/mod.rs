@@ -150,3 +150,70 @@ pub fn extreme_box_scene(rng: &mut Rng) -> Scene {
     let inertia = box_inertia(mass, a, b, c);
     Scene::new(mass, inertia, [0.0, 0.0, -9.8], None, edges, &env, &fingers).expect("valid scene")
 }
+
+/// Writes a mesh as OBJ text.
+pub fn obj_text(v: &[[f64; 3]], t: &[[usize; 3]]) -> Vec<u8> {
+    let mut s = String::new();
+    for p in v {
+        s += &format!("v {} {} {}\n", p[0], p[1], p[2]);
+    }
+    for f in t {
+        s += &format!("f {} {} {}\n", f[0] + 1, f[1] + 1, f[2] + 1);
+    }
+    s.into_bytes()
+}
+
+/// A closed prism of `n` sides (radius `r`, length `l`, axis z).
+pub fn prism(n: usize, r: f64, l: f64) -> (Vec<[f64; 3]>, Vec<[usize; 3]>) {
+    let mut v = Vec::new();
+    for z in [-l / 2.0, l / 2.0] {
+        for k in 0..n {
+            let a = std::f64::consts::TAU * k as f64 / n as f64;
+            v.push([r * a.cos(), r * a.sin(), z]);
+        }
+    }
+    let mut t = Vec::new();
+    for k in 0..n {
+        let (a, b) = (k, (k + 1) % n);
+        t.push([a, b, n + b]);
+        t.push([a, n + b, n + a]);
+    }
+    for k in 1..n - 1 {
+        t.push([0, k + 1, k]);
+        t.push([n, n + k, n + k + 1]);
+    }
+    (v, t)
+}
+
+/// A closed UV sphere (`sectors` x `rings`), radii varied by `jitter` (relative, seeded).
+pub fn uv_sphere(sectors: usize, rings: usize, jitter: f64) -> (Vec<[f64; 3]>, Vec<[usize; 3]>) {
+    let mut rng = Rng(7);
+    let mut v = vec![[0.0, 0.0, 1.0]];
+    for i in 1..rings {
+        let th = std::f64::consts::PI * i as f64 / rings as f64;
+        for j in 0..sectors {
+            let ph = std::f64::consts::TAU * j as f64 / sectors as f64;
+            let r = 1.0 + jitter * (rng.below(1000) as f64 / 1000.0 - 0.5);
+            v.push([
+                r * th.sin() * ph.cos(),
+                r * th.sin() * ph.sin(),
+                r * th.cos(),
+            ]);
+        }
+    }
+    v.push([0.0, 0.0, -1.0]);
+    let s = v.len() - 1;
+    let mut t: Vec<[usize; 3]> = (0..sectors)
+        .map(|j| [0, 1 + j, 1 + (j + 1) % sectors])
+        .collect();
+    for i in 0..rings - 2 {
+        for j in 0..sectors {
+            let (a, b) = (1 + i * sectors + j, 1 + i * sectors + (j + 1) % sectors);
+            t.push([a, a + sectors, b + sectors]);
+            t.push([a, b + sectors, b]);
+        }
+    }
+    let last = 1 + (rings - 2) * sectors;
+    t.extend((0..sectors).map(|j| [s, last + (j + 1) % sectors, last + j]));
+    (v, t)
+}
