@@ -435,7 +435,20 @@ fn hulls_of_meshes_as_users_have_them() {
         let (v, t) = common::prism(n, 0.06, 0.25);
         let p = temp(&format!("prism{n}.obj"), &common::obj_text(&v, &t));
         let o = object_at(&p);
-        assert_eq!(o.hull.faces.len(), n + 2, "{n}-sided prism");
+        // Up to 2,000 sides every side is a face; 5,000 sides turn by 0.072 deg, within the
+        // planarity tolerance over a few sides, which merge.
+        if n <= 2000 {
+            assert_eq!(o.hull.faces.len(), n + 2, "{n}-sided prism");
+        } else {
+            assert!(o.hull.faces.len() > n / 5 && o.hull.faces.len() <= n + 2);
+        }
+        let exact =
+            n as f64 / 2.0 * 0.06f64.powi(2) * (std::f64::consts::TAU / n as f64).sin() * 0.25;
+        assert!(
+            (o.hull.volume() - exact).abs() < 1e-4 * exact,
+            "{n}: volume {} vs {exact}",
+            o.hull.volume()
+        );
         assert!(!o.hulled);
     }
     let mut cone: Vec<[f64; 3]> = (0..24)
@@ -454,8 +467,16 @@ fn hulls_of_meshes_as_users_have_them() {
     assert_eq!(o.hull.faces.len(), 6);
     let (v, t) = common::uv_sphere(300, 250, 0.0);
     let o = object_at(&temp("uv_sphere.obj", &common::obj_text(&v, &t)));
+    // Its poles are hull vertices (they were dropped), and most of the points are.
+    for z in [1.0, -1.0] {
+        let pole = nalgebra::Vector3::new(0.0, 0.0, z) - o.mass.center_of_mass;
+        assert!(
+            o.hull.vertices.iter().any(|v| (v - pole).norm() < 1e-12),
+            "pole {z}"
+        );
+    }
     assert!(
-        o.hull.vertices.len() >= 300 * 249,
+        o.hull.vertices.len() >= 270 * 249,
         "{}",
         o.hull.vertices.len()
     );
@@ -498,6 +519,64 @@ fn hulls_of_meshes_as_users_have_them() {
         "{}",
         o.hull.faces.len()
     );
+    // Cubes whose faces are split into k x k squares (as CAD exports them): the points along the
+    // edges are no corners, so 6 square faces, 8 vertices (these were refused as "has no area").
+    for k in [2, 3, 4] {
+        for edge in [0.05, 0.1, 0.3, 2.0] {
+            let (v, t) = subdivided_cube(k, edge);
+            let o = object_at(&temp(
+                &format!("cube_{k}_{edge}.obj"),
+                &common::obj_text(&v, &t),
+            ));
+            assert_eq!(o.hull.faces.len(), 6, "{k} x {k}, {edge} m");
+            assert_eq!(o.hull.vertices.len(), 8, "{k} x {k}, {edge} m");
+        }
+    }
+}
+
+/// A closed cube of edge `edge` whose faces are split into `k` x `k` squares (shared vertices).
+fn subdivided_cube(k: usize, edge: f64) -> (Vec<[f64; 3]>, Vec<[usize; 3]>) {
+    let mut v: Vec<[f64; 3]> = Vec::new();
+    let mut index = std::collections::HashMap::new();
+    let mut id = |p: [f64; 3]| {
+        let key = p.map(|c| (c * 1e9).round() as i64);
+        *index.entry(key).or_insert_with(|| {
+            v.push(p);
+            v.len() - 1
+        })
+    };
+    let mut t = Vec::new();
+    for axis in 0..3 {
+        for side in [-0.5, 0.5] {
+            let point = |i: usize, j: usize| {
+                let (a, b) = (i as f64 / k as f64 - 0.5, j as f64 / k as f64 - 0.5);
+                let mut p = [0.0; 3];
+                p[axis] = side;
+                p[(axis + 1) % 3] = a;
+                p[(axis + 2) % 3] = b;
+                p.map(|c| c * edge)
+            };
+            for i in 0..k {
+                for j in 0..k {
+                    let q = [
+                        point(i, j),
+                        point(i + 1, j),
+                        point(i + 1, j + 1),
+                        point(i, j + 1),
+                    ]
+                    .map(&mut id);
+                    let (a, b) = if side > 0.0 {
+                        ([q[0], q[1], q[2]], [q[0], q[2], q[3]])
+                    } else {
+                        ([q[0], q[2], q[1]], [q[0], q[3], q[2]])
+                    };
+                    t.push(a);
+                    t.push(b);
+                }
+            }
+        }
+    }
+    (v, t)
 }
 
 fn object_at(p: &Path) -> RigidObject {

@@ -302,7 +302,13 @@ fn storyboards_render_with_objects_and_mode_colours() {
         let e = [extent(0), extent(1), extent(2)];
         let aspect =
             e.iter().cloned().fold(f64::MAX, f64::min) / e.iter().cloned().fold(0.0, f64::max);
-        let need = (4000.0 * motions as f64 * (5.0 * aspect).min(1.0)) as u64;
+        // A non-convex object's hull faces that bridge gaps are drawn faint, not shaded.
+        let solid = if json["object"]["material"].is_array() {
+            0.8
+        } else {
+            1.0
+        };
+        let need = (4000.0 * motions as f64 * (5.0 * aspect).min(1.0) * solid) as u64;
         assert!(
             object as u64 > need,
             "{name}: {object} object pixels for {motions} panels"
@@ -562,4 +568,36 @@ fn viewer_draws_the_object_and_follows_the_step_fragment() {
             "{name}: step 0 and step {last} look alike ({differ} pixels differ)"
         );
     }
+}
+
+/// A non-convex object is drawn as it is: the storyboard shades only the real surface of a hull face
+/// that bridges a gap (the T-block's top and bottom, the faces beside its stem) and draws the rest
+/// faint, so fewer pixels are shaded than when the same plan is drawn as its hull (its material
+/// removed), and the faint dashed hull edges appear.
+#[test]
+fn non_convex_objects_are_drawn_as_they_are() {
+    let plan = Path::new(env!("CARGO_MANIFEST_DIR")).join("plans/t_block_push_turn.plan.json");
+    let mut json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&plan).unwrap()).unwrap();
+    assert!(json["object"]["material"].is_array());
+    json["object"].as_object_mut().unwrap().remove("material");
+    let hull_plan = tmp("t_block_hull.plan.json");
+    std::fs::write(&hull_plan, serde_json::to_string(&json).unwrap()).unwrap();
+    let shaded = |svg: &str| {
+        let pix = render_svg(svg);
+        count(&pix, pix.width(), (92, u32::MAX), |p| {
+            p[2] > p[0] + 12 && p[2] > 120 && p[0] > 70 && p[0] < 215 && p[0].abs_diff(p[1]) < 30
+        })
+    };
+    let real = show(&plan, &tmp("t_block_real.svg"));
+    let hull = show(&hull_plan, &tmp("t_block_hull.svg"));
+    assert!(
+        real.contains(r#"stroke-dasharray="2.5 2""#)
+            && !hull.contains(r#"stroke-dasharray="2.5 2""#)
+    );
+    let (r, h) = (shaded(&real), shaded(&hull));
+    assert!(
+        (r as f64) < 0.9 * h as f64 && (r as f64) > 0.4 * h as f64,
+        "{r} shaded pixels drawn as it is, {h} as its hull"
+    );
 }

@@ -35,7 +35,7 @@ use crate::error::{Error, Result};
 /// Planarity tolerance of a hull face, relative to the object's size (the largest absolute
 /// coordinate about the centre of mass): every vertex of a face lies within this distance of the
 /// face's plane.
-pub const PLANAR_TOLERANCE: f64 = 1e-6;
+pub const PLANAR_TOLERANCE: f64 = 1e-5;
 
 /// Points closer than this (relative to the size) are one point; also the scale of the offsets.
 const MERGE_SCALE: f64 = 1e-9;
@@ -136,19 +136,22 @@ pub fn hull_triangles(points: &[Vector3<f64>]) -> Result<Hull<[usize; 3]>> {
         renumber[old] = new;
     }
     let vertices: Vec<Vector3<f64>> = order.iter().map(|&i| unique[original[i]]).collect();
+    // One orientation for all (per-triangle tests are meaningless for the zero-area triangles that
+    // collinear points give): outward when the enclosed volume is positive.
     let centre = vertices.iter().sum::<Vector3<f64>>() / vertices.len() as f64;
-    let triangles = triangles
+    let mut triangles: Vec<[usize; 3]> = triangles
         .iter()
-        .map(|t| {
-            let [a, b, c] = t.map(|i| renumber[i as usize]);
-            let n = (vertices[b] - vertices[a]).cross(&(vertices[c] - vertices[a]));
-            if n.dot(&(vertices[a] - centre)) < 0.0 {
-                [a, c, b]
-            } else {
-                [a, b, c]
-            }
-        })
+        .map(|t| t.map(|i| renumber[i as usize]))
         .collect();
+    let volume: f64 = triangles
+        .iter()
+        .map(|&[a, b, c]| {
+            (vertices[a] - centre).dot(&(vertices[b] - centre).cross(&(vertices[c] - centre)))
+        })
+        .sum();
+    if volume < 0.0 {
+        triangles.iter_mut().for_each(|t| t.swap(1, 2));
+    }
     Ok(Hull {
         vertices,
         faces: triangles,
@@ -210,38 +213,59 @@ pub fn hull_polygons(points: &[Vector3<f64>]) -> Result<Hull<Vec<usize>>> {
         }
         groups.push(members);
     }
-    // Triangles without area join the face they share most edges with.
-    for &s in &seeds {
-        if group[s] != usize::MAX {
-            continue;
-        }
-        let mut counts: Vec<(usize, usize)> = Vec::new();
-        for t in neighbours(s) {
-            if group[t] != usize::MAX {
-                match counts.iter_mut().find(|(g, _)| *g == group[t]) {
-                    Some(c) => c.1 += 1,
-                    None => counts.push((group[t], 1)),
+    // Triangles without area join the face they share most edges with, in passes until none is
+    // left (a run of them along an edge is reached from its ends).
+    loop {
+        let mut progress = false;
+        let mut left = false;
+        for &s in &seeds {
+            if group[s] != usize::MAX {
+                continue;
+            }
+            let mut counts: Vec<(usize, usize)> = Vec::new();
+            for t in neighbours(s) {
+                if group[t] != usize::MAX {
+                    match counts.iter_mut().find(|(g, _)| *g == group[t]) {
+                        Some(c) => c.1 += 1,
+                        None => counts.push((group[t], 1)),
+                    }
                 }
             }
+            match counts
+                .iter()
+                .max_by(|a, b| a.1.cmp(&b.1).then(b.0.cmp(&a.0)))
+            {
+                Some(&(g, _)) => {
+                    group[s] = g;
+                    groups[g].push(s);
+                    progress = true;
+                }
+                None => left = true,
+            }
         }
-        let g = counts
-            .iter()
-            .max_by(|a, b| a.1.cmp(&b.1).then(b.0.cmp(&a.0)))
-            .map_or_else(
-                || {
-                    groups.push(Vec::new());
-                    groups.len() - 1
-                },
-                |c| c.0,
-            );
-        group[s] = g;
-        groups[g].push(s);
+        if !left {
+            break;
+        }
+        if !progress {
+            return Err(Error::invalid(
+                "mesh",
+                "zero volume: the points are coplanar (a solid needs 4 non-coplanar points)",
+            ));
+        }
     }
     let mut polygons = Vec::with_capacity(groups.len());
     for members in &groups {
         match boundary_loop(members, &triangles).filter(|p| planar(p, &vertices, tol)) {
             Some(p) => polygons.push(p),
             None => polygons.extend(members.iter().map(|&t| triangles[t].to_vec())),
+        }
+    }
+    // A vertex in only two faces lies inside their common edge: it is not a corner of the hull.
+    let mut faces_of = vec![0usize; vertices.len()];
+    polygons.iter().flatten().for_each(|&v| faces_of[v] += 1);
+    for p in &mut polygons {
+        if p.iter().filter(|&&v| faces_of[v] > 2).count() >= 3 {
+            p.retain(|&v| faces_of[v] > 2);
         }
     }
     // A numbering that depends on the model file alone: each face starts at its smallest vertex

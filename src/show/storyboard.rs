@@ -285,13 +285,14 @@ fn panel(svg: &mut String, view: &View, range: std::ops::Range<usize>, x: f64, y
             svg,
             view,
             &proj,
+            poses[k],
             w,
             false,
             if last { 0.55 } else { 0.25 },
             last,
         );
     }
-    faces(svg, view, &proj, &world[0], true, 1.0, false);
+    faces(svg, view, &proj, first, &world[0], true, 1.0, false);
     let mut labels = Labels::new(x + 8.0, y + 6.0, PANEL_W - 16.0, DRAW_H - 30.0);
     marks(svg, view, &proj, first, &mut labels);
     caption(svg, view, steps, x, y + DRAW_H);
@@ -300,28 +301,44 @@ fn panel(svg: &mut String, view: &View, range: std::ops::Range<usize>, x: f64, y
 
 /// The visible faces of the object at one pose: filled and shaded when `solid`, else outlines at
 /// `opacity` (dashed for the end pose).
+#[allow(clippy::too_many_arguments)]
 fn faces(
     svg: &mut String,
     view: &View,
     proj: &Projection,
+    step: &ViewStep,
     world: &[Vector3<f64>],
     solid: bool,
     opacity: f64,
     dashed: bool,
 ) {
     let light = Vector3::new(0.3, -0.5, 0.8).normalize();
-    for (n, screen) in visible_faces(&view.faces, proj, world) {
+    for (i, n, screen) in visible_faces(&view.faces, proj, world) {
         let d = path(&screen, true);
         match solid {
-            true => {
-                let shade = 0.55 + 0.45 * n.dot(&light).max(0.0);
-                let c = |base: f64| (base * shade).round().clamp(0.0, 255.0) as u8;
+            true if partial(view, i, world) => {
+                // The hull face faint, its real surface shaded (seams hidden by a stroke of the
+                // fill colour): the object as it is, not its hull.
                 let _ = writeln!(
                     svg,
-                    r##"<path d="{d}" fill="#{:02x}{:02x}{:02x}" stroke="#1d2733" stroke-width="1.2" stroke-linejoin="round"/>"##,
-                    c(196.0),
-                    c(208.0),
-                    c(226.0)
+                    r##"<path d="{d}" fill="#e8ecf1" fill-opacity="0.6" stroke="#8a96a3" stroke-width="0.8" stroke-dasharray="2.5 2" stroke-linejoin="round"/>"##
+                );
+                let fill = face_fill(&n, &light);
+                for t in view.material.iter().flat_map(|m| &m[i]) {
+                    let pts: Vec<(f64, f64)> =
+                        t.iter().map(|p| proj.screen(&step.world(p))).collect();
+                    let _ = writeln!(
+                        svg,
+                        r##"<path d="{}" fill="{fill}" stroke="{fill}" stroke-width="0.6" stroke-linejoin="round"/>"##,
+                        path(&pts, true)
+                    );
+                }
+            }
+            true => {
+                let _ = writeln!(
+                    svg,
+                    r##"<path d="{d}" fill="{}" stroke="#1d2733" stroke-width="1.2" stroke-linejoin="round"/>"##,
+                    face_fill(&n, &light)
                 );
             }
             false => {
@@ -339,6 +356,13 @@ fn faces(
     }
 }
 
+/// The shaded fill of a face with outward normal `n` (world) under `light`.
+fn face_fill(n: &Vector3<f64>, light: &Vector3<f64>) -> String {
+    let shade = 0.55 + 0.45 * n.dot(light).max(0.0);
+    let c = |base: f64| (base * shade).round().clamp(0.0, 255.0) as u8;
+    format!("#{:02x}{:02x}{:02x}", c(196.0), c(208.0), c(226.0))
+}
+
 /// A polygon on the panel (px).
 type ScreenPolygon = Vec<(f64, f64)>;
 
@@ -349,16 +373,32 @@ fn visible_faces(
     faces: &[Vec<usize>],
     proj: &Projection,
     world: &[Vector3<f64>],
-) -> Vec<(Vector3<f64>, ScreenPolygon)> {
+) -> Vec<(usize, Vector3<f64>, ScreenPolygon)> {
     faces
         .iter()
-        .filter_map(|f| {
+        .enumerate()
+        .filter_map(|(i, f)| {
             let pts: Vec<Vector3<f64>> = f.iter().map(|&v| world[v]).collect();
             let n = outward(&pts);
             proj.faces_viewer(&n)
-                .then(|| (n, pts.iter().map(|p| proj.screen(p)).collect()))
+                .then(|| (i, n, pts.iter().map(|p| proj.screen(p)).collect()))
         })
         .collect()
+}
+
+/// Whether hull face `i` is only partly real surface (a non-convex object's face bridging a gap).
+fn partial(view: &View, i: usize, world: &[Vector3<f64>]) -> bool {
+    let Some(m) = &view.material else {
+        return false;
+    };
+    let area = |p: &[Vector3<f64>]| {
+        (1..p.len().saturating_sub(1))
+            .map(|k| (p[k] - p[0]).cross(&(p[k + 1] - p[0])).norm() / 2.0)
+            .sum::<f64>()
+    };
+    let face: Vec<Vector3<f64>> = view.faces[i].iter().map(|&v| world[v]).collect();
+    let real: f64 = m[i].iter().map(|t| area(&t.map(Vector3::from))).sum();
+    real < 0.999 * area(&face)
 }
 
 /// Fingers, force arrows, supports and the motion's direction or edge at step `s`; then the labels
@@ -777,10 +817,10 @@ mod tests {
                 let proj = Projection::fit(&world, (0.0, 0.0, 100.0, 100.0));
                 let visible = visible_faces(&faces, &proj, &world);
                 // Screen y points down, so counter-clockwise faces have negative signed area.
-                let sum: f64 = visible.iter().map(|(_, p)| -area(p)).sum();
+                let sum: f64 = visible.iter().map(|(_, _, p)| -area(p)).sum();
                 let outline = area(&hull(world.iter().map(|p| proj.screen(p)).collect()));
                 assert!(
-                    visible.iter().all(|(_, p)| area(p) < 1e-9),
+                    visible.iter().all(|(_, _, p)| area(p) < 1e-9),
                     "a visible face is drawn back to front"
                 );
                 assert!(

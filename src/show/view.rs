@@ -43,6 +43,10 @@ pub struct View {
     pub faces: Vec<Vec<usize>>,
     /// Hull edges as vertex index pairs.
     pub edges: Vec<[usize; 2]>,
+    /// For a non-convex object, per hull face the triangles of its real surface (object frame, m);
+    /// the storyboard shades them and draws the rest of the hull faint. `None`: convex.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub material: Option<Vec<Vec<[[f64; 3]; 3]>>>,
     /// The object's size: the largest distance between two hull vertices (m).
     pub size: f64,
     /// The steps, in order.
@@ -168,6 +172,7 @@ impl View {
             vertices,
             faces: plan.object.faces.clone(),
             edges,
+            material: plan.object.material.clone(),
             size,
             steps,
         })
