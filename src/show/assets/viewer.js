@@ -237,13 +237,33 @@
   // The object: translucent faces, hull edges; fingers, arrows and supports ride in its frame.
   const body = new T.Group();
   scene.add(body);
+  // A non-convex object (the plan carries its material): a hull face that is only partly real
+  // surface is drawn faint, its real surface as the object.
   const tri = [];
-  for (const f of D.faces) for (let i = 1; i + 1 < f.length; i++) for (const v of [f[0], f[i], f[i + 1]]) tri.push(...D.vertices[v]);
-  const geom = new T.BufferGeometry();
-  geom.setAttribute('position', new T.Float32BufferAttribute(tri, 3));
-  geom.computeVertexNormals();
-  const faces = new T.Mesh(geom, new T.MeshLambertMaterial({ color: 0xb8c4d6, transparent: true, opacity: 0.72, depthWrite: false, side: T.DoubleSide }));
-  body.add(faces);
+  const faint = [];
+  const area = (p) => {
+    const P = (q) => new T.Vector3(q[0], q[1], q[2]);
+    let a = 0;
+    for (let i = 1; i + 1 < p.length; i++) a += P(p[i]).sub(P(p[0])).cross(P(p[i + 1]).sub(P(p[0]))).length() / 2;
+    return a;
+  };
+  D.faces.forEach((f, k) => {
+    const fan = [];
+    for (let i = 1; i + 1 < f.length; i++) for (const v of [f[0], f[i], f[i + 1]]) fan.push(...D.vertices[v]);
+    const real = D.material ? D.material[k] : null;
+    if (real && real.reduce((s, t) => s + area(t), 0) < 0.999 * area(f.map((v) => D.vertices[v]))) {
+      faint.push(...fan);
+      for (const t of real) for (const p of t) tri.push(...p);
+    } else tri.push(...fan);
+  });
+  const translucent = (positions, opacity) => {
+    const g = new T.BufferGeometry();
+    g.setAttribute('position', new T.Float32BufferAttribute(positions, 3));
+    g.computeVertexNormals();
+    return new T.Mesh(g, new T.MeshLambertMaterial({ color: 0xb8c4d6, transparent: true, opacity, depthWrite: false, side: T.DoubleSide }));
+  };
+  body.add(translucent(tri, 0.72));
+  if (faint.length) body.add(translucent(faint, 0.18));
   const epos = [];
   for (const [a, b] of D.edges) epos.push(...D.vertices[a], ...D.vertices[b]);
   const egeom = new T.BufferGeometry();
