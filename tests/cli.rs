@@ -696,3 +696,79 @@ fn size_limits_hold_under_a_memory_cap() {
         );
     }
 }
+
+/// A user's file is never lost: an output that is one of the inputs is refused (exit 2, the input
+/// intact), an output's extension must match its format, and outputs are written to a temporary
+/// file and renamed, so concurrent writers of one file leave one whole file (20 pairs of `show`
+/// runs writing the same SVG and HTML names alternately).
+#[test]
+fn outputs_never_lose_a_file() {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("outputs");
+    std::fs::create_dir_all(&dir).unwrap();
+    let task = dir.join("slide.json");
+    let text = std::fs::read_to_string(example("plans/slide.toml")).unwrap();
+    let spec: toml::Value = toml::from_str(&text).unwrap();
+    let mut json = serde_json::to_value(&spec).unwrap();
+    json["object"]["model"] = example("models/cuboid_2x2x1.obj").into();
+    std::fs::write(&task, serde_json::to_string(&json).unwrap()).unwrap();
+    let before = std::fs::read(&task).unwrap();
+    let t = task.to_str().unwrap();
+    let plan = dir.join("slide.plan.json");
+    let p = plan.to_str().unwrap();
+    for (args, want) in [
+        (vec!["plan", t, "-o", t], "is an input of this command"),
+        (
+            vec!["plan", t, "-o", p, "--dot", p],
+            "must end in .dot or .gv",
+        ),
+        (vec!["plan", t, "-o", "slide.txt"], "must end in .json"),
+    ] {
+        let o = run(&args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+        assert!(
+            stderr(&o).contains(want) && stderr(&o).lines().count() == 1,
+            "{}",
+            stderr(&o)
+        );
+    }
+    assert_eq!(std::fs::read(&task).unwrap(), before, "the task is intact");
+    assert_eq!(run(&["plan", t, "-o", p]).status.code(), Some(0));
+    let plan_bytes = std::fs::read(&plan).unwrap();
+    let o = run(&["show", p, "-o", p, "--format", "svg"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert_eq!(
+        std::fs::read(&plan).unwrap(),
+        plan_bytes,
+        "the plan is intact"
+    );
+    let same = dir.join("same.out");
+    let s = same.to_str().unwrap();
+    for _ in 0..20 {
+        let a = bin()
+            .args(["show", p, "-o", s, "--format", "svg"])
+            .spawn()
+            .unwrap();
+        let b = bin()
+            .args(["show", p, "-o", s, "--format", "html"])
+            .spawn()
+            .unwrap();
+        for mut c in [a, b] {
+            assert!(c.wait().unwrap().success());
+        }
+        let got = std::fs::read_to_string(&same).unwrap();
+        let svg = got.starts_with("<svg") || got.starts_with("<?xml");
+        let html = got.starts_with("<!DOCTYPE html>") || got.starts_with("<!doctype html>");
+        assert!(svg != html, "one whole file: {}", &got[..got.len().min(60)]);
+        if svg {
+            assert!(got.trim_end().ends_with("</svg>"));
+        } else {
+            assert!(got.trim_end().ends_with("</html>"));
+        }
+    }
+    let leftovers: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .filter(|e| e.file_name().to_string_lossy().ends_with(".tmp"))
+        .collect();
+    assert!(leftovers.is_empty(), "no temporary file left");
+}

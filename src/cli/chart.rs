@@ -32,57 +32,62 @@ pub(crate) fn write_sweep_svg(path: &Path, title: &str, rows: &[SweepRow]) -> Re
         .fold(0.0f64, f64::max)
         .max(1e-6)
         * 1.15;
-    let root = SVGBackend::new(path, (800, 450)).into_drawing_area();
-    root.fill(&WHITE)?;
-    let mut chart = ChartBuilder::on(&root)
-        .caption(title, ("sans-serif", 18))
-        .margin(12)
-        .x_label_area_size(36)
-        .y_label_area_size(52)
-        .build_cartesian_2d(x0..x1, 0.0..zmax)?;
-    chart
-        .configure_mesh()
-        .x_desc("angle (deg)")
-        .y_desc("stability")
-        .draw()?;
-    // Bands: each row's mode vector over half a step either side.
-    for (i, r) in rows.iter().enumerate() {
-        let lo = if i == 0 {
-            x0
-        } else {
-            0.5 * (rows[i - 1].angle_deg + r.angle_deg)
-        };
-        let hi = if i + 1 == rows.len() {
-            x1
-        } else {
-            0.5 * (r.angle_deg + rows[i + 1].angle_deg)
-        };
-        let colour = colour(r.modes.as_deref()).mix(0.45);
-        chart.draw_series(std::iter::once(Rectangle::new(
-            [(lo, 0.0), (hi, zmax)],
-            colour.filled(),
-        )))?;
-    }
-    for &m in &kinds {
-        let c = colour(m);
+    // Drawn into a string, then written atomically.
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (800, 450)).into_drawing_area();
+        root.fill(&WHITE)?;
+        let mut chart = ChartBuilder::on(&root)
+            .caption(title, ("sans-serif", 18))
+            .margin(12)
+            .x_label_area_size(36)
+            .y_label_area_size(52)
+            .build_cartesian_2d(x0..x1, 0.0..zmax)?;
         chart
-            .draw_series(std::iter::once(Rectangle::new(
-                [(x0, 0.0), (x0, 0.0)],
-                c.filled(),
-            )))?
-            .label(label(m))
-            .legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 14, y + 5)], c.filled()));
+            .configure_mesh()
+            .x_desc("angle (deg)")
+            .y_desc("stability")
+            .draw()?;
+        // Bands: each row's mode vector over half a step either side.
+        for (i, r) in rows.iter().enumerate() {
+            let lo = if i == 0 {
+                x0
+            } else {
+                0.5 * (rows[i - 1].angle_deg + r.angle_deg)
+            };
+            let hi = if i + 1 == rows.len() {
+                x1
+            } else {
+                0.5 * (r.angle_deg + rows[i + 1].angle_deg)
+            };
+            let colour = colour(r.modes.as_deref()).mix(0.45);
+            chart.draw_series(std::iter::once(Rectangle::new(
+                [(lo, 0.0), (hi, zmax)],
+                colour.filled(),
+            )))?;
+        }
+        for &m in &kinds {
+            let c = colour(m);
+            chart
+                .draw_series(std::iter::once(Rectangle::new(
+                    [(x0, 0.0), (x0, 0.0)],
+                    c.filled(),
+                )))?
+                .label(label(m))
+                .legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 14, y + 5)], c.filled()));
+        }
+        chart.draw_series(LineSeries::new(
+            rows.iter()
+                .map(|r| (r.angle_deg, r.stability.unwrap_or(0.0))),
+            BLACK.stroke_width(2),
+        ))?;
+        chart
+            .configure_series_labels()
+            .border_style(BLACK)
+            .background_style(WHITE.mix(0.9))
+            .draw()?;
+        root.present()?;
     }
-    chart.draw_series(LineSeries::new(
-        rows.iter()
-            .map(|r| (r.angle_deg, r.stability.unwrap_or(0.0))),
-        BLACK.stroke_width(2),
-    ))?;
-    chart
-        .configure_series_labels()
-        .border_style(BLACK)
-        .background_style(WHITE.mix(0.9))
-        .draw()?;
-    root.present()?;
+    graspless::io::write_atomic(path, svg.as_bytes())?;
     Ok(())
 }

@@ -4,10 +4,11 @@ use std::io::{IsTerminal, Write};
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
-use anyhow::{Context, Result};
+use anyhow::Result;
 use clap::Args;
 
 use super::Outcome;
+use graspless::io::{refuse_overwrite, require_extension, write_atomic};
 use graspless::plan::PlanStatus;
 use graspless::planner::{StopReason, Task, plan, to_dot};
 use graspless::verify::{load_plan, verify_plan, verify_with_task};
@@ -36,6 +37,17 @@ pub(crate) struct VerifyArgs {
 }
 
 pub(crate) fn run(args: &PlanArgs) -> Result<Outcome> {
+    // Outputs are checked before any work: the right extension, never one of the inputs.
+    if let Some(o) = &args.output {
+        require_extension("--output", o, &["json"])?;
+        refuse_overwrite("--output", o, &[&args.task])?;
+    }
+    if let Some(d) = &args.dot {
+        require_extension("--dot", d, &["dot", "gv"])?;
+        let mut inputs: Vec<&std::path::Path> = vec![&args.task];
+        inputs.extend(args.output.as_deref());
+        refuse_overwrite("--dot", d, &inputs)?;
+    }
     let task = Task::load(&args.task)?;
     for w in &task.warnings {
         eprintln!("warning: {w}");
@@ -59,14 +71,12 @@ pub(crate) fn run(args: &PlanArgs) -> Result<Outcome> {
         eprintln!();
     }
     if let Some(path) = &args.dot {
-        std::fs::write(path, to_dot(&task, &result))
-            .with_context(|| format!("{}: cannot write", path.display()))?;
+        write_atomic(path, to_dot(&task, &result).as_bytes())?;
     }
     let json = serde_json::to_string_pretty(&plan_file)? + "\n";
     let mut table: Box<dyn Write> = match &args.output {
         Some(path) => {
-            std::fs::write(path, &json)
-                .with_context(|| format!("{}: cannot write", path.display()))?;
+            write_atomic(path, json.as_bytes())?;
             Box::new(std::io::stdout().lock())
         }
         None => {

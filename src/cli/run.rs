@@ -117,6 +117,10 @@ pub(crate) fn write_steps(out: &mut dyn Write, plan: &Plan) -> std::io::Result<(
 }
 
 pub(crate) fn run(args: &RunArgs) -> Result<Outcome> {
+    if let Some(o) = &args.output {
+        graspless::io::require_extension("--output", o, &["json"])?;
+        graspless::io::refuse_overwrite("--output", o, &[&args.script])?;
+    }
     let script = load(&args.script)?;
     let expansion = script
         .expand(None)
@@ -125,8 +129,7 @@ pub(crate) fn run(args: &RunArgs) -> Result<Outcome> {
     let json = serde_json::to_string_pretty(&plan)?;
     match &args.output {
         Some(path) => {
-            std::fs::write(path, json + "\n")
-                .with_context(|| format!("{}: cannot write", path.display()))?;
+            graspless::io::write_atomic(path, (json + "\n").as_bytes())?;
             write_steps(&mut std::io::stdout().lock(), &plan)?;
         }
         None => {
@@ -172,6 +175,12 @@ fn csv_text(rows: &[SweepRow]) -> String {
 }
 
 pub(crate) fn sweep(args: &SweepArgs) -> Result<Outcome> {
+    for (field, path, ext) in [("--csv", &args.csv, "csv"), ("--svg", &args.svg, "svg")] {
+        if let Some(p) = path {
+            graspless::io::require_extension(field, p, &[ext])?;
+            graspless::io::refuse_overwrite(field, p, &[&args.script])?;
+        }
+    }
     let script = load(&args.script)?;
     let (index, rows) = sweep_script(&script, args.motion, usize::from(args.steps))
         .with_context(|| args.script.display().to_string())?;
@@ -208,8 +217,7 @@ pub(crate) fn sweep(args: &SweepArgs) -> Result<Outcome> {
     }
     out.flush()?;
     if let Some(path) = &args.csv {
-        std::fs::write(path, csv_text(&rows))
-            .with_context(|| format!("{}: cannot write", path.display()))?;
+        graspless::io::write_atomic(path, csv_text(&rows).as_bytes())?;
     }
     if let Some(path) = &args.svg {
         super::chart::write_sweep_svg(path, &format!("{} (motion {index})", script.name), &rows)

@@ -2,7 +2,7 @@
 
 use std::path::{Path, PathBuf};
 
-use anyhow::{Context, Result, bail};
+use anyhow::{Result, bail};
 use clap::{Args, ValueEnum};
 
 use graspless::show::{View, html, storyboard};
@@ -63,11 +63,12 @@ fn name(f: Format) -> String {
 }
 
 fn write(path: &Path, text: &str) -> Result<()> {
-    std::fs::write(path, text).with_context(|| format!("{}: cannot write", path.display()))
+    Ok(graspless::io::write_atomic(path, text.as_bytes())?)
 }
 
 pub(crate) fn run(args: &ShowArgs) -> Result<Outcome> {
     let format = format_of(args)?;
+    graspless::io::refuse_overwrite("--output", &args.output, &[&args.plan])?;
     if args.plan.extension().is_some_and(|e| e == "toml") {
         bail!(
             "{}: this is a task or script (TOML); `show` draws the plan file (JSON) that `plan` or `run` writes",

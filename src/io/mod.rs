@@ -2,6 +2,7 @@
 
 mod bounded;
 mod model_file;
+mod output;
 mod report;
 mod scene_file;
 mod script_file;
@@ -9,6 +10,7 @@ mod task_file;
 
 pub use bounded::{MAX_TEXT_BYTES, read_bounded, read_text};
 pub use model_file::{CYLINDER_SIDES, LoadedModel, load_model, load_object, object_from_model};
+pub use output::{refuse_overwrite, require_extension, write_atomic};
 pub use report::{CombinationReport, ModesReport};
 pub use scene_file::{
     EnvironmentSpec, FingerSpec, Format, ObjectSpec, SceneSpec, load_scene, parse,
