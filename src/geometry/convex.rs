@@ -95,7 +95,7 @@ impl ConvexObject {
         if vertices.iter().any(|v| !v.iter().all(|c| c.is_finite())) {
             return Err(Error::invalid("vertices", "must be finite"));
         }
-        let size = vertices.iter().map(|v| v.amax()).fold(0.0, f64::max);
+        let size = super::hull::size_of(&vertices);
         let mut faces = Vec::with_capacity(polygons.len());
         for (fi, ids) in polygons.iter().enumerate() {
             if ids.len() < 3 || ids.iter().any(|&i| i >= n) {

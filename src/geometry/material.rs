@@ -25,12 +25,22 @@ const NORMAL_COSINE: f64 = 0.9999;
 pub struct Material {
     /// Per hull face, its triangles of real surface.
     pub faces: Vec<Vec<[Vector3<f64>; 3]>>,
+    /// Distance (m) within which a point lies on a face's plane or inside a triangle's edge.
+    tol: f64,
 }
 
 impl Material {
+    /// The material of `hull` given per face (as a plan file stores it).
+    pub fn from_faces(hull: &ConvexObject, faces: Vec<Vec<[Vector3<f64>; 3]>>) -> Material {
+        Material {
+            faces,
+            tol: tolerance(hull),
+        }
+    }
+
     /// The material of `hull`'s faces from the mesh `triangles` (each three object-frame points).
     pub fn of(hull: &ConvexObject, triangles: impl Iterator<Item = [Vector3<f64>; 3]>) -> Material {
-        let tol = PLANE_FACTOR * PLANAR_TOLERANCE * size_of(&hull.vertices);
+        let tol = tolerance(hull);
         // Faces bucketed by their normal, so that each triangle checks only faces facing its way.
         let cell = |n: &Vector3<f64>| n.map(|c| (c * 50.0).round() as i32);
         let mut buckets: HashMap<[i32; 3], Vec<usize>> = HashMap::new();
@@ -59,13 +69,13 @@ impl Material {
                 faces[i].push(t);
             }
         }
-        Material { faces }
+        Material { faces, tol }
     }
 
     /// Whether `p` (object frame, on hull face `face`) lies on a triangle of that face's material
     /// (within the planarity tolerance of its edges).
     pub fn contains(&self, hull: &ConvexObject, face: usize, p: &Vector3<f64>) -> bool {
-        let tol = PLANE_FACTOR * PLANAR_TOLERANCE * size_of(&hull.vertices);
+        let tol = self.tol;
         let n = hull.faces[face].normal;
         self.faces[face].iter().any(|t| {
             (0..3).all(|k| {
@@ -85,4 +95,9 @@ impl Material {
             .sum();
         (area / hull.faces[face].area).min(1.0)
     }
+}
+
+/// [`PLANE_FACTOR`] planarity tolerances of `hull`'s size (m).
+fn tolerance(hull: &ConvexObject) -> f64 {
+    PLANE_FACTOR * PLANAR_TOLERANCE * size_of(&hull.vertices)
 }

@@ -38,12 +38,13 @@ pub fn plan_object(o: &PlanObject) -> crate::error::Result<RigidObject> {
                     format!("{x} is not a finite number"),
                 ));
             }
-            Some(Material {
-                faces: faces
+            Some(Material::from_faces(
+                &hull,
+                faces
                     .iter()
                     .map(|ts| ts.iter().map(|t| t.map(Vector3::from)).collect())
                     .collect(),
-            })
+            ))
         }
     };
     Ok(RigidObject::from_parts(mass, hull, material))
