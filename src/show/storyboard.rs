@@ -316,7 +316,7 @@ fn faces(
     for (i, n, screen) in visible_faces(&view.faces, proj, world) {
         let d = path(&screen, true);
         match solid {
-            true if partial(view, i, world) => {
+            true if view.material.get(i).is_some_and(Option::is_some) => {
                 // The hull face faint, its real surface shaded (seams hidden by a stroke of the
                 // fill colour): the object as it is, not its hull.
                 let _ = writeln!(
@@ -324,7 +324,7 @@ fn faces(
                     r##"<path d="{d}" fill="#e8ecf1" fill-opacity="0.6" stroke="#8a96a3" stroke-width="0.8" stroke-dasharray="2.5 2" stroke-linejoin="round"/>"##
                 );
                 let fill = face_fill(&n, &light);
-                for t in view.material.iter().flat_map(|m| &m[i]) {
+                for t in view.material[i].iter().flatten() {
                     let pts: Vec<(f64, f64)> =
                         t.iter().map(|p| proj.screen(&step.world(p))).collect();
                     let _ = writeln!(
@@ -384,21 +384,6 @@ fn visible_faces(
                 .then(|| (i, n, pts.iter().map(|p| proj.screen(p)).collect()))
         })
         .collect()
-}
-
-/// Whether hull face `i` is only partly real surface (a non-convex object's face bridging a gap).
-fn partial(view: &View, i: usize, world: &[Vector3<f64>]) -> bool {
-    let Some(m) = &view.material else {
-        return false;
-    };
-    let area = |p: &[Vector3<f64>]| {
-        (1..p.len().saturating_sub(1))
-            .map(|k| (p[k] - p[0]).cross(&(p[k + 1] - p[0])).norm() / 2.0)
-            .sum::<f64>()
-    };
-    let face: Vec<Vector3<f64>> = view.faces[i].iter().map(|&v| world[v]).collect();
-    let real: f64 = m[i].iter().map(|t| area(&t.map(Vector3::from))).sum();
-    real < 0.999 * area(&face)
 }
 
 /// Fingers, force arrows, supports and the motion's direction or edge at step `s`; then the labels

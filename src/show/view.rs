@@ -43,10 +43,11 @@ pub struct View {
     pub faces: Vec<Vec<usize>>,
     /// Hull edges as vertex index pairs.
     pub edges: Vec<[usize; 2]>,
-    /// For a non-convex object, per hull face the triangles of its real surface (object frame, m);
-    /// the storyboard shades them and draws the rest of the hull faint. `None`: convex.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub material: Option<Vec<Vec<[[f64; 3]; 3]>>>,
+    /// For a non-convex object, per hull face that is only partly real surface (less than 99.9% of
+    /// its area) the triangles of that surface (object frame, m); `None` for a face that is all real
+    /// surface. The pictures shade them and draw the rest of such a face faint. Empty: convex.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub material: Vec<Option<Vec<[[f64; 3]; 3]>>>,
     /// The object's size: the largest distance between two hull vertices (m).
     pub size: f64,
     /// The steps, in order.
@@ -137,7 +138,13 @@ impl View {
     /// `verify` checks it) or numbers a picture cannot draw (coordinates beyond 1e6 m, forces above
     /// the limit).
     pub fn of(plan: &Plan) -> Result<View> {
-        check_drawable(plan)?;
+        let object = check_drawable(plan)?;
+        let material = match (&object.material, &plan.object.material) {
+            (Some(m), Some(faces)) => (0..faces.len())
+                .map(|i| (m.coverage(&object.hull, i) < 0.999).then(|| faces[i].clone()))
+                .collect(),
+            _ => Vec::new(),
+        };
         let vertices = plan.object.vertices.clone();
         let mut edges: Vec<[usize; 2]> = plan
             .object
@@ -172,7 +179,7 @@ impl View {
             vertices,
             faces: plan.object.faces.clone(),
             edges,
-            material: plan.object.material.clone(),
+            material,
             size,
             steps,
         })
@@ -204,9 +211,9 @@ impl ViewStep {
 
 /// What a picture needs beyond the structure every reader checks ([`check_structure`]):
 /// coordinates within `MAX_COORDINATE`, and commanded forces within the force limit (the bars are
-/// drawn against it).
-fn check_drawable(plan: &Plan) -> Result<()> {
-    check_structure(plan)?;
+/// drawn against it). Returns the plan's object as the structural check rebuilt it.
+fn check_drawable(plan: &Plan) -> Result<crate::geometry::RigidObject> {
+    let object = check_structure(plan)?;
     let coordinates = |field: String, v: &[f64]| -> Result<()> {
         match v.iter().find(|x| x.abs() > MAX_COORDINATE) {
             Some(x) => Err(Error::invalid(
@@ -245,7 +252,7 @@ fn check_drawable(plan: &Plan) -> Result<()> {
             ));
         }
     }
-    Ok(())
+    Ok(object)
 }
 
 fn distance(a: &[f64; 3], b: &[f64; 3]) -> f64 {

@@ -237,21 +237,15 @@
   // The object: translucent faces, hull edges; fingers, arrows and supports ride in its frame.
   const body = new T.Group();
   scene.add(body);
-  // A non-convex object (the plan carries its material): a hull face that is only partly real
-  // surface is drawn faint, its real surface as the object.
+  // A non-convex object: a hull face that is only partly real surface (listed with its real
+  // triangles in D.material) is drawn faint, its real surface as the object.
   const tri = [];
   const faint = [];
-  const area = (p) => {
-    const P = (q) => new T.Vector3(q[0], q[1], q[2]);
-    let a = 0;
-    for (let i = 1; i + 1 < p.length; i++) a += P(p[i]).sub(P(p[0])).cross(P(p[i + 1]).sub(P(p[0]))).length() / 2;
-    return a;
-  };
   D.faces.forEach((f, k) => {
     const fan = [];
     for (let i = 1; i + 1 < f.length; i++) for (const v of [f[0], f[i], f[i + 1]]) fan.push(...D.vertices[v]);
     const real = D.material ? D.material[k] : null;
-    if (real && real.reduce((s, t) => s + area(t), 0) < 0.999 * area(f.map((v) => D.vertices[v]))) {
+    if (real) {
       faint.push(...fan);
       for (const t of real) for (const p of t) tri.push(...p);
     } else tri.push(...fan);
