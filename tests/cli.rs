@@ -772,3 +772,178 @@ fn outputs_never_lose_a_file() {
         .collect();
     assert!(leftovers.is_empty(), "no temporary file left");
 }
+
+/// Characters no terminal or reader may receive raw: controls (C0, DEL, C1, line breaks inside a
+/// name) and the invisible ones that reorder or hide text.
+fn hidden(c: char) -> bool {
+    (c.is_control() && c != '\n')
+        || matches!(c, '\u{200B}'..='\u{200F}' | '\u{2028}'..='\u{202E}' | '\u{2060}'..='\u{206F}' | '\u{FEFF}')
+}
+
+fn assert_plain(what: &str, bytes: &[u8]) {
+    let text = std::str::from_utf8(bytes).unwrap_or_else(|e| panic!("{what}: not UTF-8: {e}"));
+    if let Some(c) = text.chars().find(|&c| hidden(c)) {
+        panic!("{what}: raw {c:?} in {:?}", &text[..text.len().min(300)]);
+    }
+}
+
+fn assert_xml(what: &str, svg: &str) {
+    assert_plain(what, svg.as_bytes());
+    let mut opt = resvg::usvg::Options::default();
+    opt.fontdb_mut().load_system_fonts();
+    if let Err(e) = resvg::usvg::Tree::from_str(svg, &opt) {
+        panic!("{what}: not well-formed: {e}");
+    }
+}
+
+/// Every writer (tables, errors, JSON, CSV, SVG chart, storyboard, HTML, DOT) given names of every
+/// awkward kind: output well-formed for its format, the terminal receiving no raw control or
+/// invisible character, and the plan file keeping the name exactly.
+#[test]
+fn awkward_names_reach_every_writer_well_formed() {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("awkward");
+    std::fs::create_dir_all(&dir).unwrap();
+    let names = [
+        "ctl \u{1}\u{1b}[31mred\u{7}\r\n\t\u{7f}\u{85}".to_string(),
+        "tumble\\".to_string(),
+        "quotes \" ' `".to_string(),
+        "<b>&amp;</b> ]]> <!--".to_string(),
+        "line\u{2028}sep\u{2029}".to_string(),
+        "\u{202e}RTL\u{200f}\u{2066}iso\u{2069}\u{feff}".to_string(),
+        "long ".to_string() + &"é".repeat(10_000),
+    ];
+    let task_text = std::fs::read_to_string(example("plans/slide.toml")).unwrap();
+    let mut task: toml::Value = toml::from_str(&task_text).unwrap();
+    task["object"]["model"] = example("models/cuboid_2x2x1.obj").into();
+    let script_text =
+        std::fs::read_to_string(example("examples/scripts/tumble_pinch.toml")).unwrap();
+    let mut script: toml::Value = toml::from_str(&script_text).unwrap();
+    script["object"]["model"] = example("models/cuboid_1x1x2.obj").into();
+    for (i, name) in names.iter().enumerate() {
+        let what = |w: &str| format!("name {i}, {w}");
+        task["name"] = name.clone().into();
+        let t = dir.join(format!("task{i}.toml"));
+        std::fs::write(&t, toml::to_string(&task).unwrap()).unwrap();
+        let plan = dir.join(format!("plan{i}.json"));
+        let dot = dir.join(format!("search{i}.dot"));
+        let (t, p, d) = (
+            t.to_str().unwrap(),
+            plan.to_str().unwrap(),
+            dot.to_str().unwrap(),
+        );
+        // Table on stdout, plan file; then JSON on stdout.
+        let o = run(&["plan", t, "-o", p, "--dot", d]);
+        assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+        assert_plain(&what("plan table"), &o.stdout);
+        assert_plain(&what("plan messages"), &o.stderr);
+        let o = run(&["plan", t]);
+        assert_plain(&what("plan JSON"), &o.stdout);
+        let json: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+        assert_eq!(
+            json["task"].as_str(),
+            Some(name.as_str()),
+            "the name is kept"
+        );
+        let file: serde_json::Value =
+            serde_json::from_slice(&std::fs::read(&plan).unwrap()).unwrap();
+        assert_eq!(file["task"], json["task"], "the file keeps the name too");
+        // DOT: the label is one quoted string that ends where the line does.
+        let dot_text = std::fs::read_to_string(&dot).unwrap();
+        assert_plain(&what("DOT"), dot_text.as_bytes());
+        let label = dot_text.lines().nth(1).unwrap();
+        let inner = label
+            .strip_prefix("    label = \"")
+            .and_then(|l| l.strip_suffix('"'))
+            .unwrap_or_else(|| panic!("{label}"));
+        let mut escaped = false;
+        for c in inner.chars() {
+            assert!(escaped || c != '"', "an unescaped quote in {label}");
+            escaped = !escaped && c == '\\';
+        }
+        assert!(!escaped, "the string ends inside an escape: {label}");
+        // Verify's lines, the storyboard and the viewer.
+        let o = run(&["verify", p, "--task", t]);
+        assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+        let svg = dir.join(format!("story{i}.svg"));
+        let html = dir.join(format!("view{i}.html"));
+        for out in [&svg, &html] {
+            let o = run(&["show", p, "-o", out.to_str().unwrap()]);
+            assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+            assert_plain(&what("show message"), &o.stderr);
+        }
+        assert_xml(&what("storyboard"), &std::fs::read_to_string(&svg).unwrap());
+        let page = std::fs::read_to_string(&html).unwrap();
+        // The embedded three.js is indented with tabs: whitespace, not a name's control.
+        assert_plain(&what("viewer"), page.replace('\t', " ").as_bytes());
+        let title = &page[page.find("<title>").unwrap() + 7..page.find("</title>").unwrap()];
+        assert!(
+            !title.contains('<') && title.chars().count() < 300,
+            "{title}"
+        );
+        // A script: the step table, the sweep's table, CSV and chart.
+        script["name"] = name.clone().into();
+        let s = dir.join(format!("script{i}.toml"));
+        std::fs::write(&s, toml::to_string(&script).unwrap()).unwrap();
+        let s = s.to_str().unwrap();
+        let o = run(&[
+            "run",
+            s,
+            "-o",
+            dir.join(format!("run{i}.json")).to_str().unwrap(),
+        ]);
+        assert!(o.status.code() != Some(2), "{}", stderr(&o));
+        assert_plain(&what("run table"), &o.stdout);
+        let (csv, chart) = (
+            dir.join(format!("sweep{i}.csv")),
+            dir.join(format!("sweep{i}.svg")),
+        );
+        let o = run(&[
+            "sweep",
+            s,
+            "--steps",
+            "4",
+            "--csv",
+            csv.to_str().unwrap(),
+            "--svg",
+            chart.to_str().unwrap(),
+        ]);
+        assert!(o.status.code() != Some(2), "{}", stderr(&o));
+        assert_plain(&what("sweep table"), &o.stdout);
+        assert_plain(&what("sweep CSV"), &std::fs::read(&csv).unwrap());
+        assert_xml(
+            &what("sweep chart"),
+            &std::fs::read_to_string(&chart).unwrap(),
+        );
+    }
+    // File names reach tables and errors: a scene whose file name holds controls, and one missing.
+    let scene_path = dir.join("scene \u{1b}[2J\u{202e}.toml");
+    std::fs::write(&scene_path, pinch_text()).unwrap();
+    let o = run(&["modes", scene_path.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert_plain("modes table", &o.stdout);
+    let missing = dir.join("missing \u{7}\u{2028}.toml");
+    let o = run(&["plan", missing.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert_plain("error line", &o.stderr);
+    assert_eq!(stderr(&o).lines().count(), 1, "{}", stderr(&o));
+    let o = run(&["\u{1b}[31mnot-a-command"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert_plain("usage error", &o.stderr);
+}
+
+/// Help and version that cannot be written (a full device) are an error, not a success.
+#[test]
+fn help_to_a_full_device_is_exit_2() {
+    let Ok(full) = std::fs::OpenOptions::new().write(true).open("/dev/full") else {
+        return; // no /dev/full on this system
+    };
+    for args in [vec!["--help"], vec!["plan", "--help"], vec!["--version"]] {
+        let o = bin()
+            .args(&args)
+            .stdout(full.try_clone().unwrap())
+            .output()
+            .unwrap();
+        assert_eq!(o.status.code(), Some(2), "{args:?}");
+        assert_eq!(stderr(&o).lines().count(), 1, "{}", stderr(&o));
+    }
+}

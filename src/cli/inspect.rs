@@ -8,6 +8,7 @@ use clap::Args;
 use serde::Serialize;
 
 use super::Outcome;
+use super::terminal::{self, say};
 use graspless::geometry::MassSpec;
 use graspless::io::{load_model, object_from_model};
 use graspless::numeric::{clean, clean3};
@@ -74,7 +75,7 @@ pub(crate) fn run(args: &InspectArgs) -> Result<Outcome> {
     let spec = spec.or_else(|| model.inertial.is_none().then_some(MassSpec::Mass(1.0)));
     let (object, warnings) = object_from_model(&args.model, model, spec)?;
     for w in &warnings {
-        eprintln!("warning: {w}");
+        say!("warning: {w}");
     }
     let h = &object.hull;
     let report = InspectJson {
@@ -108,9 +109,9 @@ pub(crate) fn run(args: &InspectArgs) -> Result<Outcome> {
             })
             .collect(),
     };
-    let mut out = std::io::BufWriter::new(std::io::stdout().lock());
+    let mut out = std::io::BufWriter::new(terminal::stdout());
     if args.json {
-        serde_json::to_writer(&mut out, &report)?;
+        out.write_all(graspless::io::to_json(&report, false)?.as_bytes())?;
         writeln!(out)?;
     } else {
         let m = &report;

@@ -10,10 +10,13 @@ mod plan;
 mod run;
 mod show;
 mod table;
+mod terminal;
 
+use std::io::Write;
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
+use terminal::say;
 
 /// Exit codes, listed in every `--help`.
 const EXIT_CODES: &str = "Exit codes: 0 success (stable, plan found, verified), 1 not stable / no plan / \
@@ -65,9 +68,22 @@ pub fn run() -> ExitCode {
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
         Err(e) => {
-            let code = if e.use_stderr() { 2 } else { 0 };
-            let _ = e.print();
-            return ExitCode::from(code);
+            // Help and version go to stdout (exit 0, or 2 when they cannot be written, e.g. to a
+            // full device); usage errors, which may quote an argument, to stderr (exit 2). Both
+            // through `Visible`, as plain text.
+            let text = e.render().to_string();
+            if e.use_stderr() {
+                let _ = write!(terminal::stderr(), "{text}");
+                return ExitCode::from(2);
+            }
+            let mut out = terminal::stdout();
+            return match write!(out, "{text}").and_then(|()| out.flush()) {
+                Ok(()) => ExitCode::SUCCESS,
+                Err(err) => {
+                    say!("error: cannot write the help: {err}");
+                    ExitCode::from(2)
+                }
+            };
         }
     };
     let result = match cli.command {
@@ -92,7 +108,7 @@ pub fn run() -> ExitCode {
             ExitCode::SUCCESS
         }
         Err(e) => {
-            eprintln!("error: {e:#}");
+            say!("error: {e:#}");
             ExitCode::from(2)
         }
     }

@@ -7,6 +7,7 @@ use anyhow::{Context, Result};
 use clap::{Args, ValueEnum};
 
 use super::Outcome;
+use super::terminal::{self, say};
 use graspless::io::{ModesReport, load_scene};
 use graspless::modes::{Analyzer, Criterion, DetermineOptions, Strategy};
 
@@ -52,8 +53,7 @@ pub(crate) fn run(args: &ModesArgs) -> Result<Outcome> {
         StrategyArg::Lazy => Strategy::Lazy,
         StrategyArg::Full => Strategy::Full,
     };
-    let stdout = std::io::stdout();
-    let mut out = std::io::BufWriter::new(stdout.lock());
+    let mut out = std::io::BufWriter::new(terminal::stdout());
     let mut all_stable = true;
     let mut first_error: Option<anyhow::Error> = None;
     for path in &args.scenes {
@@ -71,7 +71,7 @@ pub(crate) fn run(args: &ModesArgs) -> Result<Outcome> {
                         .determine(&DetermineOptions::default())
                         .with_context(|| name.clone())?;
                     match best.best().and_then(|c| c.stability().map(|z| (z, c))) {
-                        Some((z, c)) if z < z_min => eprintln!(
+                        Some((z, c)) if z < z_min => say!(
                             "{name}: the required stability {z_min} is above the largest reachable, {z:.6} (modes {})",
                             graspless::modes::mode_string(&c.modes)
                         ),
@@ -85,7 +85,7 @@ pub(crate) fn run(args: &ModesArgs) -> Result<Outcome> {
             Err(e) => {
                 // Report every bad scene, keep going, exit 2 at the end.
                 if first_error.is_some() {
-                    eprintln!("error: {e:#}");
+                    say!("error: {e:#}");
                 } else {
                     first_error = Some(e);
                 }
@@ -95,7 +95,7 @@ pub(crate) fn run(args: &ModesArgs) -> Result<Outcome> {
         all_stable &= determination.stable();
         let report = ModesReport::new(&name, &determination);
         if args.json {
-            serde_json::to_writer(&mut out, &report)?;
+            out.write_all(graspless::io::to_json(&report, false)?.as_bytes())?;
             writeln!(out)?;
         } else {
             super::table::write_report(&mut out, &report)?;

@@ -8,6 +8,7 @@ use anyhow::Result;
 use clap::Args;
 
 use super::Outcome;
+use super::terminal::{self, say};
 use graspless::io::{refuse_overwrite, require_extension, write_atomic};
 use graspless::plan::PlanStatus;
 use graspless::planner::{StopReason, Task, plan, to_dot};
@@ -50,7 +51,7 @@ pub(crate) fn run(args: &PlanArgs) -> Result<Outcome> {
     }
     let task = Task::load(&args.task)?;
     for w in &task.warnings {
-        eprintln!("warning: {w}");
+        say!("warning: {w}");
     }
     let start = Instant::now();
     let mut last = start;
@@ -68,20 +69,20 @@ pub(crate) fn run(args: &PlanArgs) -> Result<Outcome> {
     };
     let (plan_file, result) = plan(&task, &mut progress)?;
     if shown {
-        eprintln!();
+        say!();
     }
     if let Some(path) = &args.dot {
         write_atomic(path, to_dot(&task, &result).as_bytes())?;
     }
-    let json = serde_json::to_string_pretty(&plan_file)? + "\n";
+    let json = graspless::io::to_json(&plan_file, true)? + "\n";
     let mut table: Box<dyn Write> = match &args.output {
         Some(path) => {
             write_atomic(path, json.as_bytes())?;
-            Box::new(std::io::stdout().lock())
+            Box::new(terminal::stdout())
         }
         None => {
-            std::io::stdout().lock().write_all(json.as_bytes())?;
-            Box::new(std::io::stderr().lock())
+            terminal::stdout().write_all(json.as_bytes())?;
+            Box::new(terminal::stderr())
         }
     };
     let st = &result.stats;
@@ -120,15 +121,15 @@ pub(crate) fn run(args: &PlanArgs) -> Result<Outcome> {
         Ok(Outcome::Success)
     } else {
         match &result.stop {
-            Some(s @ StopReason::Budget(_)) => eprintln!(
+            Some(s @ StopReason::Budget(_)) => say!(
                 "no plan for {}: {s}; a larger limit may find one",
                 task.name
             ),
-            Some(s) => eprintln!("no plan for {}: {s}", task.name),
-            None => eprintln!("no plan for {}", task.name),
+            Some(s) => say!("no plan for {}: {s}", task.name),
+            None => say!("no plan for {}", task.name),
         }
         if let Some(c) = &result.closest {
-            eprintln!(
+            say!(
                 "  closest to the goal: face {} at ({:.3}, {:.3}) m, yaw {:.1} deg, {:.3} m from the goal position, {:.1} deg of tumbles from the goal face (cost to go at least {:.4})",
                 c.face,
                 c.position[0],
@@ -140,19 +141,19 @@ pub(crate) fn run(args: &PlanArgs) -> Result<Outcome> {
             );
         }
         if let Some(d) = &result.diagnosis {
-            eprintln!("  {}", d.message());
+            say!("  {}", d.message());
         } else if let Some(((name, r), n)) = st.most_common_rejection() {
             let times = if n == 1 {
                 "once".to_string()
             } else {
                 format!("{n} times")
             };
-            eprintln!(
+            say!(
                 "  most common rejection: {name}: {} ({times})",
                 r.describe()
             );
         }
-        eprintln!("  {counts}");
+        say!("  {counts}");
         Ok(Outcome::Negative)
     }
 }
@@ -165,7 +166,7 @@ pub(crate) fn verify(args: &VerifyArgs) -> Result<Outcome> {
     };
     if problems.is_empty() {
         writeln!(
-            std::io::stdout(),
+            terminal::stdout(),
             "{}: {} steps verified",
             args.plan.display(),
             plan.steps.len()
@@ -173,10 +174,10 @@ pub(crate) fn verify(args: &VerifyArgs) -> Result<Outcome> {
         Ok(Outcome::Success)
     } else {
         for p in &problems {
-            eprintln!("{}: {p}", args.plan.display());
+            say!("{}: {p}", args.plan.display());
         }
         let n = problems.len();
-        eprintln!(
+        say!(
             "{}: {n} problem{}",
             args.plan.display(),
             if n == 1 { "" } else { "s" }

@@ -7,6 +7,7 @@ use anyhow::{Context, Result};
 use clap::Args;
 
 use super::Outcome;
+use super::terminal::{self, say};
 use graspless::modes::mode_string;
 use graspless::plan::{Plan, PlanStatus, Script, SweepRow, analyse, sweep as sweep_script};
 
@@ -44,7 +45,7 @@ pub(crate) struct SweepArgs {
 fn load(path: &Path) -> Result<Script> {
     let (script, warnings) = Script::load(path)?;
     for w in warnings {
-        eprintln!("warning: {w}");
+        say!("warning: {w}");
     }
     Ok(script)
 }
@@ -126,16 +127,16 @@ pub(crate) fn run(args: &RunArgs) -> Result<Outcome> {
         .expand(None)
         .with_context(|| args.script.display().to_string())?;
     let plan = analyse(&script, &expansion)?;
-    let json = serde_json::to_string_pretty(&plan)?;
+    let json = graspless::io::to_json(&plan, true)?;
     match &args.output {
         Some(path) => {
             graspless::io::write_atomic(path, (json + "\n").as_bytes())?;
-            write_steps(&mut std::io::stdout().lock(), &plan)?;
+            write_steps(&mut terminal::stdout(), &plan)?;
         }
         None => {
-            let mut out = std::io::stdout().lock();
+            let mut out = terminal::stdout();
             writeln!(out, "{json}")?;
-            write_steps(&mut std::io::stderr().lock(), &plan)?;
+            write_steps(&mut terminal::stderr(), &plan)?;
         }
     }
     Ok(if plan.status == PlanStatus::Found {
@@ -184,10 +185,10 @@ pub(crate) fn sweep(args: &SweepArgs) -> Result<Outcome> {
     let script = load(&args.script)?;
     let (index, rows) = sweep_script(&script, args.motion, usize::from(args.steps))
         .with_context(|| args.script.display().to_string())?;
-    let mut out = std::io::BufWriter::new(std::io::stdout().lock());
+    let mut out = std::io::BufWriter::new(terminal::stdout());
     if args.json {
         for r in &rows {
-            serde_json::to_writer(&mut out, r)?;
+            out.write_all(graspless::io::to_json(r, false)?.as_bytes())?;
             writeln!(out)?;
         }
     } else {

@@ -9,6 +9,7 @@ use graspless::show::{View, html, storyboard};
 use graspless::verify::load_plan;
 
 use super::Outcome;
+use super::terminal::say;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 enum Format {
@@ -97,7 +98,7 @@ pub(crate) fn run(args: &ShowArgs) -> Result<Outcome> {
             failing[..3].join(", ")
         ),
     };
-    eprintln!(
+    say!(
         "{}: {} steps drawn ({:.0} KB){failing}",
         args.output.display(),
         view.steps.len(),

@@ -7,6 +7,7 @@ mod report;
 mod scene_file;
 mod script_file;
 mod task_file;
+mod text;
 
 pub use bounded::{MAX_TEXT_BYTES, read_bounded, read_text};
 pub use model_file::{CYLINDER_SIDES, LoadedModel, load_model, load_object, object_from_model};
@@ -20,3 +21,5 @@ pub use script_file::{
     StartSection, VertexRef,
 };
 pub use task_file::{PlannerSection, TaskFingers, TaskPlacement, TaskSpec};
+pub(crate) use text::escape_markup;
+pub use text::{dot_string, to_json, visible, xml_text};

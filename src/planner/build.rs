@@ -94,8 +94,8 @@ pub fn build_plan(task: &Task, result: &SearchResult, seconds: f64) -> crate::er
 
 /// The explored contact-state graph in Graphviz DOT, written by `petgraph::dot`: checked states
 /// (face, position, yaw, the number of motions constraining the fingers, the witness finger set) and
-/// the motions between them; the plan's path in bold. Labels are escaped by petgraph; the task name
-/// is the graph's label with every character outside printable ASCII dropped.
+/// the motions between them; the plan's path in bold. Labels are escaped by petgraph; the task name,
+/// the graph's label, by [`crate::io::dot_string`].
 pub fn to_dot(task: &Task, result: &SearchResult) -> String {
     let n = result.nodes.len();
     let mut on_path = vec![false; n];
@@ -149,11 +149,6 @@ pub fn to_dot(task: &Task, result: &SearchResult) -> String {
             },
         )
     );
-    let name: String = task
-        .name
-        .chars()
-        .filter(|c| c.is_ascii_graphic() || *c == ' ')
-        .map(|c| if c == '"' || c == '\\' { '_' } else { c })
-        .collect();
+    let name = crate::io::dot_string(&task.name);
     format!("digraph search {{\n    label = \"{name}\"\n{body}}}\n")
 }

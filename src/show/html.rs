@@ -4,6 +4,7 @@
 
 use super::colour::{FAIL, FORCE, MOTION, NONE, POSITION, SLIDING, STICKING};
 use super::view::View;
+use crate::io::{escape_markup, xml_text};
 
 const TEMPLATE: &str = include_str!("assets/viewer.html");
 const VIEWER: &str = include_str!("assets/viewer.js");
@@ -22,12 +23,12 @@ pub fn html(view: &View) -> String {
         MOTION.hex(),
         FAIL.hex()
     );
-    let data = serde_json::to_string(view).expect("a view serialises (its numbers are finite)");
+    let data = crate::io::to_json(view, false).expect("a view serialises (its numbers are finite)");
     fill(
         TEMPLATE,
         &[
             ("VERSION", env!("CARGO_PKG_VERSION").to_string()),
-            ("TITLE", escape_html(&view.task)),
+            ("TITLE", xml_text(&view.task)),
             ("POSITION", POSITION.hex()),
             ("FORCE", FORCE.hex()),
             ("NONE", NONE.hex()),
@@ -35,8 +36,8 @@ pub fn html(view: &View) -> String {
             ("SLIDING", SLIDING.hex()),
             ("MOTION", MOTION.hex()),
             ("FAIL", FAIL.hex()),
-            ("THREE_LICENSE", escape_html(THREE_LICENSE)),
-            ("DATA", script_safe(&data)),
+            ("THREE_LICENSE", escape_markup(THREE_LICENSE)),
+            ("DATA", data),
             ("COLOURS", colours),
             ("THREE", THREE.to_string()),
             ("VIEWER", VIEWER.to_string()),
@@ -71,20 +72,6 @@ fn fill(template: &str, values: &[(&str, String)]) -> String {
     out
 }
 
-/// Text for HTML element content and attribute values.
-pub(crate) fn escape_html(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-        .replace('"', "&quot;")
-}
-
-/// JSON that cannot end its `<script>` element early or open a comment in it: every `<` (which JSON
-/// has only inside strings) becomes the escape `\u003c`, the same JSON string.
-fn script_safe(json: &str) -> String {
-    json.replace('<', "\\u003c")
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -100,10 +87,11 @@ mod tests {
 
     #[test]
     fn task_names_cannot_break_out_of_the_page() {
-        assert_eq!(escape_html("<b>&\""), "&lt;b&gt;&amp;&quot;");
-        let json = r#"{"task":"</script><!--"}"#;
-        assert_eq!(script_safe(json), r#"{"task":"\u003c/script>\u003c!--"}"#);
-        let back: serde_json::Value = serde_json::from_str(&script_safe(json)).unwrap();
-        assert_eq!(back["task"], "</script><!--");
+        assert_eq!(xml_text("<b>&\""), "&lt;b&gt;&amp;&quot;");
+        let value = serde_json::json!({"task": "</script><!--"});
+        let json = crate::io::to_json(&value, false).unwrap();
+        assert_eq!(json, r#"{"task":"\u003c/script>\u003c!--"}"#);
+        let back: serde_json::Value = serde_json::from_str(&json).unwrap();
+        assert_eq!(back, value);
     }
 }

@@ -14,9 +14,9 @@ use std::fmt::Write;
 use nalgebra::Vector3;
 
 use super::colour::{FAIL, FORCE, MOTION, NONE, POSITION, SLIDING, STICKING, mode_colour};
-use super::html::escape_html;
 use super::projection::Projection;
 use super::view::{View, ViewStep};
+use crate::io::xml_text;
 use crate::modes::Mode;
 
 const COLUMNS: usize = 3;
@@ -80,7 +80,7 @@ fn header(svg: &mut String, view: &View, width: f64) {
     let _ = writeln!(
         svg,
         r#"<text x="{MARGIN}" y="24" font-size="17" font-weight="bold">{}</text>"#,
-        escape_html(&view.task)
+        xml_text(&view.task)
     );
     let _ = writeln!(
         svg,
@@ -493,7 +493,7 @@ fn marks(svg: &mut String, view: &View, proj: &Projection, s: &ViewStep, labels:
                 r##"<text x="{tx:.1}" y="{:.1}" font-size="{size}" fill="{}" stroke="white" stroke-width="3" paint-order="stroke">{}</text>"##,
                 ty + size - 1.0,
                 colour.as_deref().unwrap_or("#223"),
-                escape_html(&text)
+                xml_text(&text)
             );
         }
     }
@@ -611,7 +611,7 @@ fn caption(svg: &mut String, view: &View, steps: &[ViewStep], x: f64, y: f64) {
             r#"<text x="{:.1}" y="{:.1}"{style}>{}</text>"#,
             x + 14.0,
             y + 8.0 + 15.0 * k as f64,
-            escape_html(text)
+            xml_text(text)
         );
     }
     // Modes along the motion: a strip per instant in its vector's colour, the letters of each new
@@ -634,7 +634,7 @@ fn caption(svg: &mut String, view: &View, steps: &[ViewStep], x: f64, y: f64) {
                 r##"<text x="{:.1}" y="{:.1}" font-size="10" font-family="DejaVu Sans Mono, monospace">{}</text>"##,
                 cx + 2.0,
                 cy + 11.0,
-                escape_html(&s.modes)
+                xml_text(&s.modes)
             );
             free_from = cx + letters_w(&s.modes);
         }
@@ -700,7 +700,7 @@ fn caption(svg: &mut String, view: &View, steps: &[ViewStep], x: f64, y: f64) {
         x + 14.0,
         cy + 30.0,
         if text.chars().count() > 50 { 10 } else { 12 },
-        escape_html(&text)
+        xml_text(&text)
     );
 }
 

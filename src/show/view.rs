@@ -22,10 +22,23 @@ const STICKING_SPEED: f64 = 1e-9;
 /// coordinates overflows.
 const MAX_COORDINATE: f64 = 1e6;
 
+/// Characters of a name that a picture prints; the plan file keeps all of it.
+pub const TITLE_CHARS: usize = 200;
+
+/// `name` as a picture's title: visible, at most [`TITLE_CHARS`] characters and `…`.
+fn title(name: &str) -> String {
+    let v = crate::io::visible(name);
+    match v.char_indices().nth(TITLE_CHARS) {
+        Some((cut, _)) => format!("{}…", &v[..cut]),
+        None => v.into_owned(),
+    }
+}
+
 /// A plan as pictures show it.
 #[derive(Debug, Clone, Serialize)]
 pub struct View {
-    /// Task or script name.
+    /// Task or script name as the pictures print it: control and invisible characters spelt out
+    /// ([`crate::io::visible`]), cut after [`TITLE_CHARS`] characters (with `…`).
     pub task: String,
     /// Whether the plan was found.
     pub found: bool,
@@ -170,7 +183,7 @@ impl View {
             steps.push(view_step(s, previous, next, plan.analysis.min_stability));
         }
         Ok(View {
-            task: plan.task.clone(),
+            task: title(&plan.task),
             found: plan.status == PlanStatus::Found,
             min_stability: plan.analysis.min_stability,
             max_normal_force: plan.analysis.max_normal_force,
