@@ -599,6 +599,11 @@ fn oversized_and_non_finite_inputs_exit_2_with_one_line() {
             "positive definite",
         ),
         (
+            // 70,000 nested unknown elements overflowed the URDF reader's stack.
+            vec!["inspect".into(), temp_file("deep.urdf", &urdf(&format!("{}{}", "<x>".repeat(70_000), "</x>".repeat(70_000)), "")).display().to_string()],
+            "nested deeper than 64 levels",
+        ),
+        (
             vec!["inspect".into(), temp_file("mass0.urdf", &urdf(r#"<box size="1 2 1"/>"#, r#"<inertial><mass value="0"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial>"#)).display().to_string()],
             "mass 0 must be a positive number",
         ),

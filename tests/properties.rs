@@ -58,6 +58,28 @@ fn scene_from(seed: u64, fingers: usize) -> Scene {
 proptest! {
     #![proptest_config(ProptestConfig { cases: 40, failure_persistence: None, ..ProptestConfig::default() })]
 
+    /// The one-pass extent the pictures use lies between 0.88 times the diameter (the largest
+    /// distance between two points, brute force) and the diameter, for any point set and rotation.
+    #[test]
+    fn extent_brackets_the_diameter(
+        points in proptest::collection::vec(proptest::array::uniform3(-10.0f64..10.0), 2..40),
+        axis in proptest::array::uniform3(-1.0f64..1.0),
+        angle in 0.0f64..std::f64::consts::PI,
+    ) {
+        let axis = nalgebra::Vector3::from(axis);
+        let axis = if axis.norm() > 1e-3 { axis.normalize() } else { nalgebra::Vector3::z() };
+        let rotation = nalgebra::Rotation3::new(axis * angle);
+        let points: Vec<nalgebra::Vector3<f64>> =
+            points.iter().map(|p| rotation * nalgebra::Vector3::from(*p)).collect();
+        let diameter = points
+            .iter()
+            .flat_map(|a| points.iter().map(move |b| (a - b).norm()))
+            .fold(0.0, f64::max);
+        let extent = graspless::geometry::extent_of(&points);
+        prop_assert!(extent <= diameter * (1.0 + 1e-12) + 1e-12, "{extent} > {diameter}");
+        prop_assert!(extent >= 0.88 * diameter, "{extent} < 0.88 x {diameter}");
+    }
+
     /// Swapping two fingers swaps the modes and keeps every vector's value.
     #[test]
     fn finger_permutation(seed in any::<u64>()) {

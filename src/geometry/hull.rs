@@ -45,6 +45,42 @@ pub fn size_of(points: &[Vector3<f64>]) -> f64 {
     points.iter().map(|v| v.amax()).fold(0.0, f64::max)
 }
 
+/// The extent of a point set (m): the largest of its widths along 13 directions (the three axes,
+/// the six face diagonals and the four body diagonals), in one pass. Never more than the diameter
+/// (the largest distance between two points) and at least 0.88 of it (every direction lies within
+/// 28 degrees of one of the 13 or its opposite); exact when the diameter lies along one of them
+/// (a cube's, in its own frame). The pictures size arrows and
+/// margins by it.
+pub fn extent_of(points: &[Vector3<f64>]) -> f64 {
+    const S: f64 = std::f64::consts::FRAC_1_SQRT_2;
+    const T: f64 = 0.577_350_269_189_625_8; // 1/sqrt(3)
+    let directions = [
+        [1.0, 0.0, 0.0],
+        [0.0, 1.0, 0.0],
+        [0.0, 0.0, 1.0],
+        [S, S, 0.0],
+        [S, -S, 0.0],
+        [S, 0.0, S],
+        [S, 0.0, -S],
+        [0.0, S, S],
+        [0.0, S, -S],
+        [T, T, T],
+        [T, T, -T],
+        [T, -T, T],
+        [-T, T, T],
+    ];
+    let mut lo = [f64::INFINITY; 13];
+    let mut hi = [f64::NEG_INFINITY; 13];
+    for p in points {
+        for (k, d) in directions.iter().enumerate() {
+            let x = p.x * d[0] + p.y * d[1] + p.z * d[2];
+            lo[k] = lo[k].min(x);
+            hi[k] = hi[k].max(x);
+        }
+    }
+    (0..13).map(|k| hi[k] - lo[k]).fold(0.0, f64::max)
+}
+
 /// A hull's vertices (a subset of the points, exact coordinates) and its faces over them.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Hull<F> {

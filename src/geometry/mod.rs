@@ -10,7 +10,7 @@ mod object;
 mod shapes;
 
 pub use convex::{ConvexObject, Edge, Face, MAX_SUPPORT_CONTACTS, hull_mesh, support_subset};
-pub use hull::PLANAR_TOLERANCE;
+pub use hull::{PLANAR_TOLERANCE, extent_of};
 pub use mass::{MassProperties, MassSpec, bounding_size};
 pub use material::Material;
 pub use mesh::TriangleMesh;

@@ -8,6 +8,7 @@ mod scene_file;
 mod script_file;
 mod task_file;
 mod text;
+mod xml_shape;
 
 pub use bounded::{MAX_TEXT_BYTES, read_bounded, read_text};
 pub use model_file::{CYLINDER_SIDES, LoadedModel, load_model, load_object, object_from_model};
@@ -23,3 +24,4 @@ pub use script_file::{
 pub use task_file::{PlannerSection, TaskFingers, TaskPlacement, TaskSpec};
 pub(crate) use text::escape_markup;
 pub use text::{dot_string, to_json, visible, xml_text};
+pub use xml_shape::{MAX_XML_DEPTH, MAX_XML_ELEMENTS};

@@ -189,6 +189,7 @@ fn resolve_mesh_path(urdf: &Path, filename: &str) -> Result<PathBuf> {
 
 fn load_urdf(path: &Path, bytes: &[u8]) -> Result<LoadedModel> {
     let text = std::str::from_utf8(bytes).map_err(|_| bad(path, "invalid URDF: not UTF-8 text"))?;
+    super::xml_shape::check_xml_shape(text).map_err(|e| bad(path, format!("invalid URDF: {e}")))?;
     let robot =
         urdf_rs::read_from_string(text).map_err(|e| bad(path, format!("invalid URDF: {e}")))?;
     let link = robot

@@ -148,32 +148,100 @@ fn path(points: &[(f64, f64)], close: bool) -> String {
 }
 
 /// Boxes (px) already taken in a panel, and the panel's drawing area: labels go where they overlap
-/// neither, or are left out.
+/// neither, or are left out. The boxes are filed in a grid of [`CELL`]-px cells over the area, so
+/// a label checks only the boxes near it: placing labels is linear in the marks, not quadratic.
 struct Labels {
     area: (f64, f64, f64, f64),
-    taken: Vec<(f64, f64, f64, f64)>,
+    boxes: Vec<(f64, f64, f64, f64)>,
+    columns: usize,
+    rows: usize,
+    /// Per cell (row-major), the boxes overlapping it.
+    cells: Vec<Vec<u32>>,
 }
+
+/// Labels a panel tries to place (force values, then finger names): far more than fit legibly, so
+/// a plan with thousands of fingers draws them all but labels only the first.
+const MAX_LABEL_TRIES: usize = 200;
+
+/// Side of a label grid cell (px).
+const CELL: f64 = 24.0;
 
 impl Labels {
     fn new(x: f64, y: f64, w: f64, h: f64) -> Labels {
+        let columns = (w / CELL).ceil().max(1.0) as usize;
+        let rows = (h / CELL).ceil().max(1.0) as usize;
         Labels {
             area: (x, y, x + w, y + h),
-            taken: Vec::new(),
+            boxes: Vec::new(),
+            columns,
+            rows,
+            cells: vec![Vec::new(); columns * rows],
+        }
+    }
+
+    /// The cells a box overlaps (column and row ranges), or `None` when it lies outside the area
+    /// (where no label goes).
+    fn cells_of(
+        &self,
+        b: (f64, f64, f64, f64),
+    ) -> Option<(
+        std::ops::RangeInclusive<usize>,
+        std::ops::RangeInclusive<usize>,
+    )> {
+        let a = self.area;
+        // Not NaN and overlapping the area (boxes that only touch it overlap no label).
+        if !(b.2 > a.0 && b.0 < a.2 && b.3 > a.1 && b.1 < a.3) {
+            return None;
+        }
+        let index =
+            |v: f64, lo: f64, n: usize| (((v - lo) / CELL).floor().max(0.0) as usize).min(n - 1);
+        Some((
+            index(b.0, a.0, self.columns)..=index(b.2, a.0, self.columns),
+            index(b.1, a.1, self.rows)..=index(b.3, a.1, self.rows),
+        ))
+    }
+
+    fn push(&mut self, b: (f64, f64, f64, f64)) {
+        if let Some((columns, rows)) = self.cells_of(b) {
+            let k = self.boxes.len() as u32;
+            for r in rows {
+                for c in columns.clone() {
+                    self.cells[r * self.columns + c].push(k);
+                }
+            }
+            self.boxes.push(b);
         }
     }
 
     /// Mark a box (centre, half sizes) as taken.
     fn take(&mut self, (cx, cy): (f64, f64), hw: f64, hh: f64) {
-        self.taken.push((cx - hw, cy - hh, cx + hw, cy + hh));
+        self.push((cx - hw, cy - hh, cx + hw, cy + hh));
     }
 
     /// Mark the boxes along a line (an arrow) as taken.
     fn take_line(&mut self, a: (f64, f64), b: (f64, f64)) {
-        let n = (((b.0 - a.0).hypot(b.1 - a.1)) / 6.0).ceil().max(1.0) as usize;
+        let n = (((b.0 - a.0).hypot(b.1 - a.1)) / 6.0)
+            .ceil()
+            .clamp(1.0, 10_000.0) as usize;
         for i in 0..=n {
             let t = i as f64 / n as f64;
             self.take((a.0 + (b.0 - a.0) * t, a.1 + (b.1 - a.1) * t), 3.0, 3.0);
         }
+    }
+
+    /// Whether `b` (inside the area) overlaps no taken box.
+    fn free(&self, b: (f64, f64, f64, f64)) -> bool {
+        let Some((columns, rows)) = self.cells_of(b) else {
+            return true;
+        };
+        rows.into_iter().all(|r| {
+            columns.clone().all(|c| {
+                self.cells[r * self.columns + c].iter().all(|&k| {
+                    let t = self.boxes[k as usize];
+                    b.2 <= t.0 || t.2 <= b.0 || b.3 <= t.1 || t.3 <= b.1
+                })
+            })
+        })
     }
 
     /// Where a `text` of `size` px fits near `at`: the top-left of the first free spot (above,
@@ -191,12 +259,8 @@ impl Labels {
                     && b.1 >= self.area.1
                     && b.2 <= self.area.2
                     && b.3 <= self.area.3;
-                let free = self
-                    .taken
-                    .iter()
-                    .all(|t| b.2 <= t.0 || t.2 <= b.0 || b.3 <= t.1 || t.3 <= b.1);
-                if inside && free {
-                    self.taken.push(b);
+                if inside && self.free(b) {
+                    self.push(b);
                     return Some((x0, y0));
                 }
             }
@@ -485,7 +549,7 @@ fn marks(svg: &mut String, view: &View, proj: &Projection, s: &ViewStep, labels:
         labels.take((px, py), r + 1.0, r + 1.0);
         names.push(((px, py), format!("f{k}"), None));
     }
-    for (at, text, colour) in texts.into_iter().chain(names) {
+    for (at, text, colour) in texts.into_iter().chain(names).take(MAX_LABEL_TRIES) {
         let size = if colour.is_some() { 11.0 } else { 10.0 };
         if let Some((tx, ty)) = labels.place(at, &text, size) {
             let _ = writeln!(

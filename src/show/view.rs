@@ -61,7 +61,8 @@ pub struct View {
     /// surface. The pictures shade them and draw the rest of such a face faint. Empty: convex.
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub material: Vec<Option<Vec<[[f64; 3]; 3]>>>,
-    /// The object's size: the largest distance between two hull vertices (m).
+    /// The object's size (m): the hull vertices' [`crate::geometry::extent_of`], between 0.88 and
+    /// 1 times their diameter, found in one pass.
     pub size: f64,
     /// The steps, in order.
     pub steps: Vec<ViewStep>,
@@ -168,11 +169,8 @@ impl View {
             .collect();
         edges.sort_unstable();
         edges.dedup();
-        let size = vertices
-            .iter()
-            .flat_map(|a| vertices.iter().map(move |b| distance(a, b)))
-            .fold(0.0, f64::max)
-            .max(1e-9);
+        let points: Vec<Vector3<f64>> = vertices.iter().map(|v| Vector3::from(*v)).collect();
+        let size = crate::geometry::extent_of(&points).max(1e-9);
         let mut steps: Vec<ViewStep> = Vec::with_capacity(plan.steps.len());
         for (i, s) in plan.steps.iter().enumerate() {
             let previous = i.checked_sub(1).and_then(|p| plan.steps[p].modes.as_ref());
@@ -266,10 +264,6 @@ fn check_drawable(plan: &Plan) -> Result<crate::geometry::RigidObject> {
         }
     }
     Ok(object)
-}
-
-fn distance(a: &[f64; 3], b: &[f64; 3]) -> f64 {
-    (Vector3::from(*a) - Vector3::from(*b)).norm()
 }
 
 fn unit(v: Vector3<f64>) -> Option<[f64; 3]> {
