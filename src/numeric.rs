@@ -3,8 +3,42 @@
 /// Round to 9 decimals (well below every solver and geometry tolerance) and turn `-0` into `0`, so that
 /// reports are stable across runs and free of solver noise such as `9.999999998`.
 pub fn tidy(v: f64) -> f64 {
-    let r = (v * 1e9).round() / 1e9;
-    if r == 0.0 { 0.0 } else { r }
+    round_at(v, -9)
+}
+
+/// Round to a multiple of `10^exponent` and turn `-0` into `0`. Exact decimal rounding: the
+/// power of ten is an exact double for `|exponent| <= 22` (and decimal formatting rounds beyond).
+pub fn round_at(v: f64, exponent: i32) -> f64 {
+    let r = if (-22..=0).contains(&exponent) {
+        let p = 10f64.powi(-exponent);
+        (v * p).round() / p
+    } else if (1..=22).contains(&exponent) {
+        let p = 10f64.powi(exponent);
+        (v / p).round() * p
+    } else if exponent < 0 {
+        format!("{v:.*}", (-exponent) as usize).parse().unwrap_or(v)
+    } else {
+        v
+    };
+    if r == 0.0 {
+        0.0
+    } else if r.is_finite() {
+        r
+    } else {
+        v
+    }
+}
+
+/// The rounding exponent for forces and stabilities of a scene whose force scale (the larger of
+/// its known wrench and its largest force limit, N) is `scale`: ten digits below the scale's
+/// leading digit, so reports round at the same relative place in any units (`-9` for the
+/// 1-10 N scale of the paper's cases, as [`tidy`]).
+pub fn force_exponent(scale: f64) -> i32 {
+    if scale.is_finite() && scale > 0.0 {
+        scale.log10().floor() as i32 - 10
+    } else {
+        -9
+    }
 }
 
 /// [`tidy`] of each component.

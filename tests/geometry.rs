@@ -719,3 +719,42 @@ fn reduced_support_is_conservative() {
         }
     }
 }
+
+/// Mass properties from a mesh scale exactly with the units: every mass 1e-6 to 1e12 times, and a
+/// mesh 1e-4 to 1e4 times larger, gives the same principal axes and the inertia times
+/// `mass factor x length factor^2`. (parry's principal-axis decomposition has absolute thresholds:
+/// computed directly, a 1e-6 kg 1 x 1 x 2 block got its long-axis moment on x, so a plan in
+/// milligrams differed from the same plan in kilograms.)
+#[test]
+fn mass_properties_scale_with_the_units() {
+    let reference = object("cuboid_1x1x2.obj", Some(MassSpec::Mass(1.0))).mass;
+    let text = std::fs::read_to_string(model("cuboid_1x1x2.obj")).unwrap();
+    for (k, s) in [
+        (1e-6, 1.0),
+        (1e12, 1.0),
+        (1e-6, 1e-4),
+        (1e12, 1e4),
+        (1.0, 1e-4),
+    ] {
+        let scaled: String = text
+            .lines()
+            .map(|l| match l.strip_prefix("v ") {
+                Some(v) => {
+                    let c: Vec<f64> = v.split_whitespace().map(|x| x.parse().unwrap()).collect();
+                    format!("v {} {} {}\n", c[0] * s, c[1] * s, c[2] * s)
+                }
+                None => format!("{l}\n"),
+            })
+            .collect();
+        let p = temp(&format!("cuboid_{k:e}_{s:e}.obj"), scaled.as_bytes());
+        let m = object(p.to_str().unwrap(), Some(MassSpec::Mass(k))).mass;
+        let want = reference.inertia * (k * s * s);
+        let err = (m.inertia - want).abs().max() / want.abs().max();
+        assert!(
+            err < 1e-12,
+            "mass x{k:e}, size x{s:e}: {} vs {want}",
+            m.inertia
+        );
+        assert!((m.mass - k).abs() <= 1e-12 * k);
+    }
+}

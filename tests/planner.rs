@@ -220,3 +220,61 @@ fn oversized_finger_sets_are_refused() {
     let e = Task::from_spec(&spec, &dir).unwrap_err().to_string();
     assert!(e.contains("planner.max_expansions"), "{e}");
 }
+
+/// A plan in other units of mass and force (masses 1e-6 to 1e12 times, gravity 1e-3 to 10 times,
+/// force limits and the required stability times the force factor `f`): the same motions, fingers
+/// and modes at every step, stabilities and commanded forces times `f` (relative 1e-6), the same
+/// cost, and `verify` accepts it. Lengths are not varied: slide costs are in metres and turns in
+/// radians, so another length unit is another cost function.
+#[test]
+fn plans_in_other_units_of_mass_and_force() {
+    let close = |a: f64, b: f64, f: f64| (a * f - b).abs() <= 1e-6 * (a * f).abs().max(b.abs());
+    for name in ["tumble", "tumble_then_slide"] {
+        let (base, _) = plan(&task(name, |_| {}), &mut |_| {}).unwrap();
+        assert_eq!(base.status, PlanStatus::Found, "{name}");
+        for (k, q) in [
+            (1e-6, 1.0),
+            (1e12, 1.0),
+            (1.0, 1e-3),
+            (1e-6, 10.0),
+            (1e9, 0.1),
+        ] {
+            let f = k * q;
+            let t = task(name, |s| {
+                s.object.mass = s.object.mass.map(|m| m * k);
+                s.environment.gravity *= q;
+                s.fingers.max_normal_force *= f;
+                s.planner.min_stability *= f;
+            });
+            let (got, _) = plan(&t, &mut |_| {}).unwrap();
+            let what = format!("{name}, mass x{k:e}, gravity x{q:e}");
+            assert_eq!(got.status, base.status, "{what}");
+            assert_eq!(got.summary.cost, base.summary.cost, "{what}");
+            assert_eq!(got.steps.len(), base.steps.len(), "{what}");
+            for (a, b) in base.steps.iter().zip(&got.steps) {
+                assert_eq!(a.motion, b.motion, "{what}, step {}", a.index);
+                assert_eq!(a.fingers, b.fingers, "{what}, step {}", a.index);
+                assert_eq!(a.modes, b.modes, "{what}, step {}", a.index);
+                let (za, zb) = (a.stability.unwrap(), b.stability.unwrap());
+                assert!(
+                    close(za, zb, f),
+                    "{what}, step {}: {za} x {f:e} vs {zb}",
+                    a.index
+                );
+                let forces = |s: &graspless::plan::Step| s.commanded_normal_forces.clone().unwrap();
+                for (x, y) in forces(a).iter().zip(forces(b)) {
+                    match (x, y) {
+                        (Some(x), Some(y)) => assert!(
+                            close(*x, y, f) || (x * f - y).abs() <= 1e-9 * f * 10.0,
+                            "{what}, step {}: force {x} x {f:e} vs {y}",
+                            a.index
+                        ),
+                        (x, y) => assert_eq!(x.is_some(), y.is_some(), "{what}"),
+                    }
+                }
+            }
+            let problems = graspless::verify::verify_with_task(&got, &t);
+            assert!(problems.is_empty(), "{what}: {problems:?}");
+        }
+    }
+}

@@ -204,7 +204,8 @@ fn malformed_plans_exit_2_with_one_line() {
                     }
                 }
             },
-            "object.vertices[0]: -5e6 m is too far",
+            // The hull lies 1e7 m out with the inertia of a 1 m object: beyond 1e6 radii of gyration.
+            "object.vertices: lies 1.000e7 m from the centre of mass",
         ),
         (
             "limit",

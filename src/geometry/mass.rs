@@ -43,20 +43,24 @@ impl MassProperties {
             MassSpec::Mass(m) => m / volume,
             MassSpec::Density(d) => d,
         };
+        // Computed at unit density on the mesh scaled to about unit size (by a power of two, so
+        // exactly), then scaled back: parry's principal-axis decomposition has absolute
+        // thresholds, which for a 1e-6 kg block swapped two principal moments.
+        let unit = 2f64.powi(extent.log2().round() as i32);
         let vertices: Vec<PVec> = mesh
             .vertices
             .iter()
-            .map(|v| PVec::new(v.x, v.y, v.z))
+            .map(|v| PVec::new(v.x / unit, v.y / unit, v.z / unit))
             .collect();
-        let mp = ParryMass::from_trimesh(density, &vertices, &mesh.triangles);
-        let com = Vector3::new(mp.local_com.x, mp.local_com.y, mp.local_com.z);
+        let mp = ParryMass::from_trimesh(1.0, &vertices, &mesh.triangles);
+        let com = Vector3::new(mp.local_com.x, mp.local_com.y, mp.local_com.z) * unit;
         let i = mp.reconstruct_inertia_matrix();
         let inertia = Matrix3::new(
             i.x_axis.x, i.y_axis.x, i.z_axis.x, i.x_axis.y, i.y_axis.y, i.z_axis.y, i.x_axis.z,
             i.y_axis.z, i.z_axis.z,
-        );
+        ) * (density * unit.powi(5));
         Ok(MassProperties {
-            mass: mp.mass(),
+            mass: mp.mass() * unit.powi(3) * density,
             center_of_mass: com,
             inertia: (inertia + inertia.transpose()) * 0.5,
         })

@@ -1,6 +1,6 @@
 //! A rigid object ready for contact analysis: mass properties plus its convex hull.
 
-use nalgebra::Vector3;
+use nalgebra::{Matrix6, Vector3};
 
 use super::convex::ConvexObject;
 use super::mass::MassProperties;
@@ -22,6 +22,8 @@ pub struct RigidObject {
     pub material: Option<Material>,
     /// Largest distance from the centre of mass to a hull vertex (m), computed once.
     radius: f64,
+    /// The R-norm scaling `U` of the mass properties ([`crate::mechanics::scaling`]), computed once.
+    scaling: Matrix6<f64>,
 }
 
 impl RigidObject {
@@ -34,24 +36,40 @@ impl RigidObject {
             let v = |i: u32| mesh.vertices[i as usize] - c;
             Material::of(&hull, mesh.triangles.iter().map(|t| t.map(v)))
         });
-        Ok(RigidObject::from_parts(mass, hull, material))
+        RigidObject::from_parts(mass, hull, material)
     }
 
     /// An object from its mass properties, hull and (for a non-convex one) material; `hulled` is
-    /// whether there is material.
+    /// whether there is material. Errors when the mass or inertia lies outside the ranges the
+    /// LPs answer (mass 1e-9 to 1e15 kg, radii of gyration 1e-7 to 1e7 m, inertia positive
+    /// definite to working precision) or a hull vertex lies beyond 1e6 radii of gyration.
     pub fn from_parts(
         mass: MassProperties,
         hull: ConvexObject,
         material: Option<Material>,
-    ) -> RigidObject {
+    ) -> Result<RigidObject> {
+        let (scaling, gyration) = crate::validate::mass_properties("", mass.mass, &mass.inertia)?;
         let radius = hull.vertices.iter().map(|v| v.norm()).fold(0.0, f64::max);
-        RigidObject {
+        if let Some(far) = hull
+            .vertices
+            .iter()
+            .max_by(|a, b| a.norm().total_cmp(&b.norm()))
+        {
+            crate::validate::lever("vertices", far, gyration)?;
+        }
+        Ok(RigidObject {
             mass,
             hulled: material.is_some(),
             hull,
             material,
             radius,
-        }
+            scaling,
+        })
+    }
+
+    /// The R-norm scaling `U` (`R = U^T U = diag(I3, M J^-1)`, paper eq. 7) of the object.
+    pub fn scaling(&self) -> &Matrix6<f64> {
+        &self.scaling
     }
 
     /// Whether `p` (object frame) on hull face `face` has material under it: always for a convex

@@ -246,6 +246,13 @@ impl DenseProgram {
     }
 }
 
+/// The largest magnitude among `values`, or 1 when they are all zero: the size that relative
+/// tolerances on right-hand sides refer to, the same in any units.
+pub(crate) fn data_scale<'a>(values: impl Iterator<Item = &'a f64>) -> f64 {
+    let m = values.fold(0.0f64, |a, b| a.max(b.abs()));
+    if m > 0.0 && m.is_finite() { m } else { 1.0 }
+}
+
 /// Solve `lp` with the dense simplex instead of the LP solver: the last fallback when Clarabel
 /// stops short even after its retries. Posed in the scaled units of [`LinearProgram::normalised`];
 /// refused (an [`Error::Solver`] naming the size) when the tableau would exceed [`DENSE_LIMIT`]
@@ -328,7 +335,10 @@ impl DenseSystem {
     }
 
     /// Whether `x >= 0` satisfies the rows to a relative `1e-9` (a point checked from the data).
+    /// Relative to the data's own size (the floor is the largest right-hand side, not 1): the
+    /// same verdict in any units.
     pub fn satisfies(&self, x: &[f64], b_eq: &[f64], b_le: &[f64]) -> bool {
+        let floor = data_scale(b_eq.iter().chain(b_le));
         let dot = |r: &[f64]| r.iter().zip(x).map(|(a, b)| a * b).sum::<f64>();
         let size = |r: &[f64]| r.iter().zip(x).map(|(a, b)| (a * b).abs()).sum::<f64>();
         x.iter().all(|v| *v >= 0.0)
@@ -336,12 +346,12 @@ impl DenseSystem {
                 .a_eq
                 .iter()
                 .zip(b_eq)
-                .all(|(r, b)| (dot(r) - b).abs() <= 1e-9 * (1.0 + size(r) + b.abs()))
+                .all(|(r, b)| (dot(r) - b).abs() <= 1e-9 * (floor + size(r) + b.abs()))
             && self
                 .a_le
                 .iter()
                 .zip(b_le)
-                .all(|(r, b)| dot(r) - b <= 1e-9 * (1.0 + size(r) + b.abs()))
+                .all(|(r, b)| dot(r) - b <= 1e-9 * (floor + size(r) + b.abs()))
     }
 
     /// Whether `y` is a Farkas vector of the system (see [`DenseSystem::decide`]).
@@ -482,7 +492,8 @@ impl DenseSystem {
             return Err(Failure::PivotLimit);
         }
         let infeasibility = -cost[rhs];
-        let scale = 1.0 + b_eq.iter().chain(b_le).fold(0.0f64, |a, b| a.max(b.abs()));
+        // Twice the data's size: at least the `1 + max |b|` of the normalised programs.
+        let scale = 2.0 * data_scale(b_eq.iter().chain(b_le));
         if infeasibility > 1e-9 * scale {
             // Phase-1 duals from the final reduced costs: an artificial column `e_i` has reduced
             // cost `1 - y_i`, a slack column `e_i` has `-y_i`; undo the row sign flips.

@@ -7,7 +7,7 @@ mod problem;
 
 pub use clarabel::{CHECK_TOLERANCE, SolveLimits, solve, solve_with};
 pub(crate) use feasibility::{
-    Basis, DenseProgram, DenseSystem, Failure, SmallLpResult, solve_dense,
+    Basis, DenseProgram, DenseSystem, Failure, SmallLpResult, data_scale, solve_dense,
 };
 pub use problem::{LinearProgram, LpOutcome, Row};
 

@@ -4,6 +4,7 @@ use nalgebra::{Matrix3, Vector3, Vector6};
 
 use super::contact::{Contact, EnvironmentContact, Finger};
 use crate::error::{Error, Result};
+use crate::validate::{MAX_FORCE, MAX_GRAVITY, force_resolution, lever};
 
 /// The largest number of fingers the mode enumeration accepts (2^12 = 4096 mode vectors).
 pub const MAX_FINGERS: usize = 12;
@@ -113,18 +114,29 @@ impl Scene {
         if (j - j.transpose()).abs().max() > 1e-9 * scale {
             return Err(Error::invalid("object.inertia", "must be symmetric"));
         }
-        if nalgebra::Cholesky::new(j).is_none() || j.symmetric_eigenvalues().min() <= 1e-12 * scale
-        {
+        let (u, gyration) = crate::validate::mass_properties("object.", mass, &j)?;
+        finite("gravity", &gravity)?;
+        let g = Vector3::from(gravity).norm();
+        if g > MAX_GRAVITY {
             return Err(Error::invalid(
-                "object.inertia",
-                "must be positive definite",
+                "gravity",
+                format!("magnitude {g:e} m/s^2: at most {MAX_GRAVITY:e}"),
             ));
         }
-        finite("gravity", &gravity)?;
         let external = match external_wrench {
             Some(w) => {
                 finite("external_wrench", &w)?;
-                Vector6::from(w)
+                let w = Vector6::from(w);
+                // Force part in N, moment part in N m: in the R-norm both are forces.
+                if (u * w).norm() > MAX_FORCE {
+                    return Err(Error::invalid(
+                        "external_wrench",
+                        format!(
+                            "is above {MAX_FORCE:e} N (R-norm, moments per radius of gyration)"
+                        ),
+                    ));
+                }
+                w
             }
             None => Vector6::zeros(),
         };
@@ -153,6 +165,7 @@ impl Scene {
             .map(|(i, e)| {
                 let prefix = format!("environment[{i}]");
                 let contact = contact(&prefix, e)?;
+                lever(&format!("{prefix}.point"), &contact.point, gyration)?;
                 let v = Vector3::from(e.velocity.unwrap_or([0.0; 3]));
                 finite(&format!("{prefix}.velocity"), &[v.x, v.y, v.z])?;
                 let along = v.dot(&contact.normal);
@@ -183,16 +196,31 @@ impl Scene {
             .map(|(i, f)| {
                 let prefix = format!("fingers[{i}]");
                 let contact = contact(&prefix, f)?;
+                lever(&format!("{prefix}.point"), &contact.point, gyration)?;
                 let field = format!("{prefix}.max_normal_force");
                 let fmax = f
                     .max_normal_force
                     .ok_or_else(|| Error::invalid(&field, "missing"))?;
+                let fmax = scalar(&field, fmax, true)?;
+                if fmax > MAX_FORCE {
+                    return Err(Error::invalid(
+                        &field,
+                        format!("is {fmax:e} N: at most {MAX_FORCE:e} N"),
+                    ));
+                }
                 Ok(Finger {
                     contact,
-                    max_normal_force: scalar(&field, fmax, true)?,
+                    max_normal_force: fmax,
                 })
             })
             .collect::<Result<Vec<_>>>()?;
+        let g = Vector3::from(gravity) * mass;
+        let known = u * (Vector6::new(g.x, g.y, g.z, 0.0, 0.0, 0.0) + external);
+        let largest = fingers
+            .iter()
+            .map(|f| f.max_normal_force)
+            .fold(0.0, f64::max);
+        force_resolution("fingers.max_normal_force", largest, known.norm())?;
         Ok(Scene {
             mass,
             inertia: j,

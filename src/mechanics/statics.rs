@@ -56,8 +56,8 @@ pub struct Statics {
 impl Statics {
     /// Build the matrices of a validated scene.
     pub fn new(scene: &Scene) -> Statics {
-        // The scene's inertia was checked positive definite on construction.
-        let u = scaling(scene.mass, &scene.inertia).unwrap_or_else(Matrix6::identity);
+        let u = scaling(scene.mass, &scene.inertia)
+            .expect("Scene::new checked that the scaling exists (validate::mass_properties)");
         let s = scene.cone_edges;
         let mut environment_columns = Vec::new();
         let mut environment_contact = Vec::new();
@@ -81,9 +81,22 @@ impl Statics {
                 FingerColumns::new(&u, &c.point, &c.normal, c.friction, s, f.max_normal_force)
             })
             .collect();
+        // A known wrench below the LPs' resolution against the force limits is zero: gravity
+        // 1e-300 answers as gravity 0 does, not as a solver failure.
+        let known = u * scene.known_wrench();
+        let largest = scene
+            .fingers
+            .iter()
+            .map(|f| f.max_normal_force)
+            .fold(0.0, f64::max);
+        let known = if known.norm() < crate::validate::RESOLUTION * largest {
+            Vector6::zeros()
+        } else {
+            known
+        };
         Statics {
             scaling: u,
-            known: u * scene.known_wrench(),
+            known,
             environment_columns,
             environment_contact,
             fingers,

@@ -12,7 +12,7 @@ use super::stability::{
 use crate::error::{Error, Result};
 use crate::lp::SolveLimits;
 use crate::mechanics::{Scene, Statics, directions};
-use crate::numeric::tidy as round;
+use crate::numeric::round_at;
 
 /// Relative tolerance within which two stability values (or force sums) count as tied.
 pub const TIE_TOLERANCE: f64 = 1e-6;
@@ -185,18 +185,28 @@ pub struct Analyzer {
     directions: Vec<Vector6<f64>>,
     strategy: Strategy,
     limits: SolveLimits,
+    /// Reported forces and stabilities are rounded to multiples of `10^round_exponent` N
+    /// ([`crate::numeric::force_exponent`] of the scene's force scale).
+    round_exponent: i32,
 }
 
 impl Analyzer {
     /// Prepare the LP data of a validated scene (cone edges, scaled wrenches, directions).
     pub fn new(scene: Scene) -> Analyzer {
         let statics = Statics::new(&scene);
+        let largest = scene
+            .fingers
+            .iter()
+            .map(|f| f.max_normal_force)
+            .fold(0.0, f64::max);
+        let round_exponent = crate::numeric::force_exponent(statics.known.norm().max(largest));
         Analyzer {
             scene,
             statics,
             directions: directions(),
             strategy: Strategy::default(),
             limits: SolveLimits::default(),
+            round_exponent,
         }
     }
 
@@ -211,6 +221,16 @@ impl Analyzer {
     pub fn with_solve_limits(mut self, limits: SolveLimits) -> Analyzer {
         self.limits = limits;
         self
+    }
+
+    /// Round solver noise: the stability and forces to multiples of `10^round_exponent` N (ten
+    /// digits below the scene's force scale), tiny negatives to zero.
+    fn tidy(&self, p: StabilityPoint) -> (f64, Vec<Option<f64>>) {
+        let round = |v: f64| round_at(v, self.round_exponent);
+        (
+            round(p.z),
+            p.forces.into_iter().map(|f| f.map(round)).collect(),
+        )
     }
 
     /// The scene.
@@ -327,7 +347,7 @@ impl Analyzer {
         Ok(
             match self.stability_lp(modes, Objective::MaxStability, &[], &mut n)? {
                 StabilityOutcome::Optimal(p) => {
-                    let (stability, forces) = tidy(p);
+                    let (stability, forces) = self.tidy(p);
                     Some(ModeChoice {
                         modes: modes.to_vec(),
                         forces,
@@ -348,7 +368,7 @@ impl Analyzer {
         let mut n = 0;
         Ok(
             match self.stability_lp(modes, Objective::FixedForces, forces, &mut n)? {
-                StabilityOutcome::Optimal(p) => Some(tidy(p).0),
+                StabilityOutcome::Optimal(p) => Some(self.tidy(p).0),
                 _ => None,
             },
         )
@@ -387,11 +407,11 @@ impl Analyzer {
             StabilityOutcome::Optimal(p) => p,
             _ => return Ok(Evaluation::Infeasible),
         };
-        let (mut stability, forces) = tidy(point);
+        let (mut stability, forces) = self.tidy(point);
         if fixed_after {
             // Report the stability these commands actually certify, not just the bound z_min.
             match self.stability_lp(modes, Objective::FixedForces, &forces, solves)? {
-                StabilityOutcome::Optimal(p) => stability = tidy(p).0,
+                StabilityOutcome::Optimal(p) => stability = self.tidy(p).0,
                 _ => return Ok(Evaluation::Infeasible),
             }
         }
@@ -492,12 +512,4 @@ fn choose(combinations: &[Combination], criterion: Criterion) -> Option<usize> {
                 .map(|(i, _)| i)
         }
     }
-}
-
-/// Round solver noise: values to 1e-9, tiny negatives to zero.
-fn tidy(p: StabilityPoint) -> (f64, Vec<Option<f64>>) {
-    (
-        round(p.z),
-        p.forces.into_iter().map(|f| f.map(round)).collect(),
-    )
 }

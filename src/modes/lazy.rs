@@ -119,12 +119,8 @@ impl<'a> Checker<'a> {
 
     /// Does `k` satisfy the system (checked from the data, independently of how it was found)?
     fn satisfies(&self, k: &[f64], b_eq: &[f64]) -> bool {
-        let scale = 1.0
-            + b_eq
-                .iter()
-                .chain(&self.position_limits)
-                .fold(0.0f64, |a, b| a.max(b.abs()));
-        let tol = 1e-9 * scale;
+        // Relative to the data (no absolute floor): the same verdict in any units of force.
+        let tol = 1e-9 * crate::lp::data_scale(b_eq.iter().chain(&self.position_limits));
         let dot = |row: &[f64]| row.iter().zip(k).map(|(a, b)| a * b).sum::<f64>();
         k.iter().all(|v| *v >= 0.0)
             && self

@@ -140,9 +140,7 @@ impl<'a> Placer<'a> {
         min_stability: f64,
         limits: PlacementLimits,
     ) -> Placer<'a> {
-        let m = &object.mass;
-        let u = crate::mechanics::scaling(m.mass, &m.inertia)
-            .unwrap_or_else(nalgebra::Matrix6::identity);
+        let u = *object.scaling();
         let columns = candidates
             .iter()
             .map(|c| {
@@ -246,7 +244,8 @@ impl<'a> Placer<'a> {
         // The environment part of a scene does not depend on the fingers; any one candidate
         // completes the scene.
         let dummy = self.candidates[..1].to_vec();
-        let z = (self.min_stability - 1e-6 * self.min_stability.max(1.0)).max(0.0);
+        // Relative slack, the same in any units of force.
+        let z = (self.min_stability * (1.0 - 1e-6)).max(0.0);
         let bounds = self.motions[m]
             .instants
             .iter()

@@ -224,6 +224,7 @@ impl Script {
         let params = spec
             .environment
             .contact_params(spec.fingers.friction, spec.fingers.max_normal_force)?;
+        crate::validate::finger_force(params.max_normal_force, object.mass.mass * params.gravity)?;
         let a = &spec.analysis;
         crate::validate::substeps("analysis.tumble_substeps", a.tumble_substeps)?;
         let face = resolve_face(&object, "start", spec.start.face, spec.start.down)?;

@@ -106,7 +106,7 @@ pub fn assign(segments: &[Segment], switch_cost: f64) -> Option<PlannedPath> {
     // solver precision only, e.g. for mirror-image mode vectors) and fewer switches win; a full tie
     // keeps the earlier option (`min_by` returns the first minimum).
     let better = |a: &(usize, f64, usize), b: &(usize, f64, usize)| {
-        let tie = STABILITY_TIE * a.1.abs().max(b.1.abs()).max(1.0);
+        let tie = STABILITY_TIE * a.1.abs().max(b.1.abs());
         let by_stability = if (a.1 - b.1).abs() <= tie {
             std::cmp::Ordering::Equal
         } else {

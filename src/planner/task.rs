@@ -164,6 +164,7 @@ impl Task {
         let params = spec
             .environment
             .contact_params(spec.fingers.friction, spec.fingers.max_normal_force)?;
+        crate::validate::finger_force(params.max_normal_force, object.mass.mass * params.gravity)?;
         let f = &spec.fingers;
         if f.count == 0 || f.count > 4 {
             return Err(Error::invalid(

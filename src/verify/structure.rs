@@ -47,7 +47,7 @@ pub fn plan_object(o: &PlanObject) -> crate::error::Result<RigidObject> {
             ))
         }
     };
-    Ok(RigidObject::from_parts(mass, hull, material))
+    RigidObject::from_parts(mass, hull, material)
 }
 
 /// Read a plan file and check its structure with [`check_structure`] (exit 2 on failure, naming
