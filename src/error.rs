@@ -2,7 +2,8 @@
 //!
 //! Every variant carries enough context for a one-line message: which file, which field (as a path into
 //! the scene schema, e.g. `fingers[1].normal`), which contact. "Not stable" and "no equilibrium" are
-//! *outcomes* of the analysis, never errors.
+//! *outcomes* of the analysis, never errors. A message is always one line: text quoted from an input
+//! (file names, parser excerpts) has its line breaks and other control characters spelt `\u{..}`.
 
 use std::path::PathBuf;
 
@@ -14,7 +15,7 @@ pub type Result<T> = std::result::Result<T, Error>;
 #[non_exhaustive]
 pub enum Error {
     /// A file could not be read or written.
-    #[error("{}: {error}", path.display())]
+    #[error("{}: {error}", shown(.path))]
     Io {
         /// The file.
         path: PathBuf,
@@ -22,7 +23,7 @@ pub enum Error {
         error: std::io::Error,
     },
     /// A file is not valid TOML/JSON, or does not match the schema (missing or unknown field, wrong type).
-    #[error("{}: {message}", path.display())]
+    #[error("{}: {}", shown(.path), one_line(.message))]
     Syntax {
         /// The file.
         path: PathBuf,
@@ -30,7 +31,7 @@ pub enum Error {
         message: String,
     },
     /// A value is present but not acceptable (NaN, zero-length normal, negative friction, ...).
-    #[error("{field}: {message}")]
+    #[error("{}: {}", one_line(.field), one_line(.message))]
     Invalid {
         /// Path of the field in the input schema, e.g. `environment[2].velocity`.
         field: String,
@@ -38,7 +39,7 @@ pub enum Error {
         message: String,
     },
     /// An error inside a file (wraps [`Error::Invalid`] with the file name).
-    #[error("{}: {error}", path.display())]
+    #[error("{}: {error}", shown(.path))]
     InFile {
         /// The file.
         path: PathBuf,
@@ -58,6 +59,17 @@ pub enum Error {
     /// its time-limit stop; never reported for a command without a time limit).
     #[error("the time limit passed during mode determination")]
     Deadline,
+}
+
+/// A message as one line: line breaks and other control or invisible characters quoted from an
+/// input (a parser's excerpt, a name) are spelt `\u{..}` ([`crate::io::visible`]).
+fn one_line(text: &str) -> std::borrow::Cow<'_, str> {
+    crate::io::visible(text)
+}
+
+/// A file name as one line ([`one_line`]).
+fn shown(path: &std::path::Path) -> String {
+    crate::io::visible(&path.display().to_string()).into_owned()
 }
 
 impl Error {

@@ -952,3 +952,21 @@ fn help_to_a_full_device_is_exit_2() {
         assert_eq!(stderr(&o).lines().count(), 1, "{}", stderr(&o));
     }
 }
+
+/// Inputs the fuzz targets (`fuzz/`) found, kept as regressions: each is refused with exit 2 and
+/// one line. (`urdf_error_quotes_newlines.urdf`: quick-xml's message quoted the input across a
+/// line break.)
+#[test]
+fn fuzz_findings_stay_fixed() {
+    let dir = PathBuf::from(example("tests/fixtures/fuzz"));
+    let mut n = 0;
+    for entry in std::fs::read_dir(&dir).unwrap() {
+        let path = entry.unwrap().path();
+        let o = run(&["inspect", path.to_str().unwrap()]);
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{}: {err}", path.display());
+        assert_eq!(err.lines().count(), 1, "{}: {err}", path.display());
+        n += 1;
+    }
+    assert!(n >= 1);
+}

@@ -6,12 +6,22 @@ mod common;
 
 use graspless::modes::{Analyzer, DetermineOptions, Strategy};
 
-#[test]
-fn extreme_scenes_never_fail_and_lazy_equals_full() {
+/// `n` scenes from `generate` never make the mode engine fail, and every 50th gives the same best
+/// stability with the full LP (relative 1e-6, plus the reports' rounding ten digits below the
+/// force scale); returns the stable count.
+fn never_fail_and_lazy_equals_full(
+    n: usize,
+    generate: fn(&mut common::Rng) -> graspless::mechanics::Scene,
+) -> usize {
     let mut rng = common::Rng(0x5eed_2026);
     let (mut stable, mut compared) = (0, 0);
-    for i in 0..2000 {
-        let scene = common::extreme_box_scene(&mut rng);
+    for i in 0..n {
+        let scene = generate(&mut rng);
+        let scale = scene
+            .fingers
+            .iter()
+            .map(|f| f.max_normal_force)
+            .fold((scene.gravity * scene.mass).norm(), f64::max);
         let lazy = Analyzer::new(scene.clone())
             .determine(&DetermineOptions::default())
             .unwrap_or_else(|e| panic!("scene {i}: {e}"));
@@ -27,7 +37,7 @@ fn extreme_scenes_never_fail_and_lazy_equals_full() {
             );
             match (a, b) {
                 (Some(a), Some(b)) => assert!(
-                    (a - b).abs() <= 1e-6 * (1.0 + b.abs()),
+                    (a - b).abs() <= 1e-6 * b.abs() + 1e-9 * scale,
                     "scene {i}: {a} vs {b}"
                 ),
                 (None, None) => {}
@@ -36,9 +46,23 @@ fn extreme_scenes_never_fail_and_lazy_equals_full() {
             compared += 1;
         }
     }
+    assert_eq!(compared, n.div_ceil(50));
+    stable
+}
+
+#[test]
+fn extreme_scenes_never_fail_and_lazy_equals_full() {
+    let stable = never_fail_and_lazy_equals_full(2000, common::extreme_box_scene);
     // Both outcomes occur, so the ranges are not degenerate.
     assert!(stable > 500 && stable < 1800, "{stable} stable of 2000");
-    assert_eq!(compared, 40);
+}
+
+/// The same in any units: masses 1e-6 to 1e12 kg, sizes 1e-4 to 1e4 m, gravity 1e-6 to 1e4 times
+/// Earth's.
+#[test]
+fn scenes_in_any_units_never_fail_and_lazy_equals_full() {
+    let stable = never_fail_and_lazy_equals_full(1000, common::extreme_scene_in_any_units);
+    assert!(stable > 200 && stable < 900, "{stable} stable of 1000");
 }
 
 /// Extreme but valid friction gives the limit value, not a degraded one: stability does not fall as

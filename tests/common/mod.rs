@@ -123,18 +123,34 @@ pub fn plans_task(
 /// A random valid box scene over extreme ranges: sizes 1e-3 to 10 m, mass 1e-3 to 1e3 kg, friction
 /// 0.01 to 2, force limits 1e-2 to 1e4 N, 3 to 16 cone edges, 1 to 6 fingers on the sides and top;
 /// the table contacts at the bottom corners stick or slide in a random direction.
+#[allow(dead_code)]
 pub fn extreme_box_scene(rng: &mut Rng) -> Scene {
-    let s = 10f64.powf(rng.uniform(-3.0, 1.0));
+    extreme_box_in_units(rng, 1.0, 1.0, 1.0)
+}
+
+/// [`extreme_box_scene`] in random units as well: masses times 1e-3 to 1e9 (so 1e-6 to 1e12 kg),
+/// lengths times 0.1 to 1e3 and 1e-1 to 1e-3 (so sizes 1e-4 to 1e4 m), gravity times 1e-6 to 1e4,
+/// forces times the mass and gravity factors.
+#[allow(dead_code)]
+pub fn extreme_scene_in_any_units(rng: &mut Rng) -> Scene {
+    let k = 10f64.powf(rng.uniform(-3.0, 9.0));
+    let s = 10f64.powf(rng.uniform(-1.0, 3.0));
+    let q = 10f64.powf(rng.uniform(-6.0, 4.0));
+    extreme_box_in_units(rng, k, s, q)
+}
+
+fn extreme_box_in_units(rng: &mut Rng, k: f64, scale: f64, q: f64) -> Scene {
+    let s = 10f64.powf(rng.uniform(-3.0, 1.0)) * scale;
     let (a, b, c) = (
         s * rng.uniform(0.3, 1.2),
         s * rng.uniform(0.3, 1.2),
         s * rng.uniform(0.3, 1.2),
     );
-    let mass = 10f64.powf(rng.uniform(-3.0, 3.0));
+    let mass = 10f64.powf(rng.uniform(-3.0, 3.0)) * k;
     let mu_env = rng.uniform(0.01, 2.0);
     let env = bottom_corners(rng, a, b, c, mu_env);
-    let k = 1 + rng.below(6);
-    let fingers: Vec<ContactInput> = (0..k)
+    let n = 1 + rng.below(6);
+    let fingers: Vec<ContactInput> = (0..n)
         .map(|_| {
             let (point, normal) = side_point(rng, a, b, c);
             ContactInput {
@@ -142,13 +158,22 @@ pub fn extreme_box_scene(rng: &mut Rng) -> Scene {
                 normal,
                 friction: rng.uniform(0.01, 2.0),
                 velocity: None,
-                max_normal_force: Some(10f64.powf(rng.uniform(-2.0, 4.0))),
+                max_normal_force: Some(10f64.powf(rng.uniform(-2.0, 4.0)) * k * q),
             }
         })
         .collect();
     let edges = 3 + rng.below(14);
     let inertia = box_inertia(mass, a, b, c);
-    Scene::new(mass, inertia, [0.0, 0.0, -9.8], None, edges, &env, &fingers).expect("valid scene")
+    Scene::new(
+        mass,
+        inertia,
+        [0.0, 0.0, -9.8 * q],
+        None,
+        edges,
+        &env,
+        &fingers,
+    )
+    .expect("valid scene")
 }
 
 /// Writes a mesh as OBJ text.
