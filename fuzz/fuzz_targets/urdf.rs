@@ -4,5 +4,7 @@
 mod harness;
 
 libfuzzer_sys::fuzz_target!(|data: &[u8]| {
-    harness::check("scenes", "urdf", data, |p| graspless::io::load_object(p, None).map(|_| ()));
+    harness::check("scenes", "urdf", data, |p| {
+        graspless::io::load_object(p, None).map(|_| ())
+    });
 });
