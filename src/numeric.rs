@@ -56,3 +56,14 @@ pub fn clean(v: f64) -> f64 {
 pub fn clean3(v: &nalgebra::Vector3<f64>) -> [f64; 3] {
     [clean(v.x), clean(v.y), clean(v.z)]
 }
+
+/// A stability or force (N) for a person (tables, pictures): three decimals from 0.01 to 1e7,
+/// else three significant digits in scientific notation, so that a stable scene in milligrams does
+/// not read `0.000`.
+pub fn human(v: f64) -> String {
+    if v == 0.0 || (1e-2..1e7).contains(&v.abs()) {
+        format!("{v:.3}")
+    } else {
+        format!("{v:.2e}")
+    }
+}

@@ -7,6 +7,7 @@ use anyhow::{Context, Result};
 use clap::Args;
 
 use super::Outcome;
+use super::table::number;
 use super::terminal::{self, say};
 use graspless::modes::mode_string;
 use graspless::plan::{Plan, PlanStatus, Script, SweepRow, analyse, sweep as sweep_script};
@@ -53,7 +54,7 @@ fn load(path: &Path) -> Result<Script> {
 fn forces_text(f: &Option<Vec<Option<f64>>>) -> String {
     f.as_ref().map_or("-".into(), |v| {
         v.iter()
-            .map(|x| x.map_or("-".to_string(), |x| format!("{x:.3}")))
+            .map(|x| x.map_or("-".to_string(), number))
             .collect::<Vec<_>>()
             .join(" ")
     })
@@ -69,7 +70,7 @@ pub(crate) fn write_steps(out: &mut dyn Write, plan: &Plan) -> std::io::Result<(
     )?;
     for s in &plan.steps {
         let modes = s.modes.as_deref().map_or("none".to_string(), mode_string);
-        let z = s.stability.map_or("-".to_string(), |z| format!("{z:.3}"));
+        let z = s.stability.map_or("-".to_string(), number);
         let kind = format!("{:?}", s.support.kind).to_lowercase();
         let prim = s.primitive.name();
         let m = &s.motion;
@@ -106,8 +107,7 @@ pub(crate) fn write_steps(out: &mut dyn Write, plan: &Plan) -> std::io::Result<(
         m.cost.map_or("-".to_string(), |c| format!("{c:.3}")),
         m.mode_switches,
         m.relocations,
-        m.min_stability
-            .map_or("none".to_string(), |z| format!("{z:.3}")),
+        m.min_stability.map_or("none".to_string(), number),
         m.lp_solves,
         if plan.status == PlanStatus::Found {
             "every step stable"
@@ -205,7 +205,7 @@ pub(crate) fn sweep(args: &SweepArgs) -> Result<Outcome> {
         )?;
         for r in &rows {
             let modes = r.modes.as_deref().map_or("none".to_string(), mode_string);
-            let z = r.stability.map_or("-".to_string(), |z| format!("{z:.3}"));
+            let z = r.stability.map_or("-".to_string(), number);
             writeln!(
                 out,
                 "  {:>9.3}  {:<11} {:>9}  {}",

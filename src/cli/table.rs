@@ -9,10 +9,12 @@ fn modes_text(modes: &[Mode]) -> String {
     graspless::modes::mode_string(modes)
 }
 
+pub(crate) use graspless::numeric::human as number;
+
 fn forces_text(forces: &[Option<f64>]) -> String {
     forces
         .iter()
-        .map(|f| f.map_or("-".to_string(), |v| format!("{v:.3}")))
+        .map(|f| f.map_or("-".to_string(), number))
         .collect::<Vec<_>>()
         .join(" ")
 }
@@ -40,7 +42,7 @@ pub(crate) fn write_report(out: &mut impl Write, r: &ModesReport) -> std::io::Re
     let best = r.best.as_ref().map(|b| &b.modes);
     for c in &r.combinations {
         let mark = if Some(&c.modes) == best { "*" } else { " " };
-        let z = c.stability.map_or("-".to_string(), |z| format!("{z:.3}"));
+        let z = c.stability.map_or("-".to_string(), number);
         let f = c
             .commanded_normal_forces
             .as_deref()
@@ -57,9 +59,9 @@ pub(crate) fn write_report(out: &mut impl Write, r: &ModesReport) -> std::io::Re
     match &r.best {
         Some(b) => writeln!(
             out,
-            "  best: {}  stability {:.3}  forces {}  ({})",
+            "  best: {}  stability {}  forces {}  ({})",
             modes_text(&b.modes),
-            b.stability,
+            number(b.stability),
             forces_text(&b.forces),
             if r.stable { "stable" } else { "not stable" }
         )?,

@@ -18,6 +18,7 @@ use super::projection::Projection;
 use super::view::{View, ViewStep};
 use crate::io::xml_text;
 use crate::modes::Mode;
+use crate::numeric::human;
 
 const COLUMNS: usize = 3;
 const PANEL_W: f64 = 330.0;
@@ -532,7 +533,7 @@ fn marks(svg: &mut String, view: &View, proj: &Projection, s: &ViewStep, labels:
             let tail = proj.screen(&tail);
             arrow(svg, tail, (px, py), &FORCE.hex(), 2.5);
             labels.take_line(tail, (px, py));
-            texts.push((tail, format!("{force:.3} N"), Some(FORCE.hex())));
+            texts.push((tail, format!("{} N", human(force)), Some(FORCE.hex())));
         }
         // A finger on a face turned away is a dashed ring in its colour; a visible one a filled dot.
         let _ = if hidden {
@@ -653,12 +654,18 @@ fn caption(svg: &mut String, view: &View, steps: &[ViewStep], x: f64, y: f64) {
         values.iter().copied().reduce(f64::min),
         values.iter().copied().reduce(f64::max),
     ) {
-        (Some(a), Some(b)) if values.len() == steps.len() && (b - a).abs() < 5e-4 => {
-            format!(" · stability {a:.3} (required {})", view.min_stability)
+        (Some(a), Some(b)) if values.len() == steps.len() && human(a) == human(b) => {
+            format!(
+                " · stability {} (required {})",
+                human(a),
+                view.min_stability
+            )
         }
         (Some(a), Some(b)) if values.len() == steps.len() => {
             format!(
-                " · stability {a:.3}–{b:.3} (required {})",
+                " · stability {}–{} (required {})",
+                human(a),
+                human(b),
                 view.min_stability
             )
         }

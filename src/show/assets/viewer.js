@@ -26,6 +26,8 @@
   const n = steps.length;
   const $ = (id) => document.getElementById(id);
   const fmt = (v, d) => (v === null || v === undefined ? '-' : v.toFixed(d));
+  // Stabilities and forces as the tables print them (graspless::numeric::human).
+  const num = (v) => (v === 0 || (Math.abs(v) >= 1e-2 && Math.abs(v) < 1e7) ? v.toFixed(3) : v.toExponential(2));
   // Largest and smallest of long arrays without spreading them into arguments (a plan may have
   // more steps than a call may have arguments).
   const maxOf = (xs, init) => xs.reduce((m, x) => (x > m ? x : m), init);
@@ -40,7 +42,7 @@
     ? 'no plan: the planner found none, so there are no steps to show (the object is drawn alone)'
     : (D.found ? 'plan found' : 'no plan') + ' · ' + n + ' steps · cost ' + fmt(D.cost, 3) + ' · ' +
       D.mode_switches + ' mode switches · ' + (achieved === null ? 'no admissible modes at some steps'
-      : 'stability at least ' + achieved.toFixed(3)) + ' (required ' + D.min_stability + ')' +
+      : 'stability at least ' + num(achieved)) + ' (required ' + D.min_stability + ')' +
       (failing ? ' · ' + failing + (failing === 1 ? ' step fails' : ' steps fail') : '');
   if (!D.found) $('summary').classList.add('fail');
   $('slider').max = String(Math.max(0, n - 1));
@@ -54,7 +56,7 @@
     return span;
   };
   const forcesText = (s) =>
-    s.fingers.map((f) => (f.force === null ? '-' : f.force.toFixed(3))).join(' ');
+    s.fingers.map((f) => (f.force === null ? '-' : num(f.force))).join(' ');
   // The motion as the step table prints it: index, primitive, parameters, angle, (k+1/K).
   const motionText = (s) =>
     s.motion + ' ' + s.primitive + (s.label ? ' ' + s.label : '') +
@@ -313,7 +315,7 @@
       if (s.switched.includes(k)) transient.add(sphere(p, r * 1.9, M.halo));
       const tag = document.createElement('div');
       tag.className = 'tag ' + (f.mode || 'none');
-      tag.textContent = 'f' + k + (f.force !== null ? ' ' + f.force.toFixed(3) + ' N' : f.mode === 'position' ? ' P' : '');
+      tag.textContent = 'f' + k + (f.force !== null ? ' ' + num(f.force) + ' N' : f.mode === 'position' ? ' P' : '');
       labels.appendChild(tag);
       if (f.mode === 'force' && f.force !== null) {
         const len = Math.max(r * 1.5, arrowMax * f.force / D.max_normal_force);
@@ -463,7 +465,7 @@
     line('contacts', s.contacts + ' (support: ' + s.support + ', ' + s.supports.length + ' contacts, ' + s.supports.filter((c) => c.sliding).length + ' sliding)');
     line('modes', chip(s));
     line('forces (N)', forcesText(s));
-    line('stability', s.stability === null ? 'none: no admissible mode vector (this instant fails)' : s.stability.toFixed(3) + (s.meets ? '' : ' (fails: the plan requires ' + (D.min_stability > 0 ? D.min_stability : 'more than 0') + ')'));
+    line('stability', s.stability === null ? 'none: no admissible mode vector (this instant fails)' : num(s.stability) + (s.meets ? '' : ' (fails: the plan requires ' + (D.min_stability > 0 ? D.min_stability : 'more than 0') + ')'));
     line('mode switches', s.switched.length ? s.switched.map((k) => 'f' + k).join(', ') : 'none');
     info.classList.toggle('fail', !s.meets);
   }
