@@ -52,12 +52,6 @@ fn same_stability(a: f64, b: f64, f: f64, scale: f64) -> bool {
     (a * f - b).abs() <= 1e-6 * (a * f).abs().max(b.abs()) + 2e-9 * scale * f
 }
 
-/// The force scale of a scene (N): its weight or its largest force limit.
-fn force_scale(scene: &Scene) -> f64 {
-    let limits = scene.fingers.iter().map(|f| f.max_normal_force);
-    limits.fold((scene.gravity * scene.mass).norm(), f64::max)
-}
-
 fn check_same(
     a: &Determination,
     b: &Determination,
@@ -108,7 +102,7 @@ proptest! {
         let scene = random_box_scene(&mut Rng(seed | 1), fingers);
         let (k, s, q) = (10f64.powf(log_k), 10f64.powf(log_s), 10f64.powf(log_q));
         let other = in_other_units(&scene, k, s, q);
-        let scale = force_scale(&scene);
+        let scale = scene.force_scale();
         for strategy in [Strategy::Lazy, Strategy::Full] {
             let a = determine(&scene, strategy, SolveLimits::default());
             let b = determine(&other, strategy, SolveLimits::default());
@@ -132,7 +126,7 @@ fn retries_give_the_normal_answer() {
         let scene = random_box_scene(&mut rng, 2);
         let normal = determine(&scene, Strategy::Lazy, SolveLimits::default());
         let retried = determine(&scene, Strategy::Lazy, crippled);
-        check_same(&normal, &retried, (1.0, force_scale(&scene)), "retries").unwrap();
+        check_same(&normal, &retried, (1.0, scene.force_scale()), "retries").unwrap();
     }
     let after = lp::stats();
     assert!(after.answered_by_retry >= before.answered_by_retry + 20);
@@ -168,7 +162,7 @@ fn without_the_solver_the_fallbacks_give_the_normal_answer() {
             check_same(
                 &normal,
                 &fallback,
-                (1.0, force_scale(&scene)),
+                (1.0, scene.force_scale()),
                 &format!("scene {i}, {strategy:?}"),
             )
             .unwrap();

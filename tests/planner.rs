@@ -275,6 +275,20 @@ fn plans_in_other_units_of_mass_and_force() {
             }
             let problems = graspless::verify::verify_with_task(&got, &t);
             assert!(problems.is_empty(), "{what}: {problems:?}");
+            // And verify's checks are as strict in these units: a stability 5% off, or a scene
+            // with twice the mass, is caught.
+            let mut bad = got.clone();
+            bad.steps[0].stability = bad.steps[0].stability.map(|z| z * 1.05);
+            assert!(
+                !graspless::verify::verify_plan(&bad).is_empty(),
+                "{what}: stability"
+            );
+            let mut bad = got.clone();
+            bad.steps[0].scene.object.mass *= 2.0;
+            assert!(
+                !graspless::verify::verify_plan(&bad).is_empty(),
+                "{what}: mass"
+            );
         }
     }
 }

@@ -17,11 +17,7 @@ fn never_fail_and_lazy_equals_full(
     let (mut stable, mut compared) = (0, 0);
     for i in 0..n {
         let scene = generate(&mut rng);
-        let scale = scene
-            .fingers
-            .iter()
-            .map(|f| f.max_normal_force)
-            .fold((scene.gravity * scene.mass).norm(), f64::max);
+        let scale = scene.force_scale();
         let lazy = Analyzer::new(scene.clone())
             .determine(&DetermineOptions::default())
             .unwrap_or_else(|e| panic!("scene {i}: {e}"));

@@ -67,6 +67,13 @@ fn scalar(field: &str, v: f64, nonneg: bool) -> Result<f64> {
     Ok(v)
 }
 
+fn largest_limit(fingers: &[Finger]) -> f64 {
+    fingers
+        .iter()
+        .map(|f| f.max_normal_force)
+        .fold(0.0, f64::max)
+}
+
 fn contact(prefix: &str, c: &ContactInput) -> Result<Contact> {
     finite(&format!("{prefix}.point"), &c.point)?;
     finite(&format!("{prefix}.normal"), &c.normal)?;
@@ -216,11 +223,11 @@ impl Scene {
             .collect::<Result<Vec<_>>>()?;
         let g = Vector3::from(gravity) * mass;
         let known = u * (Vector6::new(g.x, g.y, g.z, 0.0, 0.0, 0.0) + external);
-        let largest = fingers
-            .iter()
-            .map(|f| f.max_normal_force)
-            .fold(0.0, f64::max);
-        force_resolution("fingers.max_normal_force", largest, known.norm())?;
+        force_resolution(
+            "fingers.max_normal_force",
+            largest_limit(&fingers),
+            known.norm(),
+        )?;
         Ok(Scene {
             mass,
             inertia: j,
@@ -230,6 +237,19 @@ impl Scene {
             environment,
             fingers,
         })
+    }
+
+    /// The largest finger normal-force limit (N; 0 without fingers).
+    pub fn largest_force_limit(&self) -> f64 {
+        largest_limit(&self.fingers)
+    }
+
+    /// The scene's force scale (N): the larger of its weight `M |g|` and its largest force limit.
+    /// Reports round ten digits below it and tolerances on forces refer to it.
+    pub fn force_scale(&self) -> f64 {
+        (self.gravity * self.mass)
+            .norm()
+            .max(self.largest_force_limit())
     }
 
     /// The known wrench `Q_known = [M g; 0] + external` (N, N m), object frame.

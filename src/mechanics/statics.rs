@@ -84,12 +84,7 @@ impl Statics {
         // A known wrench below the LPs' resolution against the force limits is zero: gravity
         // 1e-300 answers as gravity 0 does, not as a solver failure.
         let known = u * scene.known_wrench();
-        let largest = scene
-            .fingers
-            .iter()
-            .map(|f| f.max_normal_force)
-            .fold(0.0, f64::max);
-        let known = if known.norm() < crate::validate::RESOLUTION * largest {
+        let known = if known.norm() < crate::validate::RESOLUTION * scene.largest_force_limit() {
             Vector6::zeros()
         } else {
             known

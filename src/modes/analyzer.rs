@@ -194,12 +194,8 @@ impl Analyzer {
     /// Prepare the LP data of a validated scene (cone edges, scaled wrenches, directions).
     pub fn new(scene: Scene) -> Analyzer {
         let statics = Statics::new(&scene);
-        let largest = scene
-            .fingers
-            .iter()
-            .map(|f| f.max_normal_force)
-            .fold(0.0, f64::max);
-        let round_exponent = crate::numeric::force_exponent(statics.known.norm().max(largest));
+        let round_exponent =
+            crate::numeric::force_exponent(statics.known.norm().max(scene.largest_force_limit()));
         Analyzer {
             scene,
             statics,

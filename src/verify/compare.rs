@@ -19,8 +19,16 @@ pub(super) fn close3(a: &[f64; 3], b: &Vector3<f64>) -> bool {
     close_v(&Vector3::from(*a), b)
 }
 
+/// `a` and `b` equal to a relative [`VALUE_TOLERANCE`], and within `VALUE_TOLERANCE` of 1 for
+/// dimensionless values near zero (frictions, costs).
 pub(super) fn close(a: f64, b: f64) -> bool {
     (a - b).abs() <= VALUE_TOLERANCE * (1.0 + a.abs().max(b.abs()))
+}
+
+/// `a` and `b` equal to a relative [`VALUE_TOLERANCE`] of `scale`, a size in their own units (a
+/// mass, an inertia's largest entry, a force scale): the same verdict in any units.
+pub(super) fn close_at(a: f64, b: f64, scale: f64) -> bool {
+    (a - b).abs() <= VALUE_TOLERANCE * a.abs().max(b.abs()).max(scale)
 }
 
 /// Two parameter records equal up to the geometric tolerance in every number.

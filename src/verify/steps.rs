@@ -77,7 +77,12 @@ pub(super) fn check_steps(
         if sc.cone_edges != a.cone_edges {
             p.step(i, "scene.cone_edges differs from analysis.cone_edges");
         }
-        if !close(sc.object.mass, o.mass) {
+        let inertia_scale = o
+            .inertia
+            .iter()
+            .flatten()
+            .fold(0.0f64, |m, v| m.max(v.abs()));
+        if !close_at(sc.object.mass, o.mass, 0.0) {
             p.step(i, "scene.object.mass differs from the object's");
         }
         if sc
@@ -86,7 +91,7 @@ pub(super) fn check_steps(
             .iter()
             .flatten()
             .zip(o.inertia.iter().flatten())
-            .any(|(a, b)| !close(*a, *b))
+            .any(|(a, b)| !close_at(*a, *b, inertia_scale))
         {
             p.step(i, "scene.object.inertia differs from the object's");
         }
@@ -153,7 +158,7 @@ pub(super) fn check_steps(
                 {
                     p.step(i, format!("fingers[{k}] differs from scene.fingers[{k}]"));
                 }
-                if !close(sf.max_normal_force, a.max_normal_force)
+                if !close_at(sf.max_normal_force, a.max_normal_force, 0.0)
                     || !close(sf.friction, a.finger_friction)
                 {
                     p.step(i, format!("scene.fingers[{k}] limit or friction differs from the analysis settings"));
@@ -279,6 +284,9 @@ fn check_modes(i: usize, s: &Step, plan: &Plan, p: &mut Problems) -> Option<f64>
             return Some(z);
         }
     };
+    // Stabilities agree to a relative 1e-6, or to 1e-9 of the scene's force scale (the reports'
+    // rounding is ten digits below it): the same verdict in any units.
+    let scale = scene.force_scale();
     let a = Analyzer::new(scene);
     match a.evaluate(modes, Criterion::MaxStability) {
         Ok(Evaluation::Stable { .. }) => {}
@@ -289,7 +297,8 @@ fn check_modes(i: usize, s: &Step, plan: &Plan, p: &mut Problems) -> Option<f64>
         Err(e) => p.step(i, e),
     }
     match a.stability_with_forces(modes, forces) {
-        Ok(Some(zf)) if (zf - z).abs() <= VALUE_TOLERANCE * zf.abs().max(1e-9) + 1e-9 => {}
+        Ok(Some(zf))
+            if (zf - z).abs() <= VALUE_TOLERANCE * zf.abs().max(z.abs()) + 1e-9 * scale => {}
         Ok(Some(zf)) => p.step(
             i,
             format!("stability is {z}, the commanded forces certify {zf}"),
