@@ -67,3 +67,14 @@ pub fn human(v: f64) -> String {
         format!("{v:.2e}")
     }
 }
+
+/// The Euclidean norm of `v` without under- or overflow: computed on `v` divided by its largest
+/// component (the plain norm of a vector of 1e-163 N components squares them to zero).
+pub fn norm<const D: usize>(v: &nalgebra::SVector<f64, D>) -> f64 {
+    let m = v.amax();
+    if m == 0.0 || !m.is_finite() {
+        m
+    } else {
+        m * (v / m).norm()
+    }
+}

@@ -776,6 +776,67 @@ fn outputs_never_lose_a_file() {
         .filter(|e| e.file_name().to_string_lossy().ends_with(".tmp"))
         .collect();
     assert!(leftovers.is_empty(), "no temporary file left");
+    // A symbolic link is written through (the link stays a link, its file gets the picture); a
+    // FIFO is written to as a stream, not replaced; a hard link to the input is the input.
+    let target = dir.join("target.svg");
+    std::fs::write(&target, "old").unwrap();
+    let link = dir.join("link.svg");
+    let _ = std::fs::remove_file(&link);
+    std::os::unix::fs::symlink(&target, &link).unwrap();
+    assert_eq!(
+        run(&["show", p, "-o", link.to_str().unwrap()])
+            .status
+            .code(),
+        Some(0)
+    );
+    assert!(
+        std::fs::symlink_metadata(&link)
+            .unwrap()
+            .file_type()
+            .is_symlink()
+    );
+    assert!(
+        std::fs::read_to_string(&target)
+            .unwrap()
+            .starts_with("<svg")
+    );
+    let fifo = dir.join("fifo.svg");
+    let _ = std::fs::remove_file(&fifo);
+    if std::process::Command::new("mkfifo")
+        .arg(&fifo)
+        .status()
+        .is_ok_and(|s| s.success())
+    {
+        let reader = std::process::Command::new("cat")
+            .arg(&fifo)
+            .stdout(std::process::Stdio::piped())
+            .spawn()
+            .unwrap();
+        assert_eq!(
+            run(&["show", p, "-o", fifo.to_str().unwrap()])
+                .status
+                .code(),
+            Some(0)
+        );
+        let got = reader.wait_with_output().unwrap().stdout;
+        assert!(
+            got.starts_with(b"<svg"),
+            "the picture went through the FIFO"
+        );
+        use std::os::unix::fs::FileTypeExt;
+        assert!(
+            std::fs::symlink_metadata(&fifo)
+                .unwrap()
+                .file_type()
+                .is_fifo()
+        );
+    }
+    let hard = dir.join("hard.plan.json");
+    let _ = std::fs::remove_file(&hard);
+    std::fs::hard_link(&plan, &hard).unwrap();
+    let o = run(&["show", hard.to_str().unwrap(), "-o", p, "--format", "svg"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("is an input"), "{}", stderr(&o));
 }
 
 /// Characters no terminal or reader may receive raw: controls (C0, DEL, C1, line breaks inside a
@@ -840,6 +901,17 @@ fn awkward_names_reach_every_writer_well_formed() {
         let o = run(&["plan", t, "-o", p, "--dot", d]);
         assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
         assert_plain(&what("plan table"), &o.stdout);
+        // The name is on the table's first line, whatever line breaks it holds.
+        let first = String::from_utf8_lossy(&o.stdout)
+            .lines()
+            .next()
+            .unwrap_or("")
+            .to_string();
+        assert!(
+            first.ends_with(": 2 steps"),
+            "{}: {first:?}",
+            what("plan table")
+        );
         assert_plain(&what("plan messages"), &o.stderr);
         let o = run(&["plan", t]);
         assert_plain(&what("plan JSON"), &o.stdout);
@@ -934,6 +1006,10 @@ fn awkward_names_reach_every_writer_well_formed() {
     let o = run(&["\u{1b}[31mnot-a-command"]);
     assert_eq!(o.status.code(), Some(2));
     assert_plain("usage error", &o.stderr);
+    assert_eq!(stderr(&o).lines().count(), 1, "{}", stderr(&o));
+    let o = run(&["plan"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert_eq!(stderr(&o).lines().count(), 1, "{}", stderr(&o));
 }
 
 /// Help and version that cannot be written (a full device) are an error, not a success.

@@ -282,6 +282,21 @@ fn inputs_outside_the_answerable_range_are_refused() {
         let b = d.best().unwrap();
         (b.modes.clone(), b.stability().unwrap())
     };
+    // Tiny but consistent forces are not below the resolution: gravity and limits 1e-163 times
+    // give the stability 1e-163 times (a norm computed by squaring underflowed to 0 and answered
+    // as gravity 0; the LP scale sqrt(E L) underflowed too).
+    let (modes, z) = best(
+        pinch(|_, _, g, f| {
+            *g = g.map(|x| x * 1e-163);
+            for c in f.iter_mut() {
+                c.max_normal_force = c.max_normal_force.map(|x| x * 1e-163);
+            }
+        })
+        .unwrap(),
+    );
+    let (modes1, z1) = best(pinch(|_, _, _, _| {}).unwrap());
+    assert_eq!(modes, modes1);
+    assert!((z / 1e-163 - z1).abs() < 1e-6 * z1, "{z} vs {z1}");
     let zero = best(pinch(|_, _, g, _| *g = [0.0; 3]).unwrap());
     let tiny = best(pinch(|_, _, g, _| *g = [0.0, 0.0, -1e-300]).unwrap());
     assert_eq!(zero, tiny);

@@ -38,7 +38,7 @@ pub(crate) fn write_sweep_svg(path: &Path, title: &str, rows: &[SweepRow]) -> Re
         let root = SVGBackend::with_string(&mut svg, (800, 450)).into_drawing_area();
         root.fill(&WHITE)?;
         let mut chart = ChartBuilder::on(&root)
-            .caption(graspless::io::visible(title), ("sans-serif", 18))
+            .caption(graspless::show::title(title), ("sans-serif", 18))
             .margin(12)
             .x_label_area_size(36)
             .y_label_area_size(52)

@@ -75,7 +75,7 @@ pub(crate) fn run(args: &InspectArgs) -> Result<Outcome> {
     let spec = spec.or_else(|| model.inertial.is_none().then_some(MassSpec::Mass(1.0)));
     let (object, warnings) = object_from_model(&args.model, model, spec)?;
     for w in &warnings {
-        say!("warning: {w}");
+        say!("warning: {}", terminal::shown(w));
     }
     let h = &object.hull;
     let report = InspectJson {
@@ -115,7 +115,7 @@ pub(crate) fn run(args: &InspectArgs) -> Result<Outcome> {
         writeln!(out)?;
     } else {
         let m = &report;
-        writeln!(out, "{}", m.model)?;
+        writeln!(out, "{}", terminal::shown(&m.model))?;
         writeln!(
             out,
             "  mass {:.6} kg, centre of mass (model frame) {:?} m",

@@ -73,14 +73,20 @@ pub fn run() -> ExitCode {
             // through `Visible`, as plain text.
             let text = e.render().to_string();
             if e.use_stderr() {
-                let _ = write!(terminal::stderr(), "{text}");
+                // One line: clap's usage and tip lines joined.
+                let line: Vec<&str> = text
+                    .lines()
+                    .map(str::trim)
+                    .filter(|l| !l.is_empty())
+                    .collect();
+                say!("{}", terminal::shown(line.join(" ")));
                 return ExitCode::from(2);
             }
             let mut out = terminal::stdout();
             return match write!(out, "{text}").and_then(|()| out.flush()) {
                 Ok(()) => ExitCode::SUCCESS,
                 Err(err) => {
-                    say!("error: cannot write the help: {err}");
+                    say!("error: cannot write to standard output: {err}");
                     ExitCode::from(2)
                 }
             };
@@ -108,7 +114,7 @@ pub fn run() -> ExitCode {
             ExitCode::SUCCESS
         }
         Err(e) => {
-            say!("error: {e:#}");
+            say!("error: {}", terminal::shown(format!("{e:#}")));
             ExitCode::from(2)
         }
     }

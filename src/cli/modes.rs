@@ -85,7 +85,7 @@ pub(crate) fn run(args: &ModesArgs) -> Result<Outcome> {
             Err(e) => {
                 // Report every bad scene, keep going, exit 2 at the end.
                 if first_error.is_some() {
-                    say!("error: {e:#}");
+                    say!("error: {}", terminal::shown(format!("{e:#}")));
                 } else {
                     first_error = Some(e);
                 }

@@ -51,7 +51,7 @@ pub(crate) fn run(args: &PlanArgs) -> Result<Outcome> {
     }
     let task = Task::load(&args.task)?;
     for w in &task.warnings {
-        say!("warning: {w}");
+        say!("warning: {}", terminal::shown(w));
     }
     let start = Instant::now();
     let mut last = start;
@@ -123,10 +123,10 @@ pub(crate) fn run(args: &PlanArgs) -> Result<Outcome> {
         match &result.stop {
             Some(s @ StopReason::Budget(_)) => say!(
                 "no plan for {}: {s}; a larger limit may find one",
-                task.name
+                terminal::shown(&task.name)
             ),
-            Some(s) => say!("no plan for {}: {s}", task.name),
-            None => say!("no plan for {}", task.name),
+            Some(s) => say!("no plan for {}: {s}", terminal::shown(&task.name)),
+            None => say!("no plan for {}", terminal::shown(&task.name)),
         }
         if let Some(c) = &result.closest {
             say!(
@@ -168,18 +168,22 @@ pub(crate) fn verify(args: &VerifyArgs) -> Result<Outcome> {
         writeln!(
             terminal::stdout(),
             "{}: {} steps verified",
-            args.plan.display(),
+            terminal::shown(args.plan.display()),
             plan.steps.len()
         )?;
         Ok(Outcome::Success)
     } else {
         for p in &problems {
-            say!("{}: {p}", args.plan.display());
+            say!(
+                "{}: {}",
+                terminal::shown(args.plan.display()),
+                terminal::shown(p)
+            );
         }
         let n = problems.len();
         say!(
             "{}: {n} problem{}",
-            args.plan.display(),
+            terminal::shown(args.plan.display()),
             if n == 1 { "" } else { "s" }
         );
         Ok(Outcome::Negative)

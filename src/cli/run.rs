@@ -46,7 +46,7 @@ pub(crate) struct SweepArgs {
 fn load(path: &Path) -> Result<Script> {
     let (script, warnings) = Script::load(path)?;
     for w in warnings {
-        say!("warning: {w}");
+        say!("warning: {}", terminal::shown(w));
     }
     Ok(script)
 }
@@ -62,7 +62,12 @@ fn forces_text(f: &Option<Vec<Option<f64>>>) -> String {
 
 /// One line per step: primitive, modes, forces, stability.
 pub(crate) fn write_steps(out: &mut dyn Write, plan: &Plan) -> std::io::Result<()> {
-    writeln!(out, "{}: {} steps", plan.task, plan.steps.len())?;
+    writeln!(
+        out,
+        "{}: {} steps",
+        terminal::shown(&plan.task),
+        plan.steps.len()
+    )?;
     writeln!(
         out,
         "  {:>4}  {:<9} {:<8} {:<11} {:>9}  {:>8}  {:<16} motion",
@@ -195,7 +200,7 @@ pub(crate) fn sweep(args: &SweepArgs) -> Result<Outcome> {
         writeln!(
             out,
             "{}: motion {index}, {} angles",
-            args.script.display(),
+            terminal::shown(args.script.display()),
             rows.len()
         )?;
         writeln!(

@@ -100,7 +100,7 @@ pub(crate) fn run(args: &ShowArgs) -> Result<Outcome> {
     };
     say!(
         "{}: {} steps drawn ({:.0} KB){failing}",
-        args.output.display(),
+        super::terminal::shown(args.output.display()),
         view.steps.len(),
         text.len() as f64 / 1024.0
     );

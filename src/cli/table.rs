@@ -31,7 +31,7 @@ fn status_text(s: Status) -> &'static str {
 /// Write the table of one scene: every mode vector, its status, stability and commanded forces, the
 /// chosen one marked with `*`.
 pub(crate) fn write_report(out: &mut impl Write, r: &ModesReport) -> std::io::Result<()> {
-    writeln!(out, "{}", r.scene)?;
+    writeln!(out, "{}", super::terminal::shown(&r.scene))?;
     let n = r.combinations.first().map_or(1, |c| c.modes.len());
     let mw = (2 * n - 1).max(5);
     writeln!(

@@ -76,6 +76,12 @@ impl<W: Write> Write for Visible<W> {
     }
 }
 
+/// `value` as one line for a person: every control character, the line break too, spelt `\u{..}`
+/// (names and file names interpolated into a line).
+pub(crate) fn shown(value: impl std::fmt::Display) -> String {
+    graspless::io::visible(&value.to_string()).into_owned()
+}
+
 /// Standard output for a person.
 pub(crate) fn stdout() -> Visible<StdoutLock<'static>> {
     Visible::new(std::io::stdout().lock())

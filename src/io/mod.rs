@@ -24,4 +24,4 @@ pub use script_file::{
 pub use task_file::{PlannerSection, TaskFingers, TaskPlacement, TaskSpec};
 pub(crate) use text::escape_markup;
 pub use text::{dot_string, to_json, visible, xml_text};
-pub use xml_shape::{MAX_XML_DEPTH, MAX_XML_ELEMENTS};
+pub use xml_shape::{MAX_URDF_BYTES, MAX_XML_DEPTH, MAX_XML_ELEMENTS};

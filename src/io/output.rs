@@ -23,10 +23,23 @@ fn resolved(p: &Path) -> PathBuf {
     }
 }
 
-/// Refuse an output `field` at `output` that is one of `inputs` (the same file, however spelled).
+/// Whether two existing paths are one file (same device and inode: also a hard link).
+fn same_file(a: &Path, b: &Path) -> bool {
+    use std::os::unix::fs::MetadataExt;
+    match (std::fs::metadata(a), std::fs::metadata(b)) {
+        (Ok(x), Ok(y)) => x.dev() == y.dev() && x.ino() == y.ino(),
+        _ => false,
+    }
+}
+
+/// Refuse an output `field` at `output` that is one of `inputs` (the same file, however spelled,
+/// through a symbolic or a hard link).
 pub fn refuse_overwrite(field: &str, output: &Path, inputs: &[&Path]) -> Result<()> {
     let out = resolved(output);
-    match inputs.iter().find(|i| resolved(i) == out) {
+    match inputs
+        .iter()
+        .find(|i| resolved(i) == out || same_file(i, output))
+    {
         Some(i) => Err(Error::invalid(
             field,
             format!(
@@ -59,12 +72,34 @@ pub fn require_extension(field: &str, output: &Path, extensions: &[&str]) -> Res
 }
 
 /// Write `bytes` to `path` atomically: a temporary file beside it, flushed, then renamed over it.
+/// A symbolic link is written through (the file it names is replaced, the link kept); a path that
+/// is not a regular file (a device such as `/dev/stdout`, a FIFO) is written to directly, as a
+/// stream; a directory is an error.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
     static COUNTER: AtomicU64 = AtomicU64::new(0);
     let io = |error| Error::Io {
         path: path.to_path_buf(),
         error,
     };
+    if let Ok(meta) = std::fs::metadata(path) {
+        if meta.is_dir() {
+            return Err(Error::invalid(
+                "output",
+                format!("{} is a directory", path.display()),
+            ));
+        }
+        if !meta.is_file() {
+            let mut f = std::fs::OpenOptions::new()
+                .write(true)
+                .open(path)
+                .map_err(io)?;
+            return f.write_all(bytes).and_then(|()| f.flush()).map_err(io);
+        }
+        if std::fs::symlink_metadata(path).is_ok_and(|m| m.file_type().is_symlink()) {
+            let target = path.canonicalize().map_err(io)?;
+            return write_atomic(&target, bytes);
+        }
+    }
     let name = path
         .file_name()
         .map_or_else(|| std::ffi::OsString::from("output"), |n| n.to_os_string());

@@ -74,15 +74,20 @@ pub(crate) fn escape_markup(s: &str) -> String {
     out
 }
 
-/// The inside of a Graphviz DOT quoted string: [`visible`], then `\` and `"` escaped.
+/// The inside of a Graphviz DOT quoted string: [`visible`], then `\` and `"` escaped and `&` as
+/// `&amp;` (Graphviz reads entities in labels: `&amp;` would be drawn as `&`).
 pub fn dot_string(s: &str) -> String {
     let v = visible(s);
     let mut out = String::with_capacity(v.len() + 8);
     for c in v.chars() {
-        if c == '\\' || c == '"' {
-            out.push('\\');
+        match c {
+            '\\' | '"' => {
+                out.push('\\');
+                out.push(c);
+            }
+            '&' => out.push_str("&amp;"),
+            c => out.push(c),
         }
-        out.push(c);
     }
     out
 }

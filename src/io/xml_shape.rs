@@ -8,13 +8,25 @@ use quick_xml::events::Event;
 /// Deepest element nesting accepted. A URDF nests 4-6 levels (`robot/link/collision/geometry/box`).
 pub const MAX_XML_DEPTH: usize = 64;
 
-/// Most elements accepted in one document (a robot's URDF has hundreds to a few thousand).
-pub const MAX_XML_ELEMENTS: usize = 1_000_000;
+/// Most elements accepted in one document (a robot's URDF has hundreds to a few thousand; the URDF
+/// reader's memory grows with them: 999,000 empty elements peaked at 626 MB).
+pub const MAX_XML_ELEMENTS: usize = 100_000;
 
-/// `Err(message)` when `text` is not well-formed XML (as far as a streaming reader sees), nests
+/// Largest URDF accepted (bytes): a URDF describes, it does not hold meshes; the URDF reader
+/// needs about 7 times the text (a 150 MB text node peaked at 1 GB, 65 MB of attributes at 1.6 GB).
+pub const MAX_URDF_BYTES: usize = 16 * 1024 * 1024;
+
+/// `Err(message)` when `text` is longer than [`MAX_URDF_BYTES`], is not well-formed XML (as far as
+/// a streaming reader sees), nests
 /// deeper than [`MAX_XML_DEPTH`] or holds more than [`MAX_XML_ELEMENTS`] elements. Linear time,
 /// constant stack.
 pub fn check_xml_shape(text: &str) -> Result<(), String> {
+    if text.len() > MAX_URDF_BYTES {
+        return Err(format!(
+            "{} bytes: a URDF may have at most {MAX_URDF_BYTES} (16 MB)",
+            text.len()
+        ));
+    }
     let mut reader = Reader::from_str(text);
     let (mut depth, mut elements) = (0usize, 0usize);
     loop {
@@ -66,5 +78,7 @@ mod tests {
         let many = format!("<r>{}</r>", "<a/>".repeat(MAX_XML_ELEMENTS));
         assert!(check_xml_shape(&many).unwrap_err().contains("more than"));
         assert!(check_xml_shape("<a><b></a>").is_err());
+        let big = format!("<r>{}</r>", " ".repeat(MAX_URDF_BYTES));
+        assert!(check_xml_shape(&big).unwrap_err().contains("at most"));
     }
 }

@@ -77,7 +77,7 @@ impl LinearProgram {
         let max_of = |rows: &[(Row, f64)]| rows.iter().map(|r| r.1.abs()).fold(0.0, f64::max);
         let (eq, le) = (max_of(&self.eq_rows), max_of(&self.le_rows));
         let beta = if eq > 0.0 && le > 0.0 {
-            (eq * le).sqrt()
+            eq.sqrt() * le.sqrt()
         } else {
             eq.max(le)
         };

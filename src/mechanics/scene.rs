@@ -226,7 +226,7 @@ impl Scene {
         force_resolution(
             "fingers.max_normal_force",
             largest_limit(&fingers),
-            known.norm(),
+            crate::numeric::norm(&known),
         )?;
         Ok(Scene {
             mass,
@@ -247,9 +247,7 @@ impl Scene {
     /// The scene's force scale (N): the larger of its weight `M |g|` and its largest force limit.
     /// Reports round ten digits below it and tolerances on forces refer to it.
     pub fn force_scale(&self) -> f64 {
-        (self.gravity * self.mass)
-            .norm()
-            .max(self.largest_force_limit())
+        crate::numeric::norm(&(self.gravity * self.mass)).max(self.largest_force_limit())
     }
 
     /// The known wrench `Q_known = [M g; 0] + external` (N, N m), object frame.

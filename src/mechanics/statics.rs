@@ -84,7 +84,9 @@ impl Statics {
         // A known wrench below the LPs' resolution against the force limits is zero: gravity
         // 1e-300 answers as gravity 0 does, not as a solver failure.
         let known = u * scene.known_wrench();
-        let known = if known.norm() < crate::validate::RESOLUTION * scene.largest_force_limit() {
+        let known = if crate::numeric::norm(&known)
+            < crate::validate::RESOLUTION * scene.largest_force_limit()
+        {
             Vector6::zeros()
         } else {
             known

@@ -194,8 +194,9 @@ impl Analyzer {
     /// Prepare the LP data of a validated scene (cone edges, scaled wrenches, directions).
     pub fn new(scene: Scene) -> Analyzer {
         let statics = Statics::new(&scene);
-        let round_exponent =
-            crate::numeric::force_exponent(statics.known.norm().max(scene.largest_force_limit()));
+        let round_exponent = crate::numeric::force_exponent(
+            crate::numeric::norm(&statics.known).max(scene.largest_force_limit()),
+        );
         Analyzer {
             scene,
             statics,

@@ -11,4 +11,4 @@ mod view;
 pub use html::html;
 pub use projection::Projection;
 pub use storyboard::storyboard;
-pub use view::{View, ViewFinger, ViewStep, ViewSupport};
+pub use view::{View, ViewFinger, ViewStep, ViewSupport, title};

@@ -26,7 +26,7 @@ const MAX_COORDINATE: f64 = 1e6;
 pub const TITLE_CHARS: usize = 200;
 
 /// `name` as a picture's title: visible, at most [`TITLE_CHARS`] characters and `…`.
-fn title(name: &str) -> String {
+pub fn title(name: &str) -> String {
     let v = crate::io::visible(name);
     match v.char_indices().nth(TITLE_CHARS) {
         Some((cut, _)) => format!("{}…", &v[..cut]),
