@@ -82,7 +82,21 @@ pub(crate) fn run(args: &InspectArgs) -> Result<Outcome> {
         model: args.model.display().to_string(),
         mass: clean(object.mass.mass),
         center_of_mass: clean3(&object.mass.center_of_mass),
-        inertia: [0, 1, 2].map(|r| [0, 1, 2].map(|c| clean(object.mass.inertia[(r, c)]))),
+        // Noise below 1e-12 of the tensor's own size is zero (an absolute floor zeroed the whole
+        // tensor of a 1e-6 kg, 0.1 mm object).
+        inertia: {
+            let j = &object.mass.inertia;
+            let size = j.abs().max();
+            [0, 1, 2].map(|r| {
+                [0, 1, 2].map(|c| {
+                    if j[(r, c)].abs() < 1e-12 * size {
+                        0.0
+                    } else {
+                        j[(r, c)]
+                    }
+                })
+            })
+        },
         hulled: object.hulled,
         vertices: h.vertices.iter().map(clean3).collect(),
         faces: h
@@ -118,12 +132,19 @@ pub(crate) fn run(args: &InspectArgs) -> Result<Outcome> {
         writeln!(out, "{}", terminal::shown(&m.model))?;
         writeln!(
             out,
-            "  mass {:.6} kg, centre of mass (model frame) {:?} m",
-            m.mass, m.center_of_mass
+            "  mass {} kg, centre of mass (model frame) {:?} m",
+            six(m.mass),
+            m.center_of_mass
         )?;
         writeln!(out, "  inertia about the centre of mass (kg m^2):")?;
         for r in &m.inertia {
-            writeln!(out, "    [{:>12.6} {:>12.6} {:>12.6}]", r[0], r[1], r[2])?;
+            writeln!(
+                out,
+                "    [{:>12} {:>12} {:>12}]",
+                six(r[0]),
+                six(r[1]),
+                six(r[2])
+            )?;
         }
         if m.hulled {
             writeln!(
@@ -170,4 +191,14 @@ pub(crate) fn run(args: &InspectArgs) -> Result<Outcome> {
     }
     out.flush()?;
     Ok(Outcome::Success)
+}
+
+/// Six decimals from 1e-3 to 1e7 (as the paper's objects print), else six significant digits in
+/// scientific notation: a 1e-9 kg object does not read `0.000000`.
+fn six(v: f64) -> String {
+    if v == 0.0 || (1e-3..1e7).contains(&v.abs()) {
+        format!("{v:.6}")
+    } else {
+        format!("{v:.5e}")
+    }
 }
