@@ -61,10 +61,16 @@ pub fn clean3(v: &nalgebra::Vector3<f64>) -> [f64; 3] {
 /// else three significant digits in scientific notation, so that a stable scene in milligrams does
 /// not read `0.000`.
 pub fn human(v: f64) -> String {
-    if v == 0.0 || (1e-2..1e7).contains(&v.abs()) {
-        format!("{v:.3}")
+    fixed_or_scientific(v, 3, 1e-2)
+}
+
+/// `v` with `decimals` decimals when `smallest <= |v| < 1e7` (or 0), else with `decimals`
+/// significant digits in scientific notation.
+pub fn fixed_or_scientific(v: f64, decimals: usize, smallest: f64) -> String {
+    if v == 0.0 || (smallest..1e7).contains(&v.abs()) {
+        format!("{v:.decimals$}")
     } else {
-        format!("{v:.2e}")
+        format!("{v:.*e}", decimals - 1)
     }
 }
 

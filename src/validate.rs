@@ -187,11 +187,18 @@ pub fn force_resolution(field: &str, largest_limit: f64, known: f64) -> Result<(
 /// A task's or script's finger force limit (N) against the object's weight (N): at most
 /// [`MAX_FORCE`], and not (positive but) below [`RESOLUTION`] of the weight.
 pub fn finger_force(max_normal_force: f64, weight: f64) -> Result<()> {
-    if max_normal_force > MAX_FORCE {
-        return Err(Error::invalid(
-            "fingers.max_normal_force",
-            format!("is {max_normal_force:e} N: at most {MAX_FORCE:e} N"),
-        ));
-    }
+    force_limit("fingers.max_normal_force", max_normal_force)?;
     force_resolution("fingers.max_normal_force", max_normal_force, weight)
+}
+
+/// A force limit (N) of at most [`MAX_FORCE`].
+pub fn force_limit(field: &str, v: f64) -> Result<f64> {
+    if v > MAX_FORCE {
+        Err(Error::invalid(
+            field,
+            format!("is {v:e} N: at most {MAX_FORCE:e} N"),
+        ))
+    } else {
+        Ok(v)
+    }
 }

@@ -196,9 +196,5 @@ pub(crate) fn run(args: &InspectArgs) -> Result<Outcome> {
 /// Six decimals from 1e-3 to 1e7 (as the paper's objects print), else six significant digits in
 /// scientific notation: a 1e-9 kg object does not read `0.000000`.
 fn six(v: f64) -> String {
-    if v == 0.0 || (1e-3..1e7).contains(&v.abs()) {
-        format!("{v:.6}")
-    } else {
-        format!("{v:.5e}")
-    }
+    graspless::numeric::fixed_or_scientific(v, 6, 1e-3)
 }

@@ -4,7 +4,7 @@ use nalgebra::{Matrix3, Vector3, Vector6};
 
 use super::contact::{Contact, EnvironmentContact, Finger};
 use crate::error::{Error, Result};
-use crate::validate::{MAX_FORCE, MAX_GRAVITY, force_resolution, lever};
+use crate::validate::{MAX_FORCE, MAX_GRAVITY, force_limit, force_resolution, lever};
 
 /// The largest number of fingers the mode enumeration accepts (2^12 = 4096 mode vectors).
 pub const MAX_FINGERS: usize = 12;
@@ -208,27 +208,14 @@ impl Scene {
                 let fmax = f
                     .max_normal_force
                     .ok_or_else(|| Error::invalid(&field, "missing"))?;
-                let fmax = scalar(&field, fmax, true)?;
-                if fmax > MAX_FORCE {
-                    return Err(Error::invalid(
-                        &field,
-                        format!("is {fmax:e} N: at most {MAX_FORCE:e} N"),
-                    ));
-                }
+                let fmax = force_limit(&field, scalar(&field, fmax, true)?)?;
                 Ok(Finger {
                     contact,
                     max_normal_force: fmax,
                 })
             })
             .collect::<Result<Vec<_>>>()?;
-        let g = Vector3::from(gravity) * mass;
-        let known = u * (Vector6::new(g.x, g.y, g.z, 0.0, 0.0, 0.0) + external);
-        force_resolution(
-            "fingers.max_normal_force",
-            largest_limit(&fingers),
-            crate::numeric::norm(&known),
-        )?;
-        Ok(Scene {
+        let scene = Scene {
             mass,
             inertia: j,
             gravity: Vector3::from(gravity),
@@ -236,7 +223,13 @@ impl Scene {
             cone_edges,
             environment,
             fingers,
-        })
+        };
+        force_resolution(
+            "fingers.max_normal_force",
+            scene.largest_force_limit(),
+            crate::numeric::norm(&(u * scene.known_wrench())),
+        )?;
+        Ok(scene)
     }
 
     /// The largest finger normal-force limit (N; 0 without fingers).
