@@ -758,3 +758,68 @@ fn mass_properties_scale_with_the_units() {
         assert!((m.mass - k).abs() <= 1e-12 * k);
     }
 }
+
+/// Generated grids: on every flat-faced model the full rule (centroid plus `2 n (grid - 1)` points
+/// per `n`-gon face), nothing thinned; on a 2,000-sided cylinder bounded (the limit is 2,000) yet all
+/// round the rim; no two candidates facing the same side closer than the stated spacing anywhere.
+#[test]
+fn generated_grids_stay_bounded_on_fine_meshes() {
+    use graspless::states::{SPACING_DIVISOR, finger_candidates};
+    let mut names: Vec<String> = std::fs::read_dir(model(""))
+        .unwrap()
+        .map(|e| e.unwrap().file_name().into_string().unwrap())
+        .filter(|n| n.ends_with(".obj") || n.ends_with(".stl") || n.ends_with(".urdf"))
+        .collect();
+    names.sort();
+    for name in &names {
+        let o = object(name, Some(MassSpec::Mass(1.0)));
+        let fine = o.hull.faces.iter().any(|f| f.vertices.len() > 16);
+        for grid in 1..=4 {
+            let c = finger_candidates(&o, grid);
+            let spacing = o.radius() / (SPACING_DIVISOR * grid as f64);
+            for (i, a) in c.iter().enumerate() {
+                for b in &c[..i] {
+                    let apart = (a.point - b.point).norm() >= spacing;
+                    let facing = a.normal.dot(&b.normal) <= std::f64::consts::FRAC_1_SQRT_2;
+                    assert!(apart || facing, "{name} grid {grid}");
+                }
+            }
+            // Faces narrower than the spacing (the sheet's 2 mm rims, a sphere's) lose points.
+            if fine
+                || o.material.is_some()
+                || name.starts_with("sphere")
+                || name.starts_with("sheet")
+            {
+                continue;
+            }
+            let full: usize = o
+                .hull
+                .faces
+                .iter()
+                .map(|f| 1 + 2 * f.vertices.len() * (grid - 1))
+                .sum();
+            assert_eq!(c.len(), full, "{name} grid {grid}: nothing thinned");
+        }
+    }
+    let o = object("cylinder_2000.obj", Some(MassSpec::Mass(1.0)));
+    for grid in 1..=3 {
+        let c = finger_candidates(&o, grid);
+        assert!(c.len() <= 2000, "grid {grid}: {} candidates", c.len());
+        let mut angles: Vec<f64> = c
+            .iter()
+            .filter(|f| f.normal.z.abs() < 1e-6)
+            .map(|f| f.point.y.atan2(f.point.x))
+            .collect();
+        angles.sort_by(f64::total_cmp);
+        assert!(angles.len() >= 32, "grid {grid}: side candidates");
+        let gaps = angles.windows(2).map(|w| w[1] - w[0]);
+        let widest = gaps
+            .chain([angles[0] + std::f64::consts::TAU - angles[angles.len() - 1]])
+            .fold(0.0, f64::max);
+        assert!(
+            widest.to_degrees() < 12.0,
+            "grid {grid}: {:.1} deg gap",
+            widest.to_degrees()
+        );
+    }
+}

@@ -13,7 +13,7 @@ mod pose;
 mod primitives;
 mod reach;
 
-pub use candidates::finger_candidates;
+pub use candidates::{SPACING_DIVISOR, finger_candidates};
 pub use cost::{CostWeights, MAX_COST_WEIGHT, MIN_COST_WEIGHT};
 pub use instant::{
     ContactParams, FingerPlacement, Instant, Primitive, SupportKind, TABLE_CLEARANCE,
