@@ -72,8 +72,11 @@ pub fn finger_candidates(object: &RigidObject, grid: usize) -> Vec<FingerPlaceme
 /// through a hash of cubes of that side.
 struct Spaced {
     spacing: f64,
-    cells: HashMap<[i64; 3], Vec<(Vector3<f64>, Vector3<f64>)>>,
+    cells: HashMap<[i64; 3], Vec<Oriented>>,
 }
+
+/// A point and its normal.
+type Oriented = (Vector3<f64>, Vector3<f64>);
 
 impl Spaced {
     fn new(spacing: f64) -> Spaced {
