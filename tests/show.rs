@@ -573,32 +573,75 @@ fn viewer_draws_the_object_and_follows_the_step_fragment() {
 
 /// A non-convex object is drawn as it is: the storyboard shades only the real surface of a hull face
 /// that bridges a gap (the T-block's top and bottom, the faces beside its stem) and draws the rest
-/// faint, so fewer pixels are shaded than when the same plan is drawn as its hull (its material
-/// removed), and the faint dashed hull edges appear.
+/// faint and nearly clear, so the table shows through pixels that the same plan drawn as its hull
+/// (its material removed) shades; through them its concave walls are seen (pixels shaded only with
+/// the plan's `concave` triangles, 31% of the hull's today); the faint dashed hull edges appear.
 #[test]
 fn non_convex_objects_are_drawn_as_they_are() {
     let plan = Path::new(env!("CARGO_MANIFEST_DIR")).join("plans/t_block_push_turn.plan.json");
     let mut json: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(&plan).unwrap()).unwrap();
     assert!(json["object"]["material"].is_array());
+    assert!(!json["object"]["concave"].as_array().unwrap().is_empty());
+    let concave = json["object"]
+        .as_object_mut()
+        .unwrap()
+        .remove("concave")
+        .unwrap();
+    // Concave triangles without material are refused, naming the field.
+    let mut odd = json.clone();
+    odd["object"].as_object_mut().unwrap().remove("material");
+    odd["object"]["concave"] = concave;
+    let odd_plan = tmp("t_block_odd.plan.json");
+    std::fs::write(&odd_plan, serde_json::to_string(&odd).unwrap()).unwrap();
+    let o = graspless(&["verify", odd_plan.to_str().unwrap()]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        o.status.code() == Some(2) && err.contains("concave"),
+        "{err}"
+    );
+    let flat_plan = tmp("t_block_flat.plan.json");
+    std::fs::write(&flat_plan, serde_json::to_string(&json).unwrap()).unwrap();
     json["object"].as_object_mut().unwrap().remove("material");
     let hull_plan = tmp("t_block_hull.plan.json");
     std::fs::write(&hull_plan, serde_json::to_string(&json).unwrap()).unwrap();
-    let shaded = |svg: &str| {
+    // Which pixels (below the header) show the object shaded.
+    let shaded = |svg: &str| -> Vec<bool> {
         let pix = render_svg(svg);
-        count(&pix, pix.width(), (92, u32::MAX), |p| {
-            p[2] > p[0] + 12 && p[2] > 120 && p[0] > 70 && p[0] < 215 && p[0].abs_diff(p[1]) < 30
-        })
+        let w = pix.width() as usize;
+        pix.data()
+            .chunks(4)
+            .enumerate()
+            .map(|(i, p)| {
+                i / w >= 92
+                    && p[2] > p[0] + 12
+                    && p[2] > 120
+                    && p[0] > 70
+                    && p[0] < 215
+                    && p[0].abs_diff(p[1]) < 30
+            })
+            .collect()
     };
+    let only = |a: &[bool], b: &[bool]| a.iter().zip(b).filter(|&(&x, &y)| x && !y).count();
     let real = show(&plan, &tmp("t_block_real.svg"));
     let hull = show(&hull_plan, &tmp("t_block_hull.svg"));
     assert!(
         real.contains(r#"stroke-dasharray="2.5 2""#)
             && !hull.contains(r#"stroke-dasharray="2.5 2""#)
     );
-    let (r, h) = (shaded(&real), shaded(&hull));
+    let flat = show(&flat_plan, &tmp("t_block_flat.svg"));
+    let (r, h, f) = (shaded(&real), shaded(&hull), shaded(&flat));
+    let total = h.iter().filter(|&&x| x).count();
+    // Where the hull bridges the gaps between the arms and the stem, the table shows through.
+    let gaps = only(&h, &r);
     assert!(
-        (r as f64) < 0.9 * h as f64 && (r as f64) > 0.4 * h as f64,
-        "{r} shaded pixels drawn as it is, {h} as its hull"
+        gaps as f64 > 0.05 * total as f64,
+        "{gaps} of {total} hull pixels not shaded as it is"
+    );
+    // Through them the concave walls (the stem's sides under the arms) are seen.
+    let walls = only(&r, &f);
+    assert!(
+        walls as f64 > 0.15 * total as f64,
+        "{walls} pixels of concave walls ({total} shaded as the hull)"
     );
 }

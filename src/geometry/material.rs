@@ -20,20 +20,30 @@ const PLANE_FACTOR: f64 = 4.0;
 /// Cosine between a triangle's normal and a face's normal for the triangle to lie on the face.
 const NORMAL_COSINE: f64 = 0.9999;
 
-/// The material of each hull face: the mesh triangles (object frame, m) that lie on it.
+/// The material of each hull face: the mesh triangles (object frame, m) that lie on it; and the
+/// concave rest of the surface, drawn by the pictures but never touched by a finger.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Material {
     /// Per hull face, its triangles of real surface.
     pub faces: Vec<Vec<[Vector3<f64>; 3]>>,
+    /// The mesh triangles on no hull face (inside the hull: pockets, an arm's underside, the
+    /// inside of a handle), wound counter-clockwise seen from outside the material.
+    pub concave: Vec<[Vector3<f64>; 3]>,
     /// Distance (m) within which a point lies on a face's plane or inside a triangle's edge.
     tol: f64,
 }
 
 impl Material {
-    /// The material of `hull` given per face (as a plan file stores it).
-    pub fn from_faces(hull: &ConvexObject, faces: Vec<Vec<[Vector3<f64>; 3]>>) -> Material {
+    /// The material of `hull` given per face, and its concave triangles (as a plan file stores
+    /// them).
+    pub fn from_faces(
+        hull: &ConvexObject,
+        faces: Vec<Vec<[Vector3<f64>; 3]>>,
+        concave: Vec<[Vector3<f64>; 3]>,
+    ) -> Material {
         Material {
             faces,
+            concave,
             tol: tolerance(hull),
         }
     }
@@ -49,6 +59,7 @@ impl Material {
             buckets.entry([c.x, c.y, c.z]).or_default().push(i);
         }
         let mut faces = vec![Vec::new(); hull.faces.len()];
+        let mut concave = Vec::new();
         for t in triangles {
             let Some(n) = (t[1] - t[0]).cross(&(t[2] - t[0])).try_normalize(0.0) else {
                 continue;
@@ -65,11 +76,16 @@ impl Material {
                         && t.iter().all(|p| (f.normal.dot(p) - f.height).abs() <= tol)
                 })
                 .min();
-            if let Some(i) = found {
-                faces[i].push(t);
+            match found {
+                Some(i) => faces[i].push(t),
+                None => concave.push(t),
             }
         }
-        Material { faces, tol }
+        Material {
+            faces,
+            concave,
+            tol,
+        }
     }
 
     /// Whether `p` (object frame, on hull face `face`) lies on a triangle of that face's material

@@ -40,6 +40,10 @@ pub struct PlanObject {
     /// m): fingers must lie on them. Absent for a convex object (every face is material).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub material: Option<Vec<Vec<[[f64; 3]; 3]>>>,
+    /// For a non-convex object, the mesh triangles on no hull face (object frame, m; wound
+    /// counter-clockwise seen from outside the material): drawn by `show`, never under a finger.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub concave: Option<Vec<[[f64; 3]; 3]>>,
 }
 
 impl From<&RigidObject> for PlanObject {
@@ -56,6 +60,10 @@ impl From<&RigidObject> for PlanObject {
                     .map(|ts| ts.iter().map(|t| t.map(|p| clean3(&p))).collect())
                     .collect()
             }),
+            concave: o
+                .material
+                .as_ref()
+                .map(|m| m.concave.iter().map(|t| t.map(|p| clean3(&p))).collect()),
         }
     }
 }

@@ -365,7 +365,10 @@ fn panel(svg: &mut String, view: &View, range: std::ops::Range<usize>, x: f64, y
 }
 
 /// The visible faces of the object at one pose: filled and shaded when `solid`, else outlines at
-/// `opacity` (dashed for the end pose).
+/// `opacity` (dashed for the end pose). A non-convex object, solid: first its concave triangles
+/// that face the viewer, farthest first (they lie inside the hull, so behind every visible hull
+/// face), then the hull faces that are only partly real surface (a faint, nearly clear fill with
+/// dashed outlines, their real triangles shaded), then the faces that are all real surface.
 #[allow(clippy::too_many_arguments)]
 fn faces(
     svg: &mut String,
@@ -378,45 +381,65 @@ fn faces(
     dashed: bool,
 ) {
     let light = Vector3::new(0.3, -0.5, 0.8).normalize();
-    for (i, n, screen) in visible_faces(&view.faces, proj, world) {
-        let d = path(&screen, true);
-        match solid {
-            true if view.material.get(i).is_some_and(Option::is_some) => {
-                // The hull face faint, its real surface shaded (seams hidden by a stroke of the
-                // fill colour): the object as it is, not its hull.
-                let _ = writeln!(
-                    svg,
-                    r##"<path d="{d}" fill="#e8ecf1" fill-opacity="0.6" stroke="#8a96a3" stroke-width="0.8" stroke-dasharray="2.5 2" stroke-linejoin="round"/>"##
-                );
-                let fill = face_fill(&n, &light);
-                for t in view.material[i].iter().flatten() {
-                    let pts: Vec<(f64, f64)> =
-                        t.iter().map(|p| proj.screen(&step.world(p))).collect();
-                    let _ = writeln!(
-                        svg,
-                        r##"<path d="{}" fill="{fill}" stroke="{fill}" stroke-width="0.6" stroke-linejoin="round"/>"##,
-                        path(&pts, true)
-                    );
+    let mut visible = visible_faces(&view.faces, proj, world);
+    if !solid {
+        for (_, _, screen) in &visible {
+            let _ = writeln!(
+                svg,
+                r##"<path d="{}" fill="none" stroke="#55606e" stroke-opacity="{opacity}" stroke-width="1"{}/>"##,
+                path(screen, true),
+                if dashed {
+                    r#" stroke-dasharray="4 3""#
+                } else {
+                    ""
                 }
+            );
+        }
+        return;
+    }
+    // A shaded triangle (object frame) with its seams hidden by a stroke of its own fill.
+    let triangle = |svg: &mut String, t: &[[f64; 3]; 3], n: &Vector3<f64>| {
+        let fill = face_fill(n, &light);
+        let pts: Vec<(f64, f64)> = t.iter().map(|p| proj.screen(&step.world(p))).collect();
+        let _ = writeln!(
+            svg,
+            r##"<path d="{}" fill="{fill}" stroke="{fill}" stroke-width="0.6" stroke-linejoin="round"/>"##,
+            path(&pts, true)
+        );
+    };
+    let mut inside: Vec<(f64, usize, Vector3<f64>)> = view
+        .concave
+        .iter()
+        .enumerate()
+        .filter_map(|(k, t)| {
+            let w: Vec<Vector3<f64>> = t.iter().map(|p| step.world(p)).collect();
+            let n = (w[1] - w[0]).cross(&(w[2] - w[0])).try_normalize(0.0)?;
+            let depth = (w[0] + w[1] + w[2]).dot(&proj.toward_viewer);
+            proj.faces_viewer(&n).then_some((depth, k, n))
+        })
+        .collect();
+    inside.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+    for (_, k, n) in &inside {
+        triangle(svg, &view.concave[*k], n);
+    }
+    let partial = |i: usize| view.material.get(i).is_some_and(Option::is_some);
+    visible.sort_by_key(|&(i, _, _)| !partial(i));
+    for (i, n, screen) in &visible {
+        let d = path(screen, true);
+        if partial(*i) {
+            let _ = writeln!(
+                svg,
+                r##"<path d="{d}" fill="#e8ecf1" fill-opacity="0.15" stroke="#8a96a3" stroke-width="0.8" stroke-dasharray="2.5 2" stroke-linejoin="round"/>"##
+            );
+            for t in view.material[*i].iter().flatten() {
+                triangle(svg, t, n);
             }
-            true => {
-                let _ = writeln!(
-                    svg,
-                    r##"<path d="{d}" fill="{}" stroke="#1d2733" stroke-width="1.2" stroke-linejoin="round"/>"##,
-                    face_fill(&n, &light)
-                );
-            }
-            false => {
-                let _ = writeln!(
-                    svg,
-                    r##"<path d="{d}" fill="none" stroke="#55606e" stroke-opacity="{opacity}" stroke-width="1"{}/>"##,
-                    if dashed {
-                        r#" stroke-dasharray="4 3""#
-                    } else {
-                        ""
-                    }
-                );
-            }
+        } else {
+            let _ = writeln!(
+                svg,
+                r##"<path d="{d}" fill="{}" stroke="#1d2733" stroke-width="1.2" stroke-linejoin="round"/>"##,
+                face_fill(n, &light)
+            );
         }
     }
 }

@@ -54,13 +54,22 @@ pub struct View {
     pub vertices: Vec<[f64; 3]>,
     /// Hull faces, vertex indices counter-clockwise seen from outside.
     pub faces: Vec<Vec<usize>>,
-    /// Hull edges as vertex index pairs.
+    /// Hull edges as vertex index pairs, those with real surface along them: every edge of a convex
+    /// object; of a non-convex one, the edges of a face that is all real surface.
     pub edges: Vec<[usize; 2]>,
+    /// Hull edges between faces that are only partly real surface (non-convex objects): where the
+    /// hull bridges a concave part, drawn faint.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub bridges: Vec<[usize; 2]>,
     /// For a non-convex object, per hull face that is only partly real surface (less than 99.9% of
     /// its area) the triangles of that surface (object frame, m); `None` for a face that is all real
     /// surface. The pictures shade them and draw the rest of such a face faint. Empty: convex.
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub material: Vec<Option<Vec<[[f64; 3]; 3]>>>,
+    /// For a non-convex object, the triangles of its surface on no hull face (object frame, m,
+    /// counter-clockwise seen from outside the material): its concave parts. Empty: convex.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub concave: Vec<[[f64; 3]; 3]>,
     /// The object's size (m): the hull vertices' [`crate::geometry::extent_of`], between 0.88 and
     /// 1 times their diameter, found in one pass.
     pub size: f64,
@@ -160,15 +169,31 @@ impl View {
             _ => Vec::new(),
         };
         let vertices = plan.object.vertices.clone();
-        let mut edges: Vec<[usize; 2]> = plan
+        // Each hull edge with whether a face along it is all real surface.
+        let partial = |k: usize| material.get(k).is_some_and(Option::is_some);
+        let mut sides: Vec<([usize; 2], bool)> = plan
             .object
             .faces
             .iter()
-            .flat_map(|f| (0..f.len()).map(move |i| (f[i], f[(i + 1) % f.len()])))
-            .map(|(a, b)| [a.min(b), a.max(b)])
+            .enumerate()
+            .flat_map(|(k, f)| {
+                (0..f.len()).map(move |i| {
+                    let (a, b) = (f[i], f[(i + 1) % f.len()]);
+                    ([a.min(b), a.max(b)], !partial(k))
+                })
+            })
             .collect();
-        edges.sort_unstable();
-        edges.dedup();
+        sides.sort_unstable();
+        let mut edges: Vec<[usize; 2]> = Vec::new();
+        let mut bridges: Vec<[usize; 2]> = Vec::new();
+        for group in sides.chunk_by(|x, y| x.0 == y.0) {
+            let edge = group[0].0;
+            match group.iter().any(|&(_, real)| real) {
+                true => edges.push(edge),
+                false => bridges.push(edge),
+            }
+        }
+        let concave = plan.object.concave.clone().unwrap_or_default();
         let points: Vec<Vector3<f64>> = vertices.iter().map(|v| Vector3::from(*v)).collect();
         let size = crate::geometry::extent_of(&points).max(1e-9);
         let mut steps: Vec<ViewStep> = Vec::with_capacity(plan.steps.len());
@@ -190,7 +215,9 @@ impl View {
             vertices,
             faces: plan.object.faces.clone(),
             edges,
+            bridges,
             material,
+            concave,
             size,
             steps,
         })

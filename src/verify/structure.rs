@@ -26,17 +26,12 @@ pub fn plan_object(o: &PlanObject) -> crate::error::Result<RigidObject> {
             ));
         }
         Some(faces) => {
-            if let Some(x) = faces
-                .iter()
-                .flatten()
-                .flatten()
-                .flatten()
-                .find(|x| !x.is_finite())
-            {
-                return Err(Error::invalid(
-                    "material",
-                    format!("{x} is not a finite number"),
-                ));
+            let concave = o.concave.as_deref().unwrap_or_default();
+            let on_faces = faces.iter().flatten().map(|t| ("material", t));
+            for (field, t) in on_faces.chain(concave.iter().map(|t| ("concave", t))) {
+                if let Some(x) = t.iter().flatten().find(|x| !x.is_finite()) {
+                    return Err(Error::invalid(field, format!("{x} is not a finite number")));
+                }
             }
             Some(Material::from_faces(
                 &hull,
@@ -44,9 +39,13 @@ pub fn plan_object(o: &PlanObject) -> crate::error::Result<RigidObject> {
                     .iter()
                     .map(|ts| ts.iter().map(|t| t.map(Vector3::from)).collect())
                     .collect(),
+                concave.iter().map(|t| t.map(Vector3::from)).collect(),
             ))
         }
     };
+    if o.concave.is_some() && o.material.is_none() {
+        return Err(Error::invalid("concave", "is given without material"));
+    }
     RigidObject::from_parts(mass, hull, material)
 }
 

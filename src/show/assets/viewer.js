@@ -252,6 +252,8 @@
       for (const t of real) for (const p of t) tri.push(...p);
     } else tri.push(...fan);
   });
+  // Its concave parts (mesh triangles inside the hull), seen through the faint faces.
+  for (const t of D.concave || []) for (const p of t) tri.push(...p);
   const translucent = (positions, opacity) => {
     const g = new T.BufferGeometry();
     g.setAttribute('position', new T.Float32BufferAttribute(positions, 3));
@@ -260,11 +262,16 @@
   };
   body.add(translucent(tri, 0.72));
   if (faint.length) body.add(translucent(faint, 0.18));
-  const epos = [];
-  for (const [a, b] of D.edges) epos.push(...D.vertices[a], ...D.vertices[b]);
-  const egeom = new T.BufferGeometry();
-  egeom.setAttribute('position', new T.Float32BufferAttribute(epos, 3));
-  body.add(new T.LineSegments(egeom, new T.LineBasicMaterial({ color: 0x1d2733 })));
+  // Hull edges: dark where real surface runs along them, faint where the hull bridges a gap.
+  const lines = (pairs, options) => {
+    const epos = [];
+    for (const [a, b] of pairs) epos.push(...D.vertices[a], ...D.vertices[b]);
+    const egeom = new T.BufferGeometry();
+    egeom.setAttribute('position', new T.Float32BufferAttribute(epos, 3));
+    return new T.LineSegments(egeom, new T.LineBasicMaterial(options));
+  };
+  body.add(lines(D.edges, { color: 0x1d2733 }));
+  if (D.bridges) body.add(lines(D.bridges, { color: 0x8a96a3, transparent: true, opacity: 0.45 }));
 
   const r = D.size * 0.035;
   const ball = new T.SphereGeometry(1, 20, 14);
