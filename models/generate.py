@@ -30,6 +30,9 @@ Models written:
   body with a solid handle block, non-convex), ``hollow_box.obj`` (a closed box with a cubic
   cavity: two shells), ``sphere_jittered.obj`` (a 40 x 30 UV sphere with +-1% radii, seeded),
   ``sheet_300x200x2.obj`` (a 2 mm sheet), ``cylinder_2000.obj`` (a 2000-sided prism).
+
+With ``--large`` it writes only ``ball_100k.obj`` (not kept in the repository, 3.9 MB): a scanned-like
+ball of exactly 100,000 triangles, a 250 x 201 UV sphere of radius 0.1 m with +-1% radii (seed 100000).
 """
 
 import itertools
@@ -404,5 +407,20 @@ def main():
     print("wrote cylinder.urdf")
 
 
+def large():
+    v, t = uv_sphere(0.1, 250, 201, 0.02, 100000)
+    assert len(t) == 100000
+    write_obj("ball_100k.obj",
+              "A finely tessellated scanned-like ball: a 250 x 201 UV sphere of radius 0.1 m whose vertex\n"
+              "radii vary by +-1% (seed 100000); 100,000 triangles; centred on its centre of mass.",
+              *recentre_pair(v, t))
+
+
 if __name__ == "__main__":
-    main()
+    import sys
+    if sys.argv[1:] == ["--large"]:
+        large()
+    elif sys.argv[1:]:
+        sys.exit("usage: generate.py [--large]")
+    else:
+        main()
