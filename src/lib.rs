@@ -27,6 +27,7 @@
 #![warn(missing_docs)]
 
 pub mod error;
+pub mod execution;
 pub mod geometry;
 pub mod io;
 pub mod lp;

@@ -1,4 +1,5 @@
-//! The only file that talks to the LP solver (Clarabel, an interior-point method).
+//! The only file that talks to the solver (Clarabel, an interior-point method): the LPs of the mode
+//! engine and the cone programs of the execution model ([`solve_cone`]).
 //!
 //! Clarabel solves `min 1/2 x'Px + q'x  s.t. Ax + s = b, s in K`. A [`LinearProgram`] maps to
 //! `A = [A_eq; A_le; -I_nonneg]`, `K = Zero(m_eq) x Nonneg(m_le + n_nonneg)`. Solver printing is off.
@@ -346,6 +347,137 @@ fn is_unbounded_ray(lp: &LinearProgram, x: &[f64]) -> bool {
         let limit = tol * size.max(1.0);
         if is_eq { r.abs() <= limit } else { r <= limit }
     })
+}
+
+/// Solve the convex cone program `cp` (see [`super::ConeProgram`]). The optimum is checked
+/// from the data: its point satisfies every row and cone to a relative [`CHECK_TOLERANCE`] of the
+/// data's size. An attempt that stops short is retried with the other settings as for LPs; when
+/// all stop short, an [`Error::Solver`] names their statuses. `task` names the problem.
+pub fn solve_cone(cp: &super::ConeProgram, task: &str) -> Result<super::ConeOutcome> {
+    use super::{ConeOutcome, ConeRow};
+    use clarabel::solver::SupportedConeT::SecondOrderConeT;
+    let n = cp.variables();
+    let (mut ri, mut ci, mut vi) = (Vec::new(), Vec::new(), Vec::new());
+    let mut b = Vec::new();
+    let mut cones = Vec::new();
+    let push_cone = |cones: &mut Vec<_>, kind: usize, size: usize| {
+        // Consecutive rows of one kind share a cone block (second-order cones never merge).
+        match (cones.last_mut(), kind) {
+            (Some(ZeroConeT(k)), 0) | (Some(NonnegativeConeT(k)), 1) => *k += size,
+            (_, 0) => cones.push(ZeroConeT(size)),
+            (_, 1) => cones.push(NonnegativeConeT(size)),
+            _ => cones.push(SecondOrderConeT(size)),
+        }
+    };
+    for row in &cp.rows {
+        match row {
+            ConeRow::Eq(a, rhs) | ConeRow::Le(a, rhs) => {
+                for &(c, v) in a {
+                    ri.push(b.len());
+                    ci.push(c);
+                    vi.push(v);
+                }
+                b.push(*rhs);
+                push_cone(&mut cones, usize::from(matches!(row, ConeRow::Le(..))), 1);
+            }
+            ConeRow::SecondOrder(vars) => {
+                // s = -x_v in the cone: rows -x_v + s = 0.
+                for &v in vars {
+                    ri.push(b.len());
+                    ci.push(v);
+                    vi.push(-1.0);
+                    b.push(0.0);
+                }
+                push_cone(&mut cones, 2, vars.len());
+            }
+        }
+    }
+    let a = CscMatrix::new_from_triplets(b.len(), n, ri, ci, vi);
+    let (pr, pc, pv): (Vec<usize>, Vec<usize>, Vec<f64>) = {
+        let mut t = (Vec::new(), Vec::new(), Vec::new());
+        for &(i, j, v) in &cp.p {
+            t.0.push(i);
+            t.1.push(j);
+            t.2.push(v);
+        }
+        t
+    };
+    let p = CscMatrix::new_from_triplets(n, n, pr, pc, pv);
+    let scale = data_size(cp);
+    let mut stops = Vec::new();
+    count(Event::Solve);
+    for attempt in 0..3 {
+        let mut solver =
+            DefaultSolver::new(&p, &cp.q, &a, &b, &cones, settings(attempt, MAX_ITERATIONS))
+                .map_err(|e| Error::Solver {
+                    task: task.to_string(),
+                    status: format!("bad problem data: {e}"),
+                })?;
+        solver.solve();
+        let sol = &solver.solution;
+        let status = sol.status;
+        let found = match status {
+            SolverStatus::Solved | SolverStatus::AlmostSolved
+                if cone_point_holds(cp, &sol.x, scale) =>
+            {
+                Some(ConeOutcome::Optimal {
+                    x: sol.x.clone(),
+                    objective: cp.objective_at(&sol.x),
+                })
+            }
+            SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible => {
+                Some(ConeOutcome::Infeasible)
+            }
+            SolverStatus::DualInfeasible | SolverStatus::AlmostDualInfeasible => {
+                Some(ConeOutcome::Unbounded)
+            }
+            _ => None,
+        };
+        match found {
+            Some(outcome) => {
+                if attempt > 0 {
+                    count(Event::Retry);
+                }
+                return Ok(outcome);
+            }
+            None => {
+                if attempt == 0 {
+                    count(Event::FirstShort);
+                }
+                stops.push(format!("{status:?} after {} iterations", sol.iterations));
+            }
+        }
+    }
+    count(Event::GaveUp);
+    Err(Error::Solver {
+        task: task.to_string(),
+        status: stops.join("; then "),
+    })
+}
+
+/// The size of a cone program's data: 1 plus the largest right-hand side and linear cost.
+fn data_size(cp: &super::ConeProgram) -> f64 {
+    use super::ConeRow;
+    let rhs = cp.rows.iter().map(|r| match r {
+        ConeRow::Eq(_, b) | ConeRow::Le(_, b) => b.abs(),
+        ConeRow::SecondOrder(_) => 0.0,
+    });
+    1.0 + rhs.chain(cp.q.iter().map(|v| v.abs())).fold(0.0, f64::max)
+}
+
+/// Whether `x` satisfies every row and cone of `cp` within a relative [`CHECK_TOLERANCE`].
+fn cone_point_holds(cp: &super::ConeProgram, x: &[f64], scale: f64) -> bool {
+    use super::ConeRow;
+    let tol = CHECK_TOLERANCE * scale.max(x.iter().map(|v| v.abs()).fold(1.0, f64::max));
+    x.iter().all(|v| v.is_finite())
+        && cp.rows.iter().all(|r| match r {
+            ConeRow::Eq(a, b) => (a.iter().map(|&(c, v)| v * x[c]).sum::<f64>() - b).abs() <= tol,
+            ConeRow::Le(a, b) => a.iter().map(|&(c, v)| v * x[c]).sum::<f64>() - b <= tol,
+            ConeRow::SecondOrder(vars) => {
+                let tail: f64 = vars[1..].iter().map(|&v| x[v] * x[v]).sum::<f64>().sqrt();
+                tail - x[vars[0]] <= tol
+            }
+        })
 }
 
 #[cfg(test)]

@@ -2,10 +2,12 @@
 //! checked verdicts and retries), and a dense simplex for tiny systems and as the last fallback.
 
 mod clarabel;
+mod cone;
 mod feasibility;
 mod problem;
 
-pub use clarabel::{CHECK_TOLERANCE, SolveLimits, solve, solve_with};
+pub use clarabel::{CHECK_TOLERANCE, SolveLimits, solve, solve_cone, solve_with};
+pub use cone::{ConeOutcome, ConeProgram, ConeRow};
 pub(crate) use feasibility::{
     Basis, DenseProgram, DenseSystem, Failure, SmallLpResult, data_scale, solve_dense,
 };

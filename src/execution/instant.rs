@@ -1,0 +1,458 @@
+//! One instant of the compliant quasi-static model: the object's small displacement from its
+//! planned pose and the contact forces that the contacts' stiffnesses select among the equilibria.
+//!
+//! **Model.** The object is rigid; it deviates from the planned pose by a small displacement
+//! `xi = (d, phi)` (translation of the centre of mass, rotation vector; object frame), which moves
+//! the material point at `r` by `u = d + phi x r`. Each table contact and each position finger is a
+//! normal spring (unilateral: it pushes `N = k_n max(0, -n . u)`, never pulls); a force finger
+//! pushes its commanded normal force whatever the displacement. Every contact has a tangential
+//! spring whose stretch `e` is carried from instant to instant, with Coulomb friction: the spring
+//! force `|T| = k_t |e|` stays within `mu N`, beyond it the contact slips (the stretch stays at the
+//! limit and the slip absorbs the rest, in the direction of the force: maximal dissipation). A
+//! table contact the plan slides is driven along its planned direction far enough to slide.
+//!
+//! **Solution.** For given normal forces `N*` in the friction bounds, the equilibrium minimises the
+//! incremental energy `sum k_n p^2 / 2 + sum k_t |e_prev + du_t - s|^2 / 2 + sum mu N* |s| - w . xi`
+//! over `xi`, the slips `s` and penetrations `p >= max(0, -n . u)`: a convex second-order cone
+//! program (Clarabel, through [`crate::lp::solve_cone`]), whose stationarity is force and moment
+//! balance with the spring laws and Coulomb's law with the bound `mu N*`. The normal forces found
+//! become the next `N*` until they repeat (a fixed point: the Coulomb problem itself is not
+//! convex). Solved in units of the force scale `W`, the object's radius `L` for moment arms and
+//! the deflection `W / k_max` for displacements, so that the numbers the solver sees do not depend
+//! on the units and the deflections are of order one.
+
+use nalgebra::{Matrix6, Vector3, Vector6};
+
+use super::stiffness::Stiffness;
+use crate::error::Result;
+use crate::lp::{ConeOutcome, ConeProgram, ConeRow, solve_cone};
+use crate::mechanics::tangent_basis;
+
+/// Largest deviation from the planned pose the small-displacement model answers, as a fraction of
+/// the object's radius (translation) and in radians (rotation): beyond it the object is not held
+/// (the energy has no minimum, or only one the contacts reach by letting the object go).
+pub const MAX_DEVIATION: f64 = 0.05;
+
+/// Most fixed-point rounds of the normal forces.
+pub const MAX_ROUNDS: usize = 60;
+/// The fixed point is reached when no normal force moves by more than this fraction of the force
+/// scale between two rounds.
+pub const ROUND_TOLERANCE: f64 = 1e-7;
+
+/// What a contact is in the model.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Role {
+    /// A table contact; `sliding`: the planned unit direction (object frame) its material point
+    /// slides in, `None` when it sticks.
+    Table {
+        /// Planned sliding direction of the object's material point, if it slides.
+        sliding: Option<Vector3<f64>>,
+    },
+    /// A position-controlled finger (a stiff servo about its planned point).
+    Position,
+    /// A force-controlled finger pushing `commanded` newtons along its normal.
+    Force {
+        /// Commanded normal force (N).
+        commanded: f64,
+    },
+}
+
+/// A contact as the model sees it at one instant, with the elastic state carried to it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ElasticContact {
+    /// What it is.
+    pub role: Role,
+    /// Contact point (object frame, m).
+    pub point: Vector3<f64>,
+    /// Inward unit normal (object frame).
+    pub normal: Vector3<f64>,
+    /// Coulomb friction coefficient.
+    pub friction: f64,
+    /// Tangential relative displacement (object frame, m) of the object's material point against
+    /// the other body since the previous instant that is not slip already accounted for, plus the
+    /// stretch carried from it: the tangential stretch before this instant's displacement.
+    pub carried: Vector3<f64>,
+    /// The normal force (N) of the previous instant, the first guess of the friction bound
+    /// (`None`: a new contact).
+    pub previous_normal: Option<f64>,
+}
+
+/// The force one contact exerts on the object at an instant, and its elastic state.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ContactForce {
+    /// Normal force (N, >= 0).
+    pub normal: f64,
+    /// Tangential force on the object (N, object frame, in the tangent plane).
+    pub tangential: Vector3<f64>,
+    /// Tangential stretch after this instant (object frame, m): carried to the next one.
+    pub stretch: Vector3<f64>,
+    /// Slip during this instant (object frame, m): the material point's motion against the other
+    /// body beyond the stretch, in the direction it moves.
+    pub slip: Vector3<f64>,
+}
+
+impl ContactForce {
+    /// `|T| / (mu N)`: 1 at the friction limit (0 for a contact without load or friction, when
+    /// the tangential force is zero too).
+    pub fn friction_use(&self, friction: f64) -> f64 {
+        let t = self.tangential.norm();
+        if t == 0.0 {
+            0.0
+        } else if friction * self.normal > 0.0 {
+            t / (friction * self.normal)
+        } else {
+            f64::INFINITY
+        }
+    }
+}
+
+/// The split of one instant.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Split {
+    /// Deviation of the centre of mass from the planned pose (object frame, m).
+    pub displacement: Vector3<f64>,
+    /// Deviation of the orientation (rotation vector, object frame, rad).
+    pub rotation: Vector3<f64>,
+    /// One per contact, in order.
+    pub contacts: Vec<ContactForce>,
+    /// Fixed-point rounds taken.
+    pub rounds: usize,
+    /// Whether the normal forces reached a fixed point within [`MAX_ROUNDS`].
+    pub converged: bool,
+    /// Smallest over largest eigenvalue of the stiffness that resists the deviation (the sticking
+    /// springs and loaded normals, in the solver's units): near 0, a free axis.
+    pub conditioning: f64,
+}
+
+/// How an instant ends in the model.
+#[derive(Debug, Clone, PartialEq)]
+pub enum InstantOutcome {
+    /// The contacts hold the object: the split.
+    Held(Split),
+    /// Nothing resists some direction of the load: the object is not held.
+    NotHeld,
+}
+
+/// The load and units of an instant.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Load {
+    /// Known force on the object (N, object frame): gravity plus any external force.
+    pub force: Vector3<f64>,
+    /// Known moment about the centre of mass (N m, object frame).
+    pub moment: Vector3<f64>,
+    /// Length unit of the solve (m): the object's radius.
+    pub length: f64,
+    /// Force unit of the solve (N): the largest of the weight and the force limits.
+    pub force_scale: f64,
+}
+
+/// Solve one instant: `contacts` with their carried state, under `load`, from the previous
+/// deviation `previous` (`(d, phi)`, object frame). `task` names the instant in solver errors.
+pub fn solve_instant(
+    contacts: &[ElasticContact],
+    load: &Load,
+    previous: &Vector6<f64>,
+    stiffness: &Stiffness,
+    task: &str,
+) -> Result<InstantOutcome> {
+    let w = load.force_scale;
+    let mut bounds: Vec<f64> = contacts
+        .iter()
+        .map(|c| match c.role {
+            Role::Force { commanded } => commanded / w,
+            _ => c.previous_normal.map_or(1.0, |n| n / w),
+        })
+        .collect();
+    for round in 1..=MAX_ROUNDS {
+        let found = solve_bounded(contacts, load, previous, stiffness, &bounds, task)?;
+        let Some(found) = found.filter(|s| {
+            s.displacement.norm() <= MAX_DEVIATION * load.length
+                && s.rotation.norm() <= MAX_DEVIATION
+        }) else {
+            return Ok(InstantOutcome::NotHeld);
+        };
+        let normals: Vec<f64> = found.contacts.iter().map(|c| c.normal / w).collect();
+        let moved = normals
+            .iter()
+            .zip(&bounds)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
+        let converged = moved <= ROUND_TOLERANCE;
+        if converged || round == MAX_ROUNDS {
+            return Ok(InstantOutcome::Held(Split {
+                rounds: round,
+                converged,
+                ..found
+            }));
+        }
+        // Plain substitution first; then relaxed, which settles the rare two-cycle of a contact
+        // whose friction bound decides whether it sticks.
+        let relax = if round < 10 { 1.0 } else { 0.5 };
+        for (b, n) in bounds.iter_mut().zip(&normals) {
+            *b += relax * (n - *b);
+        }
+    }
+    unreachable!("the last round returns")
+}
+
+/// Row of `a . u(xi)` over the six deviation variables (scaled units: `r` in radii).
+fn motion_row(a: &Vector3<f64>, r: &Vector3<f64>) -> [f64; 6] {
+    let m = r.cross(a);
+    [a.x, a.y, a.z, m.x, m.y, m.z]
+}
+
+/// The equilibrium for fixed friction bounds `bounds` (normal forces in units of the force
+/// scale), or `None` when the energy has no minimum (nothing resists some direction).
+fn solve_bounded(
+    contacts: &[ElasticContact],
+    load: &Load,
+    previous: &Vector6<f64>,
+    stiffness: &Stiffness,
+    bounds: &[f64],
+    task: &str,
+) -> Result<Option<Split>> {
+    // Units: forces in W, moment arms in radii L, deflections in delta = W / k_max (so every
+    // scaled stiffness is at most 1 and the solver's tolerances bite on the deflections), rotations
+    // in delta / L.
+    let (l, w) = (load.length, load.force_scale);
+    let k_max = stiffness.named().iter().map(|n| n.1).fold(0.0, f64::max);
+    let delta = w / k_max;
+    let scaled = |k: f64| k / k_max;
+    let mut cp = ConeProgram::new(6);
+    // The load's potential: -f . d - m . phi (units of W L), with the force fingers' below; kept
+    // apart too for the active-set solve.
+    let mut linear = [0.0; 6];
+    for i in 0..3 {
+        linear[i] -= load.force[i] / w;
+        linear[3 + i] -= load.moment[i] / (w * l);
+    }
+    let previous = Vector6::from_iterator(
+        previous
+            .iter()
+            .enumerate()
+            .map(|(i, v)| if i < 3 { v / delta } else { v * l / delta }),
+    );
+    let mut slots = Vec::with_capacity(contacts.len());
+    for (c, &bound) in contacts.iter().zip(bounds) {
+        let r = c.point / l;
+        let n = c.normal;
+        let (t1, t2) = tangent_basis(&n);
+        let normal_row = motion_row(&n, &r);
+        // Normal: a spring (penetration p >= -n.u, p >= 0) or the commanded force.
+        let (k_n, k_t) = match c.role {
+            Role::Table { .. } => (Some(stiffness.table_normal), stiffness.table_tangential),
+            Role::Position => (
+                Some(stiffness.position_normal),
+                stiffness.position_tangential,
+            ),
+            Role::Force { commanded } => {
+                for (i, v) in normal_row.iter().enumerate() {
+                    linear[i] -= commanded / w * v;
+                }
+                (None, stiffness.force_tangential)
+            }
+        };
+        let p = k_n.map(|k| {
+            let p = cp.add_variable(0.0);
+            cp.p.push((p, p, scaled(k)));
+            let mut row: Vec<(usize, f64)> = normal_row.iter().copied().enumerate().collect();
+            for e in row.iter_mut() {
+                e.1 = -e.1;
+            }
+            row.push((p, -1.0));
+            cp.rows.push(ConeRow::Le(row, 0.0));
+            cp.rows.push(ConeRow::Le(vec![(p, -1.0)], 0.0));
+            p
+        });
+        // Tangential: the stretch e = c + B xi - s, with |s| <= tau priced at mu N*.
+        let mut carried = c.carried / delta;
+        if let Role::Table {
+            sliding: Some(v), ..
+        } = c.role
+        {
+            // Far enough along the slide that any spring saturates.
+            carried += v * (10.0 * (1.0 + bound) * c.friction.max(1.0) / scaled(k_t));
+        }
+        let tau = cp.add_variable(c.friction * bound.max(0.0));
+        let s = [cp.add_variable(0.0), cp.add_variable(0.0)];
+        cp.rows.push(ConeRow::SecondOrder(vec![tau, s[0], s[1]]));
+        let mut offsets = [0.0; 2];
+        for (a, t) in [t1, t2].iter().enumerate() {
+            let b = motion_row(t, &r);
+            let prev: f64 = b.iter().zip(previous.iter()).map(|(x, y)| x * y).sum();
+            offsets[a] = carried.dot(t) - prev;
+            let mut row: Vec<(usize, f64)> = b.iter().copied().enumerate().collect();
+            row.push((s[a], -1.0));
+            cp.add_square(&row, -offsets[a], scaled(k_t));
+        }
+        slots.push(Slot {
+            penetration: p,
+            slip: s,
+            tangents: [t1, t2],
+            offsets,
+            k_n: k_n.map(scaled),
+            k_t: scaled(k_t),
+            r,
+        });
+    }
+    for (q, v) in cp.q.iter_mut().zip(linear) {
+        *q += v;
+    }
+    let x = match solve_cone(&cp, task)? {
+        ConeOutcome::Optimal { x, .. } => x,
+        ConeOutcome::Unbounded | ConeOutcome::Infeasible => return Ok(None),
+    };
+    let ipm = Vector6::from_column_slice(&x[..6]);
+    // Which normal springs push, which contacts stick, and the slipping ones' friction forces, as
+    // the interior-point solution has them; then the deviation solved exactly for that active set
+    // (a 6 x 6 system), kept when the set is consistent with it (the interior point's own
+    // accuracy is that of its tolerances).
+    let scale = 1.0 + x.iter().map(|v| v.abs()).fold(0.0, f64::max);
+    let states: Vec<(bool, Option<Vector3<f64>>)> = contacts
+        .iter()
+        .zip(&slots)
+        .zip(bounds)
+        .map(|((c, slot), &bound)| {
+            let pushes = slot.penetration.is_some_and(|p| x[p] > 1e-9 * scale);
+            let slip = slot.tangents[0] * x[slot.slip[0]] + slot.tangents[1] * x[slot.slip[1]];
+            let slipping = slip.norm() > 1e-7 * scale;
+            // A slipping contact's force: mu N* against its slip.
+            let friction = slipping.then(|| -slip.normalize() * c.friction * bound.max(0.0));
+            (pushes, friction)
+        })
+        .collect();
+    let xi = polish(contacts, &slots, &states, &linear)
+        .filter(|xi| consistent(contacts, &slots, &states, xi, bounds))
+        .unwrap_or(ipm);
+    let mut forces = Vec::with_capacity(contacts.len());
+    let mut hessian = Matrix6::<f64>::zeros();
+    for ((c, slot), (_, friction)) in contacts.iter().zip(&slots).zip(&states) {
+        let n_row = Vector6::from_row_slice(&motion_row(&c.normal, &slot.r));
+        let normal = match (c.role, slot.k_n) {
+            (Role::Force { commanded }, _) => commanded,
+            (_, Some(k)) => k * (-n_row.dot(&xi)).max(0.0) * w,
+            _ => 0.0,
+        };
+        // The stretch before slip, per tangent; a sticking contact keeps all of it.
+        let mut free = Vector3::zeros();
+        for (a, t) in slot.tangents.iter().enumerate() {
+            let b = Vector6::from_row_slice(&motion_row(t, &slot.r));
+            free += *t * (slot.offsets[a] + b.dot(&xi));
+        }
+        let k_t = slot.k_t;
+        let (e, slip) = match friction {
+            Some(f) => (-f / k_t, free + f / k_t),
+            None => (free, Vector3::zeros()),
+        };
+        if let (true, Some(k)) = (normal > 0.0, slot.k_n) {
+            hessian += n_row * n_row.transpose() * k;
+        }
+        if friction.is_none() {
+            for t in &slot.tangents {
+                let v = Vector6::from_row_slice(&motion_row(t, &slot.r));
+                hessian += v * v.transpose() * k_t;
+            }
+        }
+        forces.push(ContactForce {
+            normal,
+            tangential: -e * k_t * w,
+            stretch: e * delta,
+            slip: slip * delta,
+        });
+    }
+    let eig = hessian.symmetric_eigenvalues();
+    let (lo, hi) = eig.iter().fold((f64::INFINITY, 0.0f64), |(lo, hi), &v| {
+        (lo.min(v), hi.max(v))
+    });
+    Ok(Some(Split {
+        displacement: Vector3::new(xi[0], xi[1], xi[2]) * delta,
+        rotation: Vector3::new(xi[3], xi[4], xi[5]) * (delta / l),
+        contacts: forces,
+        rounds: 0,
+        converged: false,
+        conditioning: if hi > 0.0 { (lo / hi).max(0.0) } else { 0.0 },
+    }))
+}
+
+/// The deviation that minimises the energy for a fixed active set: `states[i]` says whether
+/// contact `i`'s normal spring pushes and, for a slipping contact, its friction force (scaled);
+/// `load` is the linear term of the deviation. `None` when that system is singular.
+fn polish(
+    contacts: &[ElasticContact],
+    slots: &[Slot],
+    states: &[(bool, Option<Vector3<f64>>)],
+    load: &[f64],
+) -> Option<Vector6<f64>> {
+    let mut h = Matrix6::<f64>::zeros();
+    let mut g = Vector6::from_column_slice(load);
+    for ((c, slot), (pushes, friction)) in contacts.iter().zip(slots).zip(states) {
+        if let (true, Some(k)) = (*pushes, slot.k_n) {
+            let v = Vector6::from_row_slice(&motion_row(&c.normal, &slot.r));
+            h += v * v.transpose() * k;
+        }
+        let k_t = slot.k_t;
+        for (a, t) in slot.tangents.iter().enumerate() {
+            let b = Vector6::from_row_slice(&motion_row(t, &slot.r));
+            match friction {
+                None => {
+                    h += b * b.transpose() * k_t;
+                    g += b * (k_t * slot.offsets[a]);
+                }
+                // A constant force f does work f . u: a linear term -f . B xi.
+                Some(f) => g -= b * f.dot(t),
+            }
+        }
+    }
+    h.cholesky().map(|ch| ch.solve(&(-g)))
+}
+
+/// Whether the active set `states` holds at the deviation `xi`: pushing springs compressed and the
+/// others not, sticking contacts within `mu N*`, slipping ones moving against their friction.
+fn consistent(
+    contacts: &[ElasticContact],
+    slots: &[Slot],
+    states: &[(bool, Option<Vector3<f64>>)],
+    xi: &Vector6<f64>,
+    bounds: &[f64],
+) -> bool {
+    let tol = 1e-9 * (1.0 + xi.amax());
+    contacts.iter().zip(slots).zip(states).zip(bounds).all(
+        |(((c, slot), (pushes, friction)), &bound)| {
+            let n_row = Vector6::from_row_slice(&motion_row(&c.normal, &slot.r));
+            let depth = -n_row.dot(xi);
+            let normal_ok =
+                slot.k_n.is_none() || if *pushes { depth >= -tol } else { depth <= tol };
+            let mut free = Vector3::zeros();
+            for (a, t) in slot.tangents.iter().enumerate() {
+                let b = Vector6::from_row_slice(&motion_row(t, &slot.r));
+                free += *t * (slot.offsets[a] + b.dot(xi));
+            }
+            let k_t = slot.k_t;
+            let limit = c.friction * bound.max(0.0);
+            let tangent_ok = match friction {
+                None => k_t * free.norm() <= limit * (1.0 + 1e-9) + tol,
+                // The slip (free stretch less the saturated one) runs against the friction force.
+                Some(f) => (free + f / k_t).dot(f) <= tol,
+            };
+            normal_ok && tangent_ok
+        },
+    )
+}
+
+/// Where one contact's variables and geometry sit in the cone program.
+struct Slot {
+    /// The penetration variable (normal springs only).
+    penetration: Option<usize>,
+    /// The two slip variables.
+    slip: [usize; 2],
+    /// Tangent basis.
+    tangents: [Vector3<f64>; 2],
+    /// The stretch before this instant's deviation, per tangent (scaled units).
+    offsets: [f64; 2],
+    /// Normal and tangential stiffness (scaled: over the largest stiffness); no normal spring for
+    /// a force finger.
+    k_n: Option<f64>,
+    k_t: f64,
+    /// The contact point in radii.
+    r: Vector3<f64>,
+}

@@ -1,0 +1,86 @@
+//! Contact stiffnesses of the execution model and their checks.
+
+use crate::error::{Error, Result};
+
+/// Contact stiffnesses (N/m) of the compliant model, per contact point. Defaults: a stiff table
+/// (1e6 N/m normal and tangential, a hard surface), position fingers as servos of 1e5 N/m along
+/// and across their normal, force fingers with a passive tangential stiffness of 1e3 N/m (a
+/// force-controlled fingertip gives way sideways).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Stiffness {
+    /// Normal stiffness of each table contact (N/m).
+    pub table_normal: f64,
+    /// Tangential stiffness of each table contact while it sticks (N/m).
+    pub table_tangential: f64,
+    /// Normal stiffness of a position finger's servo (N/m).
+    pub position_normal: f64,
+    /// Tangential stiffness of a position finger's servo (N/m).
+    pub position_tangential: f64,
+    /// Passive tangential stiffness of a force finger (N/m).
+    pub force_tangential: f64,
+}
+
+impl Default for Stiffness {
+    fn default() -> Self {
+        Stiffness {
+            table_normal: 1e6,
+            table_tangential: 1e6,
+            position_normal: 1e5,
+            position_tangential: 1e5,
+            force_tangential: 1e3,
+        }
+    }
+}
+
+/// Largest ratio between two stiffnesses of one model: beyond it the elastic problem is too
+/// ill-conditioned for its solver's tolerances.
+pub const MAX_STIFFNESS_RATIO: f64 = 1e6;
+
+impl Stiffness {
+    /// The stiffnesses with their names, in field order.
+    pub fn named(&self) -> [(&'static str, f64); 5] {
+        [
+            ("table_normal", self.table_normal),
+            ("table_tangential", self.table_tangential),
+            ("position_normal", self.position_normal),
+            ("position_tangential", self.position_tangential),
+            ("force_tangential", self.force_tangential),
+        ]
+    }
+
+    /// Errors (naming the field, under `prefix`) when a stiffness is not a positive finite number
+    /// or two are more than [`MAX_STIFFNESS_RATIO`] apart.
+    pub fn validate(&self, prefix: &str) -> Result<()> {
+        let field = |name: &str| format!("{prefix}{name}");
+        for (name, k) in self.named() {
+            if !(k.is_finite() && k > 0.0) {
+                return Err(Error::invalid(
+                    field(name),
+                    format!("{k} is not a positive finite stiffness (N/m)"),
+                ));
+            }
+        }
+        let (lo, hi) =
+            self.named()
+                .into_iter()
+                .fold((("", f64::INFINITY), ("", 0.0)), |(lo, hi), (n, k)| {
+                    (
+                        if k < lo.1 { (n, k) } else { lo },
+                        if k > hi.1 { (n, k) } else { hi },
+                    )
+                });
+        if hi.1 > MAX_STIFFNESS_RATIO * lo.1 {
+            return Err(Error::invalid(
+                field(hi.0),
+                format!(
+                    "{} N/m is more than {MAX_STIFFNESS_RATIO:e} times {} ({} N/m): the elastic \
+                     problem would be ill-conditioned",
+                    hi.1,
+                    field(lo.0),
+                    lo.1
+                ),
+            ));
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,277 @@
+//! The compliant model of one instant (`graspless::execution`): known answers of statically
+//! determinate and indeterminate supports, Coulomb's law in both regimes, and force and moment
+//! balance on random scenes.
+
+use graspless::execution::{
+    ElasticContact, InstantOutcome, Load, Role, Split, Stiffness, solve_instant,
+};
+use nalgebra::{Vector3, Vector6};
+use proptest::prelude::*;
+
+const G: f64 = 9.8;
+
+fn table(x: f64, y: f64, z: f64, mu: f64) -> ElasticContact {
+    ElasticContact {
+        role: Role::Table { sliding: None },
+        point: Vector3::new(x, y, z),
+        normal: Vector3::z(),
+        friction: mu,
+        carried: Vector3::zeros(),
+        previous_normal: None,
+    }
+}
+
+fn weight(mass: f64) -> Load {
+    Load {
+        force: Vector3::new(0.0, 0.0, -mass * G),
+        moment: Vector3::zeros(),
+        length: 1.0,
+        force_scale: mass * G,
+    }
+}
+
+fn held(contacts: &[ElasticContact], load: &Load) -> Split {
+    match solve_instant(
+        contacts,
+        load,
+        &Vector6::zeros(),
+        &Stiffness::default(),
+        "test",
+    )
+    .unwrap()
+    {
+        InstantOutcome::Held(s) => {
+            assert!(s.converged, "{} rounds", s.rounds);
+            s
+        }
+        other => panic!("{other:?}"),
+    }
+}
+
+/// Force and moment balance of a split (relative to the force scale).
+fn assert_balanced(contacts: &[ElasticContact], load: &Load, s: &Split) {
+    let mut f = load.force;
+    let mut m = load.moment;
+    for (c, k) in contacts.iter().zip(&s.contacts) {
+        let force = c.normal * k.normal + k.tangential;
+        f += force;
+        m += c.point.cross(&force);
+    }
+    let tol = 1e-6 * load.force_scale;
+    assert!(
+        f.norm() < tol && m.norm() < tol * load.length,
+        "residual {f:?} {m:?}"
+    );
+}
+
+#[test]
+fn a_box_on_four_supports_shares_its_weight_by_the_lever_rule() {
+    // Centre of mass above the middle: a quarter each, sunk by mg / 4k.
+    let c: Vec<ElasticContact> = [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)]
+        .iter()
+        .map(|&(x, y)| table(x, y, -0.5, 0.5))
+        .collect();
+    let load = weight(2.0);
+    let s = held(&c, &load);
+    for k in &s.contacts {
+        assert!((k.normal - 2.0 * G / 4.0).abs() < 1e-6, "{}", k.normal);
+        assert!(k.tangential.norm() < 1e-6);
+    }
+    let sink = 2.0 * G / (4.0 * Stiffness::default().table_normal);
+    assert!(
+        (s.displacement.z + sink).abs() < 1e-6 * sink,
+        "{:?}",
+        s.displacement
+    );
+    assert_balanced(&c, &load, &s);
+    // The centre of mass at x = 0.5 (supports at x = +-1 moved by -0.5): equal springs under a
+    // rigid plate carry mg (1/4 + x_i a / sum x^2) = mg (1/4 +- 1/8).
+    let c: Vec<ElasticContact> = [(-1.5, -1.0), (0.5, -1.0), (0.5, 1.0), (-1.5, 1.0)]
+        .iter()
+        .map(|&(x, y)| table(x, y, -0.5, 0.5))
+        .collect();
+    let s = held(&c, &load);
+    for (k, x) in s.contacts.iter().zip([-1.5, 0.5, 0.5, -1.5]) {
+        let expect = 2.0 * G * if x > 0.0 { 3.0 / 8.0 } else { 1.0 / 8.0 };
+        assert!((k.normal - expect).abs() < 1e-6, "{} vs {expect}", k.normal);
+    }
+    assert_balanced(&c, &load, &s);
+}
+
+#[test]
+fn three_supports_carry_the_statically_determinate_loads() {
+    // Supports at (0,0), (1,0), (0,1); centre of mass at (0.2, 0.3): barycentric shares 0.5, 0.2, 0.3.
+    let c = vec![
+        table(-0.2, -0.3, -0.1, 0.5),
+        table(0.8, -0.3, -0.1, 0.5),
+        table(-0.2, 0.7, -0.1, 0.5),
+    ];
+    let load = weight(1.0);
+    for k in [1e3, 1e6, 1e8] {
+        let stiff = Stiffness {
+            table_normal: k,
+            ..Stiffness::default()
+        };
+        let InstantOutcome::Held(s) =
+            solve_instant(&c, &load, &Vector6::zeros(), &stiff, "test").unwrap()
+        else {
+            panic!()
+        };
+        for (f, share) in s.contacts.iter().zip([0.5, 0.2, 0.3]) {
+            assert!((f.normal - share * G).abs() < 1e-6, "k {k}: {}", f.normal);
+        }
+    }
+}
+
+#[test]
+fn friction_holds_a_push_below_mu_n_and_lets_go_above() {
+    // A force finger pushing along +x at the centre's height: below mu m g the table holds it.
+    let push = |f: f64| ElasticContact {
+        role: Role::Force { commanded: f },
+        point: Vector3::new(-1.0, 0.0, 0.0),
+        normal: Vector3::x(),
+        friction: 0.5,
+        carried: Vector3::zeros(),
+        previous_normal: None,
+    };
+    let supports: Vec<ElasticContact> = [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)]
+        .iter()
+        .map(|&(x, y)| table(x, y, -0.5, 0.4))
+        .collect();
+    let load = weight(1.0);
+    let mut c = supports.clone();
+    c.push(push(0.3 * G));
+    let s = held(&c, &load);
+    let drag: f64 = s.contacts[..4].iter().map(|k| k.tangential.x).sum();
+    assert!((drag + 0.3 * G).abs() < 1e-6, "{drag}");
+    for (k, cc) in s.contacts[..4].iter().zip(&c) {
+        assert!(k.friction_use(cc.friction) < 1.0 && k.slip.norm() < 1e-9);
+    }
+    assert_balanced(&c, &load, &s);
+    let mut c = supports;
+    c.push(push(0.5 * G));
+    let out = solve_instant(&c, &load, &Vector6::zeros(), &Stiffness::default(), "t").unwrap();
+    assert_eq!(out, InstantOutcome::NotHeld);
+}
+
+#[test]
+fn a_slide_loads_the_pushing_position_finger_with_the_friction() {
+    // Planned to slide along +x, pushed by a position finger from -x: the finger carries the
+    // table's friction, mu times the table's load; the finger's own tangential spring takes a
+    // share of the weight as the table gives (stiffness 1e5 against 4 x 1e6: about 2%).
+    let mut c: Vec<ElasticContact> = [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)]
+        .iter()
+        .map(|&(x, y)| ElasticContact {
+            role: Role::Table {
+                sliding: Some(Vector3::x()),
+            },
+            ..table(x, y, -0.5, 0.2)
+        })
+        .collect();
+    c.push(ElasticContact {
+        role: Role::Position,
+        point: Vector3::new(-1.0, 0.0, 0.0),
+        normal: Vector3::x(),
+        friction: 0.5,
+        carried: Vector3::zeros(),
+        previous_normal: None,
+    });
+    let load = weight(1.0);
+    let s = held(&c, &load);
+    let on_table: f64 = s.contacts[..4].iter().map(|k| k.normal).sum();
+    assert!(
+        (s.contacts[4].normal - 0.2 * on_table).abs() < 1e-6 * G,
+        "{}",
+        s.contacts[4].normal
+    );
+    assert!(on_table > 0.95 * G && on_table < G, "{on_table}");
+    for k in &s.contacts[..4] {
+        assert!((k.friction_use(0.2) - 1.0).abs() < 1e-6 && k.slip.x > 0.0);
+    }
+    assert_balanced(&c, &load, &s);
+}
+
+#[test]
+fn a_carried_stretch_relaxes_by_moving_the_object() {
+    // All four supports carry the same stretch along x (from an earlier instant): nothing else
+    // loads them sideways, so the object moves back by it and the tangential forces vanish.
+    let e0 = 2e-7;
+    let c: Vec<ElasticContact> = [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)]
+        .iter()
+        .map(|&(x, y)| ElasticContact {
+            carried: Vector3::new(e0, 0.0, 0.0),
+            ..table(x, y, -0.5, 0.5)
+        })
+        .collect();
+    let load = weight(1.0);
+    let s = held(&c, &load);
+    assert!(
+        (s.displacement.x + e0).abs() < 1e-6 * e0,
+        "{:?}",
+        s.displacement
+    );
+    for k in &s.contacts {
+        assert!(
+            k.tangential.norm() < 1e-9 && k.stretch.norm() < 1e-12,
+            "{k:?}"
+        );
+    }
+    // One support carries it alone: the others hold it back, their forces balancing its.
+    let mut c = c;
+    for k in &mut c[1..] {
+        k.carried = Vector3::zeros();
+    }
+    let s = held(&c, &load);
+    let sum: Vector3<f64> = s.contacts.iter().map(|k| k.tangential).sum();
+    assert!(
+        sum.norm() < 1e-9 && s.contacts[0].tangential.x < 0.0,
+        "{sum:?}"
+    );
+    assert_balanced(&c, &load, &s);
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(48))]
+    /// Random boxes on their four corners with a pinch of two random fingers: when held, forces
+    /// and moments balance, normal forces are non-negative and every tangential force lies in its
+    /// Coulomb cone.
+    #[test]
+    fn every_split_balances_and_respects_coulomb(
+        cx in -0.8f64..0.8, cy in -0.8f64..0.8, mu in 0.1f64..1.0,
+        fy in -0.9f64..0.9, f1 in 0.0f64..20.0, position in any::<bool>(),
+        kt in 1e3f64..1e6,
+    ) {
+        let mut c: Vec<ElasticContact> = [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)]
+            .iter()
+            .map(|&(x, y)| table(x - cx, y - cy, -0.5, mu))
+            .collect();
+        c.push(ElasticContact {
+            role: Role::Force { commanded: f1 },
+            point: Vector3::new(-1.0 - cx, fy, 0.0),
+            normal: Vector3::x(),
+            friction: 0.6,
+            carried: Vector3::zeros(),
+            previous_normal: None,
+        });
+        c.push(ElasticContact {
+            role: if position { Role::Position } else { Role::Force { commanded: 2.0 } },
+            point: Vector3::new(1.0 - cx, -fy, 0.0),
+            normal: -Vector3::x(),
+            friction: 0.6,
+            carried: Vector3::zeros(),
+            previous_normal: None,
+        });
+        let load = weight(1.0);
+        let stiff = Stiffness { table_tangential: kt, ..Stiffness::default() };
+        if let InstantOutcome::Held(s) =
+            solve_instant(&c, &load, &Vector6::zeros(), &stiff, "prop").unwrap()
+        {
+            prop_assert!(s.converged);
+            assert_balanced(&c, &load, &s);
+            for (k, cc) in s.contacts.iter().zip(&c) {
+                prop_assert!(k.normal >= 0.0);
+                prop_assert!(k.tangential.norm() <= cc.friction * k.normal * (1.0 + 1e-6) + 1e-6);
+            }
+        }
+    }
+}
