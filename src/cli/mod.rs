@@ -4,6 +4,7 @@
 //! backtrace). JSON goes to stdout; progress and diagnostics to stderr.
 
 mod chart;
+mod execute;
 mod inspect;
 mod modes;
 mod plan;
@@ -53,6 +54,10 @@ enum Command {
     /// Draw a plan: an interactive 3D viewer (`-o plan.html`) or a storyboard (`-o plan.svg`).
     #[command(after_help = EXIT_CODES)]
     Show(show::ShowArgs),
+    /// Execute a plan in the compliant model (stiff fingers and table, Coulomb friction): the
+    /// forces each step really gets, and whether it executes (exit 1 when a step does not).
+    #[command(after_help = EXIT_CODES)]
+    Execute(execute::ExecuteArgs),
 }
 
 /// What a command reports besides errors.
@@ -100,6 +105,7 @@ pub fn run() -> ExitCode {
         Command::Plan(args) => plan::run(&args),
         Command::Verify(args) => plan::verify(&args),
         Command::Show(args) => show::run(&args),
+        Command::Execute(args) => execute::run(&args),
     };
     match result {
         Ok(Outcome::Success) => ExitCode::SUCCESS,

@@ -119,8 +119,13 @@ pub struct Split {
     pub rounds: usize,
     /// Whether the normal forces reached a fixed point within [`MAX_ROUNDS`].
     pub converged: bool,
-    /// Smallest over largest eigenvalue of the stiffness that resists the deviation (the sticking
-    /// springs and loaded normals, in the solver's units): near 0, a free axis.
+    /// Force and moment balance of the split: the largest residual component over the force
+    /// scale (moments over the force scale times the radius). About 1e-12 when the active set was
+    /// solved exactly; up to the solver's tolerance (1e-4) when only its interior point is known.
+    pub residual: f64,
+    /// Smallest over largest eigenvalue of the stiffness of the loaded contacts (their normal and
+    /// tangential springs, in the solver's units): near 0, a free axis that no contact resists
+    /// (two pinching fingers and nothing else about the line through them).
     pub conditioning: f64,
 }
 
@@ -163,13 +168,34 @@ pub fn solve_instant(
             _ => c.previous_normal.map_or(1.0, |n| n / w),
         })
         .collect();
+    // The last bounds whose equilibrium exists: a round that loses it (the friction bounds of a
+    // round can be too small for any equilibrium when the true fixed point has one) goes halfway
+    // back instead.
+    let mut last: Option<(Vec<f64>, Split)> = None;
+    let mut lost = false;
     for round in 1..=MAX_ROUNDS {
-        let found = solve_bounded(contacts, load, previous, stiffness, &bounds, task)?;
-        let Some(found) = found.filter(|s| {
+        // The first round's solver failure is the caller's; a later one means these bounds hold
+        // nothing (an unbounded problem can end as a numerical error).
+        let found = match solve_bounded(contacts, load, previous, stiffness, &bounds, task) {
+            Ok(found) => found,
+            Err(e) if last.is_none() => return Err(e),
+            Err(_) => None,
+        };
+        let found = found.filter(|s| {
             s.displacement.norm() <= MAX_DEVIATION * load.length
                 && s.rotation.norm() <= MAX_DEVIATION
-        }) else {
-            return Ok(InstantOutcome::NotHeld);
+        });
+        lost = found.is_none();
+        let Some(found) = found else {
+            match &last {
+                None => return Ok(InstantOutcome::NotHeld),
+                Some((good, _)) => {
+                    for (b, g) in bounds.iter_mut().zip(good) {
+                        *b = 0.5 * (*b + g);
+                    }
+                    continue;
+                }
+            }
         };
         let normals: Vec<f64> = found.contacts.iter().map(|c| c.normal / w).collect();
         let moved = normals
@@ -177,14 +203,14 @@ pub fn solve_instant(
             .zip(&bounds)
             .map(|(a, b)| (a - b).abs())
             .fold(0.0, f64::max);
-        let converged = moved <= ROUND_TOLERANCE;
-        if converged || round == MAX_ROUNDS {
+        if moved <= ROUND_TOLERANCE {
             return Ok(InstantOutcome::Held(Split {
                 rounds: round,
-                converged,
+                converged: true,
                 ..found
             }));
         }
+        last = Some((bounds.clone(), found));
         // Plain substitution first; then relaxed, which settles the rare two-cycle of a contact
         // whose friction bound decides whether it sticks.
         let relax = if round < 10 { 1.0 } else { 0.5 };
@@ -192,7 +218,15 @@ pub fn solve_instant(
             *b += relax * (n - *b);
         }
     }
-    unreachable!("the last round returns")
+    // Not settled: the last equilibrium found, marked so, unless the last rounds held nothing.
+    Ok(match last {
+        Some((_, split)) if !lost => InstantOutcome::Held(Split {
+            rounds: MAX_ROUNDS,
+            converged: false,
+            ..split
+        }),
+        _ => InstantOutcome::NotHeld,
+    })
 }
 
 /// Row of `a . u(xi)` over the six deviation variables (scaled units: `r` in radii).
@@ -344,10 +378,11 @@ fn solve_bounded(
             Some(f) => (-f / k_t, free + f / k_t),
             None => (free, Vector3::zeros()),
         };
-        if let (true, Some(k)) = (normal > 0.0, slot.k_n) {
-            hessian += n_row * n_row.transpose() * k;
-        }
-        if friction.is_none() {
+        // What resists a deviation geometrically: the springs of every loaded contact.
+        if normal > 0.0 {
+            if let Some(k) = slot.k_n {
+                hessian += n_row * n_row.transpose() * k;
+            }
             for t in &slot.tangents {
                 let v = Vector6::from_row_slice(&motion_row(t, &slot.r));
                 hessian += v * v.transpose() * k_t;
@@ -360,6 +395,19 @@ fn solve_bounded(
             slip: slip * delta,
         });
     }
+    let mut balance = Vector6::from_column_slice(&[
+        load.force.x,
+        load.force.y,
+        load.force.z,
+        load.moment.x / l,
+        load.moment.y / l,
+        load.moment.z / l,
+    ]);
+    for (c, f) in contacts.iter().zip(&forces) {
+        let push = c.normal * f.normal + f.tangential;
+        let m = c.point.cross(&push) / l;
+        balance += Vector6::new(push.x, push.y, push.z, m.x, m.y, m.z);
+    }
     let eig = hessian.symmetric_eigenvalues();
     let (lo, hi) = eig.iter().fold((f64::INFINITY, 0.0f64), |(lo, hi), &v| {
         (lo.min(v), hi.max(v))
@@ -370,6 +418,7 @@ fn solve_bounded(
         contacts: forces,
         rounds: 0,
         converged: false,
+        residual: balance.amax() / w,
         conditioning: if hi > 0.0 { (lo / hi).max(0.0) } else { 0.0 },
     }))
 }

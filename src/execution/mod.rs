@@ -3,11 +3,17 @@
 //! the history of the motion choose one split (see [`instant`] for the model). This module solves
 //! that split per instant and carries the elastic state along a plan.
 //!
-//! Status: the model of an instant and its solve are built and tested; carrying the state along
-//! a plan, the per-step execution check, and the planner's use of it are not yet.
+//! Status: the model of an instant, the state carried along a plan ([`execute`]) and the per-step
+//! check ([`check`]) are built; the planner and `run` do not use the check yet, and plan files do
+//! not store it.
 
+pub mod along;
+pub mod check;
 pub mod instant;
 pub mod stiffness;
+
+pub use along::execute;
+pub use check::{Limits, RealisedForce, StepCheck};
 
 pub use instant::{ContactForce, ElasticContact, InstantOutcome, Load, Role, Split, solve_instant};
 pub use stiffness::Stiffness;

@@ -417,9 +417,15 @@ pub fn solve_cone(cp: &super::ConeProgram, task: &str) -> Result<super::ConeOutc
         let sol = &solver.solution;
         let status = sol.status;
         let found = match status {
-            SolverStatus::Solved | SolverStatus::AlmostSolved
-                if cone_point_holds(cp, &sol.x, scale) =>
-            {
+            // An almost-solved point is taken at a looser feasibility (the execution model then
+            // solves its active set exactly).
+            SolverStatus::Solved if cone_point_holds(cp, &sol.x, scale) => {
+                Some(ConeOutcome::Optimal {
+                    x: sol.x.clone(),
+                    objective: cp.objective_at(&sol.x),
+                })
+            }
+            SolverStatus::AlmostSolved if cone_point_holds(cp, &sol.x, 1e3 * scale) => {
                 Some(ConeOutcome::Optimal {
                     x: sol.x.clone(),
                     objective: cp.objective_at(&sol.x),

@@ -267,6 +267,15 @@ pub struct Plan {
 }
 
 impl PoseRecord {
+    /// The pose as an isometry: object frame to world.
+    pub fn isometry(&self) -> nalgebra::Isometry3<f64> {
+        let [w, x, y, z] = self.quaternion;
+        nalgebra::Isometry3::from_parts(
+            nalgebra::Translation3::from(nalgebra::Vector3::from(self.position)),
+            nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(w, x, y, z)),
+        )
+    }
+
     /// From an isometry.
     pub fn of(pose: &nalgebra::Isometry3<f64>) -> PoseRecord {
         let q = pose.rotation.quaternion();

@@ -1,7 +1,7 @@
 //! The tolerances a plan's numbers are compared with, and the small readings of a step that the
 //! checks share (its pose, the face it rests on).
 
-use nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion, Vector3};
+use nalgebra::{Isometry3, Vector3};
 
 use crate::geometry::RigidObject;
 use crate::plan::{MotionParams, Step};
@@ -66,11 +66,7 @@ pub(super) fn same_points(a: &[[f64; 3]], b: &[[f64; 3]]) -> bool {
 }
 
 pub(super) fn pose(step: &Step) -> Isometry3<f64> {
-    let [w, x, y, z] = step.pose.quaternion;
-    Isometry3::from_parts(
-        Translation3::from(Vector3::from(step.pose.position)),
-        UnitQuaternion::from_quaternion(Quaternion::new(w, x, y, z)),
-    )
+    step.pose.isometry()
 }
 
 /// The face the object rests on in `pose` (its outward normal pointing down), if any.

@@ -1,0 +1,126 @@
+//! `graspless execute`: a plan's steps in the compliant execution model.
+
+use std::io::Write;
+use std::path::PathBuf;
+
+use anyhow::Result;
+use clap::Args;
+use graspless::execution::{Limits, Stiffness, execute};
+use graspless::verify::load_plan;
+
+use super::Outcome;
+use super::terminal::{self, say};
+
+#[derive(Debug, Args)]
+pub(crate) struct ExecuteArgs {
+    /// Plan file (JSON).
+    plan: PathBuf,
+    /// Print the checks as JSON (one object: the plan's name, the stiffnesses, the limits, one
+    /// record per step).
+    #[arg(long)]
+    json: bool,
+}
+
+/// The JSON `graspless execute --json` prints.
+#[derive(serde::Serialize)]
+struct Report<'a> {
+    plan: &'a str,
+    stiffness: StiffnessRecord,
+    limits: &'a Limits,
+    executes: bool,
+    steps: &'a [graspless::execution::StepCheck],
+}
+
+#[derive(serde::Serialize)]
+struct StiffnessRecord {
+    table_normal: f64,
+    table_tangential: f64,
+    position_normal: f64,
+    position_tangential: f64,
+    force_tangential: f64,
+}
+
+pub(crate) fn run(args: &ExecuteArgs) -> Result<Outcome> {
+    let plan = load_plan(&args.plan)?;
+    if plan.steps.is_empty() {
+        say!(
+            "{}: a no_plan plan has no steps to execute",
+            terminal::shown(args.plan.display())
+        );
+        return Ok(Outcome::Negative);
+    }
+    let stiffness = Stiffness::default();
+    let limits = Limits::default();
+    let checks = execute(&plan, &stiffness, &limits).map_err(|e| e.in_file(&args.plan))?;
+    let executes = checks.iter().all(|c| c.executes == Some(true));
+    let mut out = terminal::stdout();
+    if args.json {
+        let report = Report {
+            plan: &plan.task,
+            stiffness: StiffnessRecord {
+                table_normal: stiffness.table_normal,
+                table_tangential: stiffness.table_tangential,
+                position_normal: stiffness.position_normal,
+                position_tangential: stiffness.position_tangential,
+                force_tangential: stiffness.force_tangential,
+            },
+            limits: &limits,
+            executes,
+            steps: &checks,
+        };
+        writeln!(out, "{}", graspless::io::to_json(&report, false)?)?;
+    } else {
+        writeln!(
+            out,
+            "{}: {} steps in the execution model",
+            terminal::shown(&plan.task),
+            checks.len()
+        )?;
+        writeln!(
+            out,
+            "  step  executes  stick use  finger forces (N)        deviation       problems"
+        )?;
+        for (c, s) in checks.iter().zip(&plan.steps) {
+            let fingers: Vec<String> = c
+                .forces
+                .iter()
+                .filter(|f| f.kind == "finger")
+                .map(|f| format!("{:.3}", f.normal))
+                .collect();
+            let verdict = match c.executes {
+                Some(true) => "yes",
+                Some(false) => "NO",
+                None => "-",
+            };
+            writeln!(
+                out,
+                "  {:>4}  {:<8}  {:>9.2}  {:<23}  {:>6.3} mm {:>4.2}°  {}",
+                s.index,
+                verdict,
+                c.stick_use.min(99.99),
+                fingers.join(" "),
+                1e3 * c.deviation_m,
+                c.deviation_deg,
+                terminal::shown(c.problems.join("; "))
+            )?;
+        }
+        let failing = checks.iter().filter(|c| c.executes != Some(true)).count();
+        writeln!(
+            out,
+            "  {}",
+            if failing == 0 {
+                "every step executes in the model".to_string()
+            } else {
+                format!(
+                    "{failing} of {} steps do not execute in the model",
+                    checks.len()
+                )
+            }
+        )?;
+    }
+    Ok(if executes {
+        Outcome::Success
+    } else {
+        Outcome::Negative
+    })
+}

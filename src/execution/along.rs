@@ -1,0 +1,148 @@
+//! A plan executed in the model: the elastic state carried from step to step.
+//!
+//! Each step's scene gives its contacts (object frame); a table contact is the same contact at the
+//! next step when it is at the same object point, a finger when it has the same index and point
+//! (a relocation starts a finger afresh). Carried to the next step: the deviation from the planned
+//! pose, each contact's tangential stretch (transported through the world, so that a table
+//! contact's stretch stays in the table's plane while the object turns) and its normal force (the
+//! first friction bound). A table contact that sticks at both steps also takes up the planned
+//! relative motion of its material point between them (zero on a tumble's edge; what a plan that
+//! drags a sticking vertex would really do); one that slid at the earlier step has already
+//! slipped it. Fingers move with the planned object pose, so they add none.
+
+use std::collections::HashMap;
+
+use nalgebra::{Isometry3, Vector3, Vector6};
+
+use super::check::{Limits, StepCheck, check_step};
+use super::instant::{ElasticContact, InstantOutcome, Load, Role, solve_instant};
+use super::stiffness::Stiffness;
+use crate::error::{Error, Result};
+use crate::modes::Mode;
+use crate::plan::Plan;
+
+/// What the model carries from a step to the next.
+#[derive(Debug, Clone, Default)]
+struct Carried {
+    /// Deviation `(d, phi)` of the previous step, in the world frame.
+    deviation: Vector6<f64>,
+    /// Table contacts by object point: world stretch, normal force, whether it slid.
+    table: HashMap<[i64; 3], (Vector3<f64>, f64, bool)>,
+    /// Fingers by index: object point, world stretch, normal force.
+    fingers: HashMap<usize, (Vector3<f64>, Vector3<f64>, f64)>,
+}
+
+/// Execute `plan` in the model: one [`StepCheck`] per step, in order. Steps without admissible
+/// modes are reported as such and carry nothing.
+pub fn execute(plan: &Plan, stiffness: &Stiffness, limits: &Limits) -> Result<Vec<StepCheck>> {
+    let radius = plan
+        .object
+        .vertices
+        .iter()
+        .map(|v| Vector3::from(*v).norm())
+        .fold(0.0, f64::max)
+        .max(f64::MIN_POSITIVE);
+    let key = |p: &Vector3<f64>| p.map(|c| (c / radius * 1e9).round() as i64).into();
+    let mut carried = Carried::default();
+    let mut previous_pose: Option<Isometry3<f64>> = None;
+    let mut out = Vec::with_capacity(plan.steps.len());
+    for step in &plan.steps {
+        let pose = step.pose.isometry();
+        let scene = step.scene.to_scene()?;
+        let (Some(modes), Some(forces)) = (&step.modes, &step.commanded_normal_forces) else {
+            out.push(StepCheck::no_modes(step.index));
+            carried = Carried::default();
+            previous_pose = Some(pose);
+            continue;
+        };
+        let to_object = |v: &Vector3<f64>| pose.rotation.inverse_transform_vector(v);
+        let to_world = |v: &Vector3<f64>| pose.rotation.transform_vector(v);
+        let mut contacts = Vec::with_capacity(scene.environment.len() + scene.fingers.len());
+        for e in &scene.environment {
+            let c = &e.contact;
+            let sliding = e.is_sliding().then(|| e.tangential_velocity.normalize());
+            let (mut stretch, mut previous_normal) = (Vector3::zeros(), None);
+            if let Some(&(s, n, slid)) = carried.table.get(&key(&c.point)) {
+                stretch = to_object(&s);
+                previous_normal = Some(n);
+                if let (false, Some(before)) = (slid, previous_pose) {
+                    // The planned motion of the material point against the table since then.
+                    let p = c.point.into();
+                    stretch += to_object(&(pose.transform_point(&p) - before.transform_point(&p)));
+                }
+            }
+            contacts.push(ElasticContact {
+                role: Role::Table { sliding },
+                point: c.point,
+                normal: c.normal,
+                friction: c.friction,
+                carried: stretch - c.normal * c.normal.dot(&stretch),
+                previous_normal,
+            });
+        }
+        for (i, f) in scene.fingers.iter().enumerate() {
+            let c = &f.contact;
+            let role = match (modes[i], forces[i]) {
+                (Mode::Force, Some(commanded)) => Role::Force { commanded },
+                _ => Role::Position,
+            };
+            let (stretch, previous_normal) = match carried.fingers.get(&i) {
+                Some(&(p, s, n)) if (p - c.point).norm() <= 1e-9 * radius => {
+                    (to_object(&s), Some(n))
+                }
+                _ => (Vector3::zeros(), None),
+            };
+            contacts.push(ElasticContact {
+                role,
+                point: c.point,
+                normal: c.normal,
+                friction: c.friction,
+                carried: stretch - c.normal * c.normal.dot(&stretch),
+                previous_normal,
+            });
+        }
+        let known = scene.known_wrench();
+        let load = Load {
+            force: Vector3::new(known[0], known[1], known[2]),
+            moment: Vector3::new(known[3], known[4], known[5]),
+            length: radius,
+            force_scale: scene.force_scale().max(f64::MIN_POSITIVE),
+        };
+        let d = to_object(&carried.deviation.fixed_rows::<3>(0).into());
+        let phi = to_object(&carried.deviation.fixed_rows::<3>(3).into());
+        let previous = Vector6::new(d.x, d.y, d.z, phi.x, phi.y, phi.z);
+        let task = format!("execution model of step {}", step.index);
+        let outcome = match solve_instant(&contacts, &load, &previous, stiffness, &task) {
+            Ok(outcome) => outcome,
+            // A model the solver cannot answer is this step's finding, not the end of the run.
+            Err(Error::Solver { status, .. }) => {
+                out.push(StepCheck::unsolved(step.index, &status));
+                carried = Carried::default();
+                previous_pose = Some(pose);
+                continue;
+            }
+            Err(e) => return Err(e),
+        };
+        let mut next = Carried::default();
+        if let InstantOutcome::Held(split) = &outcome {
+            let (d, phi) = (to_world(&split.displacement), to_world(&split.rotation));
+            next.deviation = Vector6::new(d.x, d.y, d.z, phi.x, phi.y, phi.z);
+            let env = scene.environment.len();
+            for (k, (c, f)) in contacts.iter().zip(&split.contacts).enumerate() {
+                let stretch = to_world(&f.stretch);
+                if k < env {
+                    let slid = matches!(c.role, Role::Table { sliding: Some(_) });
+                    next.table.insert(key(&c.point), (stretch, f.normal, slid));
+                } else {
+                    next.fingers.insert(k - env, (c.point, stretch, f.normal));
+                }
+            }
+        }
+        out.push(check_step(
+            step, &scene, &contacts, &outcome, radius, limits,
+        ));
+        carried = next;
+        previous_pose = Some(pose);
+    }
+    Ok(out)
+}
