@@ -823,3 +823,31 @@ fn generated_grids_stay_bounded_on_fine_meshes() {
         );
     }
 }
+
+/// A tumble over an edge whose rolling angle is a fraction of a degree (a 2,000-sided cylinder's
+/// sides, 0.18 degrees) lands on the face across that edge, in both directions: the turning axis's
+/// sign is chosen by comparing both, not by a threshold that both signs pass.
+#[test]
+fn tiny_tumbles_land_on_the_face_across_the_edge() {
+    let o = object("cylinder_2000.obj", Some(MassSpec::Mass(1.0)));
+    let side = (0..o.hull.faces.len())
+        .find(|&f| o.hull.faces[f].normal.z.abs() < 1e-9)
+        .unwrap();
+    let from = Placement::resting(&o, side, 0.3, [0.1, -0.2]);
+    let mut landed = 0;
+    for (i, e) in o.hull.edges.iter().enumerate() {
+        if !e.faces.contains(&side) {
+            continue;
+        }
+        let to = if e.faces[0] == side {
+            e.faces[1]
+        } else {
+            e.faces[0]
+        };
+        let (_, end) = tumble(&o, &from, i, 3).unwrap();
+        let down = end.pose.rotation * o.hull.faces[to].normal;
+        assert!(down.z < -1.0 + 1e-12, "edge {i}: face {to} points {down:?}");
+        landed += 1;
+    }
+    assert_eq!(landed, 4);
+}

@@ -171,9 +171,20 @@ fn roll_axis(
     let axis = Unit::new_normalize(pb - pa);
     // Orient the axis so that a positive rotation brings face `to` down.
     let n_to = pose.rotation * object.hull.faces[to].normal;
-    let test = nalgebra::UnitQuaternion::from_axis_angle(&axis, e.rolling_angle) * n_to;
-    let axis = if test.z < -0.999 { axis } else { -axis };
-    Ok((pa, axis, to))
+    Ok((pa, downward(axis, e.rolling_angle, &n_to), to))
+}
+
+/// `axis` or its opposite: the one whose rotation by `angle` turns the (world) normal `n` closer to
+/// straight down. Compared, not thresholded: with a rolling angle of a fraction of a degree (a
+/// finely tessellated cylinder) both signs end within any fixed tolerance of down.
+fn downward(axis: Unit<Vector3<f64>>, angle: f64, n: &Vector3<f64>) -> Unit<Vector3<f64>> {
+    let z = |a: &Unit<Vector3<f64>>| (nalgebra::UnitQuaternion::from_axis_angle(a, angle) * n).z;
+    let flipped = -axis;
+    if z(&axis) <= z(&flipped) {
+        axis
+    } else {
+        flipped
+    }
 }
 
 fn edge_instants(
@@ -283,8 +294,7 @@ pub fn tilt_down(
     let axis = Unit::new_normalize(pb - pa);
     // Rotating back: the axis sign that brings face `face` down.
     let n_face = from.pose.rotation * object.hull.faces[face].normal;
-    let test = nalgebra::UnitQuaternion::from_axis_angle(&axis, tilt) * n_face;
-    let axis = if test.z < -0.999 { axis } else { -axis };
+    let axis = downward(axis, tilt, &n_face);
     let n = substeps.max(1);
     let angles: Vec<f64> = (0..=n).map(|k| tilt * k as f64 / n as f64).collect();
     let mut instants = edge_instants(object, &from.pose, edge, &pa, &axis, &angles);
