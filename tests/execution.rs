@@ -186,7 +186,8 @@ fn a_slide_loads_the_pushing_position_finger_with_the_friction() {
     );
     assert!(on_table > 0.95 * G && on_table < G, "{on_table}");
     for k in &s.contacts[..4] {
-        assert!((k.friction_use(0.2) - 1.0).abs() < 1e-6 && k.slip.x > 0.0);
+        // Kinetic friction against the planned direction.
+        assert!((k.friction_use(0.2) - 1.0).abs() < 1e-6 && k.tangential.x < 0.0);
     }
     assert_balanced(&c, &load, &s);
 }

@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use anyhow::Result;
 use clap::Args;
 use graspless::execution::{Limits, Stiffness, execute};
-use graspless::verify::load_plan;
+use graspless::verify::{load_plan, verify_plan};
 
 use super::Outcome;
 use super::terminal::{self, say};
@@ -42,10 +42,21 @@ struct StiffnessRecord {
 
 pub(crate) fn run(args: &ExecuteArgs) -> Result<Outcome> {
     let plan = load_plan(&args.plan)?;
-    if plan.steps.is_empty() {
+    // Only a plan that verifies is executed: the model takes its poses, modes and forces as given.
+    let problems = verify_plan(&plan);
+    if !problems.is_empty() {
+        for p in &problems {
+            say!(
+                "{}: {}",
+                terminal::shown(args.plan.display()),
+                terminal::shown(p)
+            );
+        }
         say!(
-            "{}: a no_plan plan has no steps to execute",
-            terminal::shown(args.plan.display())
+            "{}: does not verify ({} problem{}), so it is not executed",
+            terminal::shown(args.plan.display()),
+            problems.len(),
+            if problems.len() == 1 { "" } else { "s" }
         );
         return Ok(Outcome::Negative);
     }
@@ -92,15 +103,25 @@ pub(crate) fn run(args: &ExecuteArgs) -> Result<Outcome> {
                 Some(false) => "NO",
                 None => "-",
             };
+            let stick = c.stick_use.map_or("-".to_string(), |u| {
+                if u < 100.0 {
+                    format!("{u:.2}")
+                } else {
+                    format!("{u:.1e}")
+                }
+            });
+            let deviation = match (c.deviation_m, c.deviation_deg) {
+                (Some(m), Some(d)) => format!("{:.3} mm {d:.2}°", 1e3 * m),
+                _ => "-".to_string(),
+            };
             writeln!(
                 out,
-                "  {:>4}  {:<8}  {:>9.2}  {:<23}  {:>6.3} mm {:>4.2}°  {}",
+                "  {:>4}  {:<8}  {:>9}  {:<23}  {:>15}  {}",
                 s.index,
                 verdict,
-                c.stick_use.min(99.99),
+                stick,
                 fingers.join(" "),
-                1e3 * c.deviation_m,
-                c.deviation_deg,
+                deviation,
                 terminal::shown(c.problems.join("; "))
             )?;
         }

@@ -22,6 +22,10 @@ use terminal::say;
 /// Exit codes, listed in every `--help`.
 const EXIT_CODES: &str = "Exit codes: 0 success (stable, plan found, verified), 1 not stable / no plan / \
                           verification failed, 2 bad input or error (one line on stderr).";
+/// `execute`'s own exit codes.
+const EXECUTE_EXIT_CODES: &str = "Exit codes: 0 every step executes in the model, 1 a step does \
+                                  not (or the plan does not verify), 2 bad input or error (one line \
+                                  on stderr).";
 
 /// Finger control modes and plans for graspless manipulation.
 #[derive(Debug, Parser)]
@@ -56,7 +60,7 @@ enum Command {
     Show(show::ShowArgs),
     /// Execute a plan in the compliant model (stiff fingers and table, Coulomb friction): the
     /// forces each step really gets, and whether it executes (exit 1 when a step does not).
-    #[command(after_help = EXIT_CODES)]
+    #[command(after_help = EXECUTE_EXIT_CODES)]
     Execute(execute::ExecuteArgs),
 }
 

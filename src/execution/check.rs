@@ -8,15 +8,13 @@ use crate::plan::Step;
 use crate::states::SupportKind;
 
 /// What a step must keep to count as executable. Defaults: a sticking contact uses at most 90% of
-/// its friction; a sliding one slides within 30 degrees of its planned direction; a force command
+/// its friction; a force command
 /// stays at most 95% of the limit; the object stays within 2% of its size and 3 degrees of the
 /// planned pose; the conditioning of what holds it stays above 1e-9 (else a free axis).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Limits {
     /// Largest friction use `|T| / (mu N)` of a contact planned to stick.
     pub stick_use: f64,
-    /// Smallest cosine between a sliding contact's slip and its planned direction.
-    pub slide_cosine: f64,
     /// Largest commanded force as a fraction of the limit.
     pub force_fraction: f64,
     /// Largest deviation of the centre of mass, as a fraction of the object's radius.
@@ -31,7 +29,6 @@ impl Default for Limits {
     fn default() -> Self {
         Limits {
             stick_use: 0.9,
-            slide_cosine: 30f64.to_radians().cos(),
             force_fraction: 0.95,
             deviation: 0.02,
             angle_deg: 3.0,
@@ -66,13 +63,17 @@ pub struct StepCheck {
     pub problems: Vec<String>,
     /// Realised forces, table contacts first (empty when the object is not held).
     pub forces: Vec<RealisedForce>,
-    /// Largest friction use of the contacts planned to stick.
-    pub stick_use: f64,
-    /// Deviation of the centre of mass from the planned pose (m).
-    pub deviation_m: f64,
-    /// Deviation of the orientation (deg).
-    pub deviation_deg: f64,
+    /// Largest friction use of the contacts planned to stick (at most 1e6; `None` when the model
+    /// has no split for the step).
+    pub stick_use: Option<f64>,
+    /// Deviation of the centre of mass from the planned pose (m; `None` without a split).
+    pub deviation_m: Option<f64>,
+    /// Deviation of the orientation (deg; `None` without a split).
+    pub deviation_deg: Option<f64>,
 }
+
+/// The largest friction use reported: a tangential force on a contact without load.
+pub const MAX_USE: f64 = 1e6;
 
 impl StepCheck {
     /// A step whose model the solver could not answer (`status`: what it said); the state carried
@@ -94,9 +95,9 @@ impl StepCheck {
             executes: None,
             problems: vec!["no admissible mode vector".into()],
             forces: Vec::new(),
-            stick_use: 0.0,
-            deviation_m: 0.0,
-            deviation_deg: 0.0,
+            stick_use: None,
+            deviation_m: None,
+            deviation_deg: None,
         }
     }
 }
@@ -116,9 +117,9 @@ pub fn check_step(
         executes: Some(false),
         problems: Vec::new(),
         forces: Vec::new(),
-        stick_use: 0.0,
-        deviation_m: 0.0,
-        deviation_deg: 0.0,
+        stick_use: None,
+        deviation_m: None,
+        deviation_deg: None,
     };
     let env = scene.environment.len();
     for (i, f) in scene.fingers.iter().enumerate() {
@@ -141,9 +142,10 @@ pub fn check_step(
         }
         InstantOutcome::Held(split) => split,
     };
-    check.deviation_m = split.displacement.norm();
-    check.deviation_deg = split.rotation.norm().to_degrees();
+    check.deviation_m = Some(split.displacement.norm());
+    check.deviation_deg = Some(split.rotation.norm().to_degrees());
     let weight = scene.force_scale();
+    let noise = 1e-9 * weight;
     for (k, (c, f)) in contacts.iter().zip(&split.contacts).enumerate() {
         let (kind, index) = if k < env {
             ("table", k)
@@ -151,42 +153,32 @@ pub fn check_step(
             ("finger", k - env)
         };
         let name = format!("{kind} contact {index}");
-        let used = f.friction_use(c.friction);
+        // Forces below 1e-9 of the force scale are the solver's noise.
+        let used = if f.tangential.norm() <= noise {
+            0.0
+        } else {
+            f.friction_use(c.friction).min(MAX_USE)
+        };
         check.forces.push(RealisedForce {
             kind,
             index,
             normal: f.normal,
             tangential: f.tangential.norm(),
-            friction_use: used.min(1e6),
+            friction_use: used,
         });
-        match c.role {
-            Role::Table {
-                sliding: Some(direction),
-            } => {
-                let slip = f.slip.norm();
-                if slip > 0.0 && f.slip.dot(&direction) < limits.slide_cosine * slip {
-                    check.problems.push(format!(
-                        "{name} slides {:.0} degrees off its planned direction",
-                        (f.slip.dot(&direction) / slip)
-                            .clamp(-1.0, 1.0)
-                            .acos()
-                            .to_degrees()
-                    ));
-                }
-            }
-            _ => {
-                check.stick_use = check.stick_use.max(used);
-                if f.normal > 0.0 && used > limits.stick_use {
-                    check.problems.push(if f.slip.norm() > 0.0 {
-                        format!("{name} slips (friction use {:.2})", used.min(1.0))
-                    } else {
-                        format!(
-                            "{name} uses {:.0}% of its friction (at most {:.0}%)",
-                            100.0 * used,
-                            100.0 * limits.stick_use
-                        )
-                    });
-                }
+        // A contact the plan slides pushes its kinetic friction; every other one must stick.
+        if !matches!(c.role, Role::Table { sliding: Some(_) }) {
+            check.stick_use = Some(check.stick_use.unwrap_or(0.0).max(used));
+            if f.normal > noise && used > limits.stick_use {
+                check.problems.push(if f.slip.norm() > 0.0 {
+                    format!("{name} slips (friction use {:.2})", used.min(1.0))
+                } else {
+                    format!(
+                        "{name} uses {:.0}% of its friction (at most {:.0}%)",
+                        100.0 * used,
+                        100.0 * limits.stick_use
+                    )
+                });
             }
         }
         if k >= env {
@@ -221,11 +213,14 @@ pub fn check_step(
             .problems
             .push("the friction bounds did not settle: the split is uncertain".into());
     }
-    if check.deviation_m > limits.deviation * radius || check.deviation_deg > limits.angle_deg {
+    let (m, deg) = (
+        split.displacement.norm(),
+        split.rotation.norm().to_degrees(),
+    );
+    if m > limits.deviation * radius || deg > limits.angle_deg {
         check.problems.push(format!(
-            "deviates {:.3} mm and {:.2} degrees from the planned pose",
-            1e3 * check.deviation_m,
-            check.deviation_deg
+            "deviates {:.3} mm and {deg:.2} degrees from the planned pose",
+            1e3 * m
         ));
     }
     check.executes = Some(check.problems.is_empty());

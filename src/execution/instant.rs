@@ -9,7 +9,9 @@
 //! spring whose stretch `e` is carried from instant to instant, with Coulomb friction: the spring
 //! force `|T| = k_t |e|` stays within `mu N`, beyond it the contact slips (the stretch stays at the
 //! limit and the slip absorbs the rest, in the direction of the force: maximal dissipation). A
-//! table contact the plan slides is driven along its planned direction far enough to slide.
+//! table contact the plan slides pushes its kinetic friction `mu N` against its planned direction
+//! (fixed within a round of the fixed point below, so a sliding object's turn is resisted only
+//! through the other contacts: see the limitation in `docs/design.md`).
 //!
 //! **Solution.** For given normal forces `N*` in the friction bounds, the equilibrium minimises the
 //! incremental energy `sum k_n p^2 / 2 + sum k_t |e_prev + du_t - s|^2 / 2 + sum mu N* |s| - w . xi`
@@ -87,7 +89,8 @@ pub struct ContactForce {
     /// Tangential stretch after this instant (object frame, m): carried to the next one.
     pub stretch: Vector3<f64>,
     /// Slip during this instant (object frame, m): the material point's motion against the other
-    /// body beyond the stretch, in the direction it moves.
+    /// body beyond the stretch, in the direction it moves (zero for a contact the plan slides:
+    /// its slide is the plan's, not the model's).
     pub slip: Vector3<f64>,
 }
 
@@ -298,26 +301,34 @@ fn solve_bounded(
             cp.rows.push(ConeRow::Le(vec![(p, -1.0)], 0.0));
             p
         });
-        // Tangential: the stretch e = c + B xi - s, with |s| <= tau priced at mu N*.
-        let mut carried = c.carried / delta;
+        // Tangential. A contact the plan slides pushes its kinetic friction against the planned
+        // direction, mu N* (a constant force for this round: its work is a linear term). Any other
+        // contact: the stretch e = c + B xi - s, with |s| <= tau priced at mu N*.
+        let carried = c.carried / delta;
+        let mut offsets = [0.0; 2];
+        let mut s = None;
         if let Role::Table {
             sliding: Some(v), ..
         } = c.role
         {
-            // Far enough along the slide that any spring saturates.
-            carried += v * (10.0 * (1.0 + bound) * c.friction.max(1.0) / scaled(k_t));
-        }
-        let tau = cp.add_variable(c.friction * bound.max(0.0));
-        let s = [cp.add_variable(0.0), cp.add_variable(0.0)];
-        cp.rows.push(ConeRow::SecondOrder(vec![tau, s[0], s[1]]));
-        let mut offsets = [0.0; 2];
-        for (a, t) in [t1, t2].iter().enumerate() {
-            let b = motion_row(t, &r);
-            let prev: f64 = b.iter().zip(previous.iter()).map(|(x, y)| x * y).sum();
-            offsets[a] = carried.dot(t) - prev;
-            let mut row: Vec<(usize, f64)> = b.iter().copied().enumerate().collect();
-            row.push((s[a], -1.0));
-            cp.add_square(&row, -offsets[a], scaled(k_t));
+            let f = -v * (c.friction * bound.max(0.0));
+            for (i, x) in motion_row(&f, &r).iter().enumerate() {
+                cp.q[i] -= x;
+            }
+        } else {
+            let tau = cp.add_variable(c.friction * bound.max(0.0));
+            let slip = [cp.add_variable(0.0), cp.add_variable(0.0)];
+            cp.rows
+                .push(ConeRow::SecondOrder(vec![tau, slip[0], slip[1]]));
+            for (a, t) in [t1, t2].iter().enumerate() {
+                let b = motion_row(t, &r);
+                let prev: f64 = b.iter().zip(previous.iter()).map(|(x, y)| x * y).sum();
+                offsets[a] = carried.dot(t) - prev;
+                let mut row: Vec<(usize, f64)> = b.iter().copied().enumerate().collect();
+                row.push((slip[a], -1.0));
+                cp.add_square(&row, -offsets[a], scaled(k_t));
+            }
+            s = Some(slip);
         }
         slots.push(Slot {
             penetration: p,
@@ -348,10 +359,17 @@ fn solve_bounded(
         .zip(bounds)
         .map(|((c, slot), &bound)| {
             let pushes = slot.penetration.is_some_and(|p| x[p] > 1e-9 * scale);
-            let slip = slot.tangents[0] * x[slot.slip[0]] + slot.tangents[1] * x[slot.slip[1]];
-            let slipping = slip.norm() > 1e-7 * scale;
-            // A slipping contact's force: mu N* against its slip.
-            let friction = slipping.then(|| -slip.normalize() * c.friction * bound.max(0.0));
+            let limit = c.friction * bound.max(0.0);
+            // A slipping contact's force: mu N* against its slip (a sliding one's: against its
+            // planned direction).
+            let friction = match (c.role, slot.slip) {
+                (Role::Table { sliding: Some(v) }, _) => Some(-v * limit),
+                (_, Some([s1, s2])) => {
+                    let slip = slot.tangents[0] * x[s1] + slot.tangents[1] * x[s2];
+                    (slip.norm() > 1e-7 * scale).then(|| -slip.normalize() * limit)
+                }
+                _ => None,
+            };
             (pushes, friction)
         })
         .collect();
@@ -374,7 +392,10 @@ fn solve_bounded(
             free += *t * (slot.offsets[a] + b.dot(&xi));
         }
         let k_t = slot.k_t;
+        let sliding = matches!(c.role, Role::Table { sliding: Some(_) });
         let (e, slip) = match friction {
+            // A planned slide is not integrated: its slip is not reported.
+            Some(f) if sliding => (-f / k_t, Vector3::zeros()),
             Some(f) => (-f / k_t, free + f / k_t),
             None => (free, Vector3::zeros()),
         };
@@ -478,7 +499,9 @@ fn consistent(
             }
             let k_t = slot.k_t;
             let limit = c.friction * bound.max(0.0);
+            let sliding = matches!(c.role, Role::Table { sliding: Some(_) });
             let tangent_ok = match friction {
+                _ if sliding => true,
                 None => k_t * free.norm() <= limit * (1.0 + 1e-9) + tol,
                 // The slip (free stretch less the saturated one) runs against the friction force.
                 Some(f) => (free + f / k_t).dot(f) <= tol,
@@ -492,8 +515,8 @@ fn consistent(
 struct Slot {
     /// The penetration variable (normal springs only).
     penetration: Option<usize>,
-    /// The two slip variables.
-    slip: [usize; 2],
+    /// The two slip variables (none for a contact the plan slides).
+    slip: Option<[usize; 2]>,
     /// Tangent basis.
     tangents: [Vector3<f64>; 2],
     /// The stretch before this instant's deviation, per tangent (scaled units).

@@ -192,10 +192,17 @@ impl Task {
             }
         };
         if candidates.len() > MAX_CANDIDATES {
+            let (field, advice) = match f.candidates {
+                Some(_) => ("fingers.candidates", "give fewer points"),
+                None => (
+                    "fingers.grid",
+                    "use a coarser grid, or give the points as fingers.candidates",
+                ),
+            };
             return Err(Error::invalid(
-                "fingers",
+                field,
                 format!(
-                    "{} candidate points; at most {MAX_CANDIDATES} are supported",
+                    "{} candidate points; at most {MAX_CANDIDATES} are supported ({advice})",
                     candidates.len()
                 ),
             ));

@@ -29,17 +29,30 @@ const HEADER_H: f64 = 92.0;
 const FONT: &str = "DejaVu Sans, Helvetica, Arial, sans-serif";
 /// Later instants drawn as outlines per panel, at most (evenly spread over the motion).
 const MAX_GHOSTS: usize = 12;
+/// A later pose of an object with more hull faces than this is drawn as its outline only, and its
+/// solid pose without the seams between faces (its outline drawn once).
+const MAX_GHOST_FACES: usize = 64;
+/// Panels drawn at most: a plan of more motions shows its first `MAX_PANELS - 1` and its last, and
+/// says so (the viewer shows every step).
+const MAX_PANELS: usize = 60;
 /// Width (px) of one character of the 11 px labels, a little more than DejaVu Sans needs.
 const CHAR_W: f64 = 6.6;
 
 /// The storyboard of `view` as an SVG document.
 pub fn storyboard(view: &View) -> String {
-    let motions = group_motions(&view.steps);
+    let mut motions = group_motions(&view.steps);
+    let all = motions.len();
+    if all > MAX_PANELS {
+        let last = motions[all - 1].clone();
+        motions.truncate(MAX_PANELS - 1);
+        motions.push(last);
+    }
+    let note_h = if all > MAX_PANELS { 24.0 } else { 0.0 };
     // At least two panels wide, so that the title, the legend and a lone panel fit.
     let columns = motions.len().clamp(2, COLUMNS);
     let rows = motions.len().div_ceil(COLUMNS).max(1);
     let width = MARGIN * 2.0 + PANEL_W * columns as f64;
-    let height = HEADER_H + rows as f64 * (DRAW_H + TEXT_H) + MARGIN;
+    let height = HEADER_H + rows as f64 * (DRAW_H + TEXT_H) + MARGIN + note_h;
     let mut svg = String::new();
     let _ = writeln!(
         svg,
@@ -59,6 +72,15 @@ pub fn storyboard(view: &View) -> String {
         let x = MARGIN + (k % COLUMNS) as f64 * PANEL_W;
         let y = HEADER_H + (k / COLUMNS) as f64 * (DRAW_H + TEXT_H);
         panel(&mut svg, view, range.clone(), x, y);
+    }
+    if all > MAX_PANELS {
+        let _ = writeln!(
+            svg,
+            r#"<text x="{MARGIN}" y="{:.0}" fill="{}">{all} motions: the first {} and the last are drawn; the viewer (-o plan.html) shows every step.</text>"#,
+            height - MARGIN,
+            FAIL.hex(),
+            MAX_PANELS - 1
+        );
     }
     svg.push_str("</svg>\n");
     svg
@@ -381,6 +403,21 @@ fn faces(
     dashed: bool,
 ) {
     let light = Vector3::new(0.3, -0.5, 0.8).normalize();
+    if !solid && view.faces.len() > MAX_GHOST_FACES {
+        // A finely tessellated object's later poses: its outline only.
+        let screen = outline(world.iter().map(|p| proj.screen(p)).collect());
+        let _ = writeln!(
+            svg,
+            r##"<path d="{}" fill="none" stroke="#55606e" stroke-opacity="{opacity}" stroke-width="1"{}/>"##,
+            path(&screen, true),
+            if dashed {
+                r#" stroke-dasharray="4 3""#
+            } else {
+                ""
+            }
+        );
+        return;
+    }
     let mut visible = visible_faces(&view.faces, proj, world);
     if !solid {
         for (_, _, screen) in &visible {
@@ -423,6 +460,7 @@ fn faces(
         triangle(svg, &view.concave[*k], n);
     }
     let partial = |i: usize| view.material.get(i).is_some_and(Option::is_some);
+    let fine = view.faces.len() > MAX_GHOST_FACES;
     visible.sort_by_key(|&(i, _, _)| !partial(i));
     for (i, n, screen) in &visible {
         let d = path(screen, true);
@@ -434,6 +472,13 @@ fn faces(
             for t in view.material[*i].iter().flatten() {
                 triangle(svg, t, n);
             }
+        } else if fine {
+            // Many thin faces: seams hidden (the outline is drawn once below).
+            let fill = face_fill(n, &light);
+            let _ = writeln!(
+                svg,
+                r##"<path d="{d}" fill="{fill}" stroke="{fill}" stroke-width="0.6" stroke-linejoin="round"/>"##
+            );
         } else {
             let _ = writeln!(
                 svg,
@@ -442,6 +487,41 @@ fn faces(
             );
         }
     }
+    if fine {
+        let screen = outline(world.iter().map(|p| proj.screen(p)).collect());
+        let _ = writeln!(
+            svg,
+            r##"<path d="{}" fill="none" stroke="#1d2733" stroke-width="1.2" stroke-linejoin="round"/>"##,
+            path(&screen, true)
+        );
+    }
+}
+
+/// Convex hull of screen points (monotone chain), counter-clockwise in (x, y): the outline of a
+/// convex object's projection.
+fn outline(mut p: Vec<(f64, f64)>) -> Vec<(f64, f64)> {
+    p.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)));
+    let cross = |o: (f64, f64), a: (f64, f64), b: (f64, f64)| {
+        (a.0 - o.0) * (b.1 - o.1) - (a.1 - o.1) * (b.0 - o.0)
+    };
+    let mut lower: Vec<(f64, f64)> = Vec::new();
+    for &q in &p {
+        while lower.len() >= 2 && cross(lower[lower.len() - 2], lower[lower.len() - 1], q) <= 0.0 {
+            lower.pop();
+        }
+        lower.push(q);
+    }
+    let mut upper: Vec<(f64, f64)> = Vec::new();
+    for &q in p.iter().rev() {
+        while upper.len() >= 2 && cross(upper[upper.len() - 2], upper[upper.len() - 1], q) <= 0.0 {
+            upper.pop();
+        }
+        upper.push(q);
+    }
+    lower.pop();
+    upper.pop();
+    lower.extend(upper);
+    lower
 }
 
 /// The shaded fill of a face with outward normal `n` (world) under `light`.
@@ -814,36 +894,6 @@ mod tests {
             / 2.0
     }
 
-    /// Convex hull of points (monotone chain), counter-clockwise in (x, y).
-    fn hull(mut p: Vec<(f64, f64)>) -> Vec<(f64, f64)> {
-        p.sort_by(|a, b| a.partial_cmp(b).unwrap());
-        let cross = |o: (f64, f64), a: (f64, f64), b: (f64, f64)| {
-            (a.0 - o.0) * (b.1 - o.1) - (a.1 - o.1) * (b.0 - o.0)
-        };
-        let mut lower: Vec<(f64, f64)> = Vec::new();
-        for &q in &p {
-            while lower.len() >= 2
-                && cross(lower[lower.len() - 2], lower[lower.len() - 1], q) <= 0.0
-            {
-                lower.pop();
-            }
-            lower.push(q);
-        }
-        let mut upper: Vec<(f64, f64)> = Vec::new();
-        for &q in p.iter().rev() {
-            while upper.len() >= 2
-                && cross(upper[upper.len() - 2], upper[upper.len() - 1], q) <= 0.0
-            {
-                upper.pop();
-            }
-            upper.push(q);
-        }
-        lower.pop();
-        upper.pop();
-        lower.extend(upper);
-        lower
-    }
-
     /// Hidden-face removal is exact: in any orientation the visible faces of a convex object (a box
     /// and a triangular prism, 200 random rotations each) tile its projected outline, so their areas
     /// add up to the outline's area (an overlap or a hole would break the sum).
@@ -897,7 +947,9 @@ mod tests {
                 let visible = visible_faces(&faces, &proj, &world);
                 // Screen y points down, so counter-clockwise faces have negative signed area.
                 let sum: f64 = visible.iter().map(|(_, _, p)| -area(p)).sum();
-                let outline = area(&hull(world.iter().map(|p| proj.screen(p)).collect()));
+                let outline = area(&super::outline(
+                    world.iter().map(|p| proj.screen(p)).collect(),
+                ));
                 assert!(
                     visible.iter().all(|(_, _, p)| area(p) < 1e-9),
                     "a visible face is drawn back to front"
