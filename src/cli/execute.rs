@@ -122,7 +122,14 @@ pub(crate) fn run(args: &ExecuteArgs) -> Result<Outcome> {
                 stick,
                 fingers.join(" "),
                 deviation,
-                terminal::shown(c.problems.join("; "))
+                terminal::shown(
+                    c.problems
+                        .iter()
+                        .cloned()
+                        .chain(c.warnings.iter().map(|w| format!("(warning) {w}")))
+                        .collect::<Vec<_>>()
+                        .join("; ")
+                )
             )?;
         }
         let failing = checks.iter().filter(|c| c.executes != Some(true)).count();

@@ -7,15 +7,18 @@ use crate::mechanics::Scene;
 use crate::plan::Step;
 use crate::states::SupportKind;
 
-/// What a step must keep to count as executable. Defaults: a sticking contact uses at most 90% of
-/// its friction; a force command
-/// stays at most 95% of the limit; the object stays within 2% of its size and 3 degrees of the
-/// planned pose; the conditioning of what holds it stays above 1e-9 (else a free axis).
+/// What a step must keep to count as executable. Defaults: a contact planned to stick slips at most
+/// 2 mm in the step (as the physics replay's fingers may); the object stays within 2% of its size
+/// and 3 degrees of the planned pose; the conditioning of what holds it stays above 1e-9 (else a
+/// free axis). Warned of, without failing the step: friction use above 90% on a contact planned to
+/// stick, force commands above 95% of the limit.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Limits {
-    /// Largest friction use `|T| / (mu N)` of a contact planned to stick.
+    /// Friction use `|T| / (mu N)` of a contact planned to stick above which it is warned of.
     pub stick_use: f64,
-    /// Largest commanded force as a fraction of the limit.
+    /// Slip (m) of a contact planned to stick beyond which the step does not execute.
+    pub slip: f64,
+    /// Commanded force, as a fraction of the limit, above which it is warned of.
     pub force_fraction: f64,
     /// Largest deviation of the centre of mass, as a fraction of the object's radius.
     pub deviation: f64,
@@ -29,6 +32,7 @@ impl Default for Limits {
     fn default() -> Self {
         Limits {
             stick_use: 0.9,
+            slip: 0.002,
             force_fraction: 0.95,
             deviation: 0.02,
             angle_deg: 3.0,
@@ -59,8 +63,12 @@ pub struct StepCheck {
     pub step: usize,
     /// Whether the model says it executes (`None`: the step has no admissible modes).
     pub executes: Option<bool>,
-    /// Every rule it breaks, one line each.
+    /// Every rule it breaks, one line each (the step does not execute).
     pub problems: Vec<String>,
+    /// Margins it does not keep, one line each (it executes, close to a limit): friction use of a
+    /// sticking contact above [`Limits::stick_use`], force commands above
+    /// [`Limits::force_fraction`] of the limit.
+    pub warnings: Vec<String>,
     /// Realised forces, table contacts first (empty when the object is not held).
     pub forces: Vec<RealisedForce>,
     /// Largest friction use of the contacts planned to stick (at most 1e6; `None` when the model
@@ -94,6 +102,7 @@ impl StepCheck {
             step,
             executes: None,
             problems: vec!["no admissible mode vector".into()],
+            warnings: Vec::new(),
             forces: Vec::new(),
             stick_use: None,
             deviation_m: None,
@@ -116,6 +125,7 @@ pub fn check_step(
         step: step.index,
         executes: Some(false),
         problems: Vec::new(),
+        warnings: Vec::new(),
         forces: Vec::new(),
         stick_use: None,
         deviation_m: None,
@@ -126,7 +136,7 @@ pub fn check_step(
         if let Role::Force { commanded } = contacts[env + i].role
             && commanded > limits.force_fraction * f.max_normal_force
         {
-            check.problems.push(format!(
+            check.warnings.push(format!(
                 "finger {i}: force command {commanded:.3} N is {:.0}% of its limit (at most {:.0}%)",
                 100.0 * commanded / f.max_normal_force,
                 100.0 * limits.force_fraction
@@ -169,16 +179,19 @@ pub fn check_step(
         // A contact the plan slides pushes its kinetic friction; every other one must stick.
         if !matches!(c.role, Role::Table { sliding: Some(_) }) {
             check.stick_use = Some(check.stick_use.unwrap_or(0.0).max(used));
-            if f.normal > noise && used > limits.stick_use {
-                check.problems.push(if f.slip.norm() > 0.0 {
-                    format!("{name} slips (friction use {:.2})", used.min(1.0))
-                } else {
-                    format!(
-                        "{name} uses {:.0}% of its friction (at most {:.0}%)",
-                        100.0 * used,
-                        100.0 * limits.stick_use
-                    )
-                });
+            let slip = f.slip.norm();
+            if f.normal > noise && slip > limits.slip {
+                check.problems.push(format!(
+                    "{name} slips {:.3} mm (at most {:.3} mm)",
+                    1e3 * slip,
+                    1e3 * limits.slip
+                ));
+            } else if f.normal > noise && used > limits.stick_use {
+                check.warnings.push(format!(
+                    "{name} uses {:.0}% of its friction (margin: at most {:.0}%)",
+                    100.0 * used.min(1.0),
+                    100.0 * limits.stick_use
+                ));
             }
         }
         if k >= env {
@@ -202,15 +215,20 @@ pub fn check_step(
             .problems
             .push("free axis: no stiffness resists some motion of the object".into());
     }
-    if split.residual > 1e-6 {
+    if split.residual > 1e-3 {
         check.problems.push(format!(
+            "the split balances only to {:.0e} of the force scale: unresolved",
+            split.residual
+        ));
+    } else if split.residual > 1e-6 {
+        check.warnings.push(format!(
             "the split balances only to {:.0e} of the force scale: uncertain",
             split.residual
         ));
     }
     if !split.converged {
         check
-            .problems
+            .warnings
             .push("the friction bounds did not settle: the split is uncertain".into());
     }
     let (m, deg) = (

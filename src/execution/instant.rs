@@ -191,7 +191,7 @@ pub fn solve_instant(
         lost = found.is_none();
         let Some(found) = found else {
             match &last {
-                None => return Ok(InstantOutcome::NotHeld),
+                None => return Ok(active_set_or_not_held(contacts, load, previous, stiffness)),
                 Some((good, _)) => {
                     for (b, g) in bounds.iter_mut().zip(good) {
                         *b = 0.5 * (*b + g);
@@ -221,15 +221,50 @@ pub fn solve_instant(
             *b += relax * (n - *b);
         }
     }
-    // Not settled: the last equilibrium found, marked so, unless the last rounds held nothing.
+    // Not settled: the last equilibrium found, marked so, unless the last rounds held nothing or
+    // it breaks Coulomb's law against its own normal forces by more than 1% (then no equilibrium
+    // the friction can hold was found).
+    let coulomb = |split: &Split| {
+        contacts
+            .iter()
+            .zip(&split.contacts)
+            .all(|(c, f)| f.tangential.norm() <= 1.01 * c.friction * f.normal + 1e-9 * w)
+    };
     Ok(match last {
-        Some((_, split)) if !lost => InstantOutcome::Held(Split {
+        Some((_, split)) if !lost && coulomb(&split) => InstantOutcome::Held(Split {
             rounds: MAX_ROUNDS,
             converged: false,
             ..split
         }),
-        _ => InstantOutcome::NotHeld,
+        _ => active_set_or_not_held(contacts, load, previous, stiffness),
     })
+}
+
+/// What the active-set solve ([`super::active_set`]) finds when the convex rounds hold nothing:
+/// its split, when it lies within the small-displacement model; else not held.
+fn active_set_or_not_held(
+    contacts: &[ElasticContact],
+    load: &Load,
+    previous: &Vector6<f64>,
+    stiffness: &Stiffness,
+) -> InstantOutcome {
+    match super::active_set::solve(contacts, load, previous, stiffness) {
+        Some((d, phi, forces))
+            if d.norm() <= MAX_DEVIATION * load.length && phi.norm() <= MAX_DEVIATION =>
+        {
+            let (residual, conditioning) = assess(contacts, load, &forces, stiffness);
+            InstantOutcome::Held(Split {
+                displacement: d,
+                rotation: phi,
+                contacts: forces,
+                rounds: 0,
+                converged: true,
+                residual,
+                conditioning,
+            })
+        }
+        _ => InstantOutcome::NotHeld,
+    }
 }
 
 /// Row of `a . u(xi)` over the six deviation variables (scaled units: `r` in radii).
@@ -377,7 +412,6 @@ fn solve_bounded(
         .filter(|xi| consistent(contacts, &slots, &states, xi, bounds))
         .unwrap_or(ipm);
     let mut forces = Vec::with_capacity(contacts.len());
-    let mut hessian = Matrix6::<f64>::zeros();
     for ((c, slot), (_, friction)) in contacts.iter().zip(&slots).zip(&states) {
         let n_row = Vector6::from_row_slice(&motion_row(&c.normal, &slot.r));
         let normal = match (c.role, slot.k_n) {
@@ -399,16 +433,6 @@ fn solve_bounded(
             Some(f) => (-f / k_t, free + f / k_t),
             None => (free, Vector3::zeros()),
         };
-        // What resists a deviation geometrically: the springs of every loaded contact.
-        if normal > 0.0 {
-            if let Some(k) = slot.k_n {
-                hessian += n_row * n_row.transpose() * k;
-            }
-            for t in &slot.tangents {
-                let v = Vector6::from_row_slice(&motion_row(t, &slot.r));
-                hessian += v * v.transpose() * k_t;
-            }
-        }
         forces.push(ContactForce {
             normal,
             tangential: -e * k_t * w,
@@ -416,32 +440,57 @@ fn solve_bounded(
             slip: slip * delta,
         });
     }
-    let mut balance = Vector6::from_column_slice(&[
-        load.force.x,
-        load.force.y,
-        load.force.z,
-        load.moment.x / l,
-        load.moment.y / l,
-        load.moment.z / l,
-    ]);
-    for (c, f) in contacts.iter().zip(&forces) {
-        let push = c.normal * f.normal + f.tangential;
-        let m = c.point.cross(&push) / l;
-        balance += Vector6::new(push.x, push.y, push.z, m.x, m.y, m.z);
-    }
-    let eig = hessian.symmetric_eigenvalues();
-    let (lo, hi) = eig.iter().fold((f64::INFINITY, 0.0f64), |(lo, hi), &v| {
-        (lo.min(v), hi.max(v))
-    });
+    let (residual, conditioning) = assess(contacts, load, &forces, stiffness);
     Ok(Some(Split {
         displacement: Vector3::new(xi[0], xi[1], xi[2]) * delta,
         rotation: Vector3::new(xi[3], xi[4], xi[5]) * (delta / l),
         contacts: forces,
         rounds: 0,
         converged: false,
-        residual: balance.amax() / w,
-        conditioning: if hi > 0.0 { (lo / hi).max(0.0) } else { 0.0 },
+        residual,
+        conditioning,
     }))
+}
+
+/// The balance residual of `forces` under `load` (largest component over the force scale, moments
+/// over the force scale times the radius) and the conditioning of the stiffness of the loaded
+/// contacts (smallest over largest eigenvalue of the sum of their normal and tangential springs).
+fn assess(
+    contacts: &[ElasticContact],
+    load: &Load,
+    forces: &[ContactForce],
+    stiffness: &Stiffness,
+) -> (f64, f64) {
+    let l = load.length;
+    let wrench = |f: &Vector3<f64>, at: &Vector3<f64>| {
+        let m = at.cross(f) / l;
+        Vector6::new(f.x, f.y, f.z, m.x, m.y, m.z)
+    };
+    let mut balance = wrench(&load.force, &Vector3::zeros());
+    balance += Vector6::new(0.0, 0.0, 0.0, load.moment.x, load.moment.y, load.moment.z) / l;
+    let mut hessian = Matrix6::<f64>::zeros();
+    for (c, f) in contacts.iter().zip(forces) {
+        balance += wrench(&(c.normal * f.normal + f.tangential), &c.point);
+        if f.normal > 0.0 {
+            let r = c.point / l;
+            let (k_n, k_t) = match c.role {
+                Role::Table { .. } => (stiffness.table_normal, stiffness.table_tangential),
+                Role::Position => (stiffness.position_normal, stiffness.position_tangential),
+                Role::Force { .. } => (0.0, stiffness.force_tangential),
+            };
+            let (t1, t2) = tangent_basis(&c.normal);
+            for (a, k) in [(c.normal, k_n), (t1, k_t), (t2, k_t)] {
+                let v = Vector6::from_row_slice(&motion_row(&a, &r));
+                hessian += v * v.transpose() * k;
+            }
+        }
+    }
+    let eig = hessian.symmetric_eigenvalues();
+    let (lo, hi) = eig.iter().fold((f64::INFINITY, 0.0f64), |(lo, hi), &v| {
+        (lo.min(v), hi.max(v))
+    });
+    let conditioning = if hi > 0.0 { (lo / hi).max(0.0) } else { 0.0 };
+    (balance.amax() / load.force_scale, conditioning)
 }
 
 /// The deviation that minimises the energy for a fixed active set: `states[i]` says whether

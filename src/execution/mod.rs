@@ -7,6 +7,7 @@
 //! check ([`check`]) are built; the planner and `run` do not use the check yet, and plan files do
 //! not store it.
 
+pub mod active_set;
 pub mod along;
 pub mod check;
 pub mod instant;

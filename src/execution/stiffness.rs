@@ -4,8 +4,9 @@ use crate::error::{Error, Result};
 
 /// Contact stiffnesses (N/m) of the compliant model, per contact point. Defaults: a stiff table
 /// (1e6 N/m normal and tangential, a hard surface), position fingers as servos of 1e5 N/m along
-/// and across their normal, force fingers with a passive tangential stiffness of 1e3 N/m (a
-/// force-controlled fingertip gives way sideways).
+/// and across their normal, force fingers with 1e5 N/m across it (a force-controlled fingertip
+/// still holds its point sideways, as the physics replay's do; with 1e3 N/m the model loses most
+/// slides whose fingers press from above).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Stiffness {
     /// Normal stiffness of each table contact (N/m).
@@ -27,7 +28,7 @@ impl Default for Stiffness {
             table_tangential: 1e6,
             position_normal: 1e5,
             position_tangential: 1e5,
-            force_tangential: 1e3,
+            force_tangential: 1e5,
         }
     }
 }
