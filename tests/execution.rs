@@ -341,3 +341,25 @@ fn the_execute_command_reports_every_step() {
     assert_eq!(o.status.code(), Some(2));
     assert_eq!(String::from_utf8_lossy(&o.stderr).lines().count(), 1);
 }
+
+/// The active-set solve (used where the convex rounds hold nothing) gives the lever rule on four
+/// sticking supports, as the convex solve does. (Its sliding path is not covered here: a pushed
+/// sliding box leaves a sideways drift with a turn free in this model, and the pinched variant was
+/// not made to work in time.)
+#[test]
+fn the_active_set_solve_agrees_on_the_lever_rule() {
+    use graspless::execution::active_set;
+    let load = weight(2.0);
+    let c: Vec<ElasticContact> = [(-1.5, -1.0), (0.5, -1.0), (0.5, 1.0), (-1.5, 1.0)]
+        .iter()
+        .map(|&(x, y)| table(x, y, -0.5, 0.5))
+        .collect();
+    let (d, _, forces) =
+        active_set::solve(&c, &load, &Vector6::zeros(), &Stiffness::default()).unwrap();
+    for (k, x) in forces.iter().zip([-1.5, 0.5, 0.5, -1.5]) {
+        let expect = 2.0 * G * if x > 0.0 { 3.0 / 8.0 } else { 1.0 / 8.0 };
+        assert!((k.normal - expect).abs() < 1e-9, "{} vs {expect}", k.normal);
+        assert!(k.tangential.norm() < 1e-9);
+    }
+    assert!(d.z < 0.0);
+}
