@@ -9,18 +9,14 @@
 
 use nalgebra::{Matrix6, Vector3, Vector6};
 
-use super::instant::{ContactForce, ElasticContact, Load, Role};
+use super::instant::{
+    ContactForce, ElasticContact, Load, Role, motion_row as row, scaled_deviation,
+};
 use super::stiffness::Stiffness;
 use crate::mechanics::tangent_basis;
 
 /// Most active-set iterations.
 const MAX_ITERATIONS: usize = 40;
-
-/// Row of `a . u(xi)` over the six deviation variables (`r` in radii).
-fn row(a: &Vector3<f64>, r: &Vector3<f64>) -> Vector6<f64> {
-    let m = r.cross(a);
-    Vector6::new(a.x, a.y, a.z, m.x, m.y, m.z)
-}
 
 /// The deviation `(d, phi)` (m, rad; object frame) and the contact forces of a consistent active
 /// set, or `None` when none is found within the iterations or its balance is singular.
@@ -32,14 +28,9 @@ pub fn solve(
     stiffness: &Stiffness,
 ) -> Option<(Vector3<f64>, Vector3<f64>, Vec<ContactForce>)> {
     let (l, w) = (load.length, load.force_scale);
-    let k_max = stiffness.named().iter().map(|n| n.1).fold(0.0, f64::max);
+    let k_max = stiffness.largest();
     let delta = w / k_max;
-    let prev = Vector6::from_iterator(
-        previous
-            .iter()
-            .enumerate()
-            .map(|(i, v)| if i < 3 { v / delta } else { v * l / delta }),
-    );
+    let prev = scaled_deviation(previous, l, delta);
     struct Geometry {
         n: Vector6<f64>,
         t: [Vector6<f64>; 2],
@@ -59,14 +50,7 @@ pub fn solve(
                 carried.dot(&t1) - t[0].dot(&prev),
                 carried.dot(&t2) - t[1].dot(&prev),
             ];
-            let (k_n, k_t) = match c.role {
-                Role::Table { .. } => (Some(stiffness.table_normal), stiffness.table_tangential),
-                Role::Position => (
-                    Some(stiffness.position_normal),
-                    stiffness.position_tangential,
-                ),
-                Role::Force { .. } => (None, stiffness.force_tangential),
-            };
+            let (k_n, k_t) = stiffness.of(&c.role);
             Geometry {
                 n: row(&c.normal, &r),
                 t,

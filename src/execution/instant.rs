@@ -267,10 +267,20 @@ fn active_set_or_not_held(
     }
 }
 
-/// Row of `a . u(xi)` over the six deviation variables (scaled units: `r` in radii).
-fn motion_row(a: &Vector3<f64>, r: &Vector3<f64>) -> [f64; 6] {
+/// Row of `a . u(xi)` over the six deviation variables (scaled units: `r` in radii); also the
+/// wrench, in the same units, of a unit force along `a` at `r`.
+pub(super) fn motion_row(a: &Vector3<f64>, r: &Vector3<f64>) -> Vector6<f64> {
     let m = r.cross(a);
-    [a.x, a.y, a.z, m.x, m.y, m.z]
+    Vector6::new(a.x, a.y, a.z, m.x, m.y, m.z)
+}
+
+/// A deviation `(d, phi)` (m, rad) in the solver's units: `d / delta` and `phi L / delta`.
+pub(super) fn scaled_deviation(v: &Vector6<f64>, length: f64, delta: f64) -> Vector6<f64> {
+    Vector6::from_iterator(
+        v.iter()
+            .enumerate()
+            .map(|(i, x)| if i < 3 { x / delta } else { x * length / delta }),
+    )
 }
 
 /// The equilibrium for fixed friction bounds `bounds` (normal forces in units of the force
@@ -287,7 +297,7 @@ fn solve_bounded(
     // scaled stiffness is at most 1 and the solver's tolerances bite on the deflections), rotations
     // in delta / L.
     let (l, w) = (load.length, load.force_scale);
-    let k_max = stiffness.named().iter().map(|n| n.1).fold(0.0, f64::max);
+    let k_max = stiffness.largest();
     let delta = w / k_max;
     let scaled = |k: f64| k / k_max;
     let mut cp = ConeProgram::new(6);
@@ -298,12 +308,7 @@ fn solve_bounded(
         linear[i] -= load.force[i] / w;
         linear[3 + i] -= load.moment[i] / (w * l);
     }
-    let previous = Vector6::from_iterator(
-        previous
-            .iter()
-            .enumerate()
-            .map(|(i, v)| if i < 3 { v / delta } else { v * l / delta }),
-    );
+    let previous = scaled_deviation(previous, l, delta);
     let mut slots = Vec::with_capacity(contacts.len());
     for (c, &bound) in contacts.iter().zip(bounds) {
         let r = c.point / l;
@@ -311,19 +316,12 @@ fn solve_bounded(
         let (t1, t2) = tangent_basis(&n);
         let normal_row = motion_row(&n, &r);
         // Normal: a spring (penetration p >= -n.u, p >= 0) or the commanded force.
-        let (k_n, k_t) = match c.role {
-            Role::Table { .. } => (Some(stiffness.table_normal), stiffness.table_tangential),
-            Role::Position => (
-                Some(stiffness.position_normal),
-                stiffness.position_tangential,
-            ),
-            Role::Force { commanded } => {
-                for (i, v) in normal_row.iter().enumerate() {
-                    linear[i] -= commanded / w * v;
-                }
-                (None, stiffness.force_tangential)
+        let (k_n, k_t) = stiffness.of(&c.role);
+        if let Role::Force { commanded } = c.role {
+            for (i, v) in normal_row.iter().enumerate() {
+                linear[i] -= commanded / w * v;
             }
-        };
+        }
         let p = k_n.map(|k| {
             let p = cp.add_variable(0.0);
             cp.p.push((p, p, scaled(k)));
@@ -413,7 +411,7 @@ fn solve_bounded(
         .unwrap_or(ipm);
     let mut forces = Vec::with_capacity(contacts.len());
     for ((c, slot), (_, friction)) in contacts.iter().zip(&slots).zip(&states) {
-        let n_row = Vector6::from_row_slice(&motion_row(&c.normal, &slot.r));
+        let n_row = motion_row(&c.normal, &slot.r);
         let normal = match (c.role, slot.k_n) {
             (Role::Force { commanded }, _) => commanded,
             (_, Some(k)) => k * (-n_row.dot(&xi)).max(0.0) * w,
@@ -422,7 +420,7 @@ fn solve_bounded(
         // The stretch before slip, per tangent; a sticking contact keeps all of it.
         let mut free = Vector3::zeros();
         for (a, t) in slot.tangents.iter().enumerate() {
-            let b = Vector6::from_row_slice(&motion_row(t, &slot.r));
+            let b = motion_row(t, &slot.r);
             free += *t * (slot.offsets[a] + b.dot(&xi));
         }
         let k_t = slot.k_t;
@@ -473,14 +471,11 @@ fn assess(
         balance += wrench(&(c.normal * f.normal + f.tangential), &c.point);
         if f.normal > 0.0 {
             let r = c.point / l;
-            let (k_n, k_t) = match c.role {
-                Role::Table { .. } => (stiffness.table_normal, stiffness.table_tangential),
-                Role::Position => (stiffness.position_normal, stiffness.position_tangential),
-                Role::Force { .. } => (0.0, stiffness.force_tangential),
-            };
+            let (k_n, k_t) = stiffness.of(&c.role);
+            let k_n = k_n.unwrap_or(0.0);
             let (t1, t2) = tangent_basis(&c.normal);
             for (a, k) in [(c.normal, k_n), (t1, k_t), (t2, k_t)] {
-                let v = Vector6::from_row_slice(&motion_row(&a, &r));
+                let v = motion_row(&a, &r);
                 hessian += v * v.transpose() * k;
             }
         }
@@ -506,12 +501,12 @@ fn polish(
     let mut g = Vector6::from_column_slice(load);
     for ((c, slot), (pushes, friction)) in contacts.iter().zip(slots).zip(states) {
         if let (true, Some(k)) = (*pushes, slot.k_n) {
-            let v = Vector6::from_row_slice(&motion_row(&c.normal, &slot.r));
+            let v = motion_row(&c.normal, &slot.r);
             h += v * v.transpose() * k;
         }
         let k_t = slot.k_t;
         for (a, t) in slot.tangents.iter().enumerate() {
-            let b = Vector6::from_row_slice(&motion_row(t, &slot.r));
+            let b = motion_row(t, &slot.r);
             match friction {
                 None => {
                     h += b * b.transpose() * k_t;
@@ -537,13 +532,13 @@ fn consistent(
     let tol = 1e-9 * (1.0 + xi.amax());
     contacts.iter().zip(slots).zip(states).zip(bounds).all(
         |(((c, slot), (pushes, friction)), &bound)| {
-            let n_row = Vector6::from_row_slice(&motion_row(&c.normal, &slot.r));
+            let n_row = motion_row(&c.normal, &slot.r);
             let depth = -n_row.dot(xi);
             let normal_ok =
                 slot.k_n.is_none() || if *pushes { depth >= -tol } else { depth <= tol };
             let mut free = Vector3::zeros();
             for (a, t) in slot.tangents.iter().enumerate() {
-                let b = Vector6::from_row_slice(&motion_row(t, &slot.r));
+                let b = motion_row(t, &slot.r);
                 free += *t * (slot.offsets[a] + b.dot(xi));
             }
             let k_t = slot.k_t;

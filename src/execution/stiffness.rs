@@ -1,5 +1,6 @@
 //! Contact stiffnesses of the execution model and their checks.
 
+use super::instant::Role;
 use crate::error::{Error, Result};
 
 /// Contact stiffnesses (N/m) of the compliant model, per contact point. Defaults: a stiff table
@@ -47,6 +48,21 @@ impl Stiffness {
             ("position_tangential", self.position_tangential),
             ("force_tangential", self.force_tangential),
         ]
+    }
+
+    /// The normal stiffness (`None` for a force finger, which pushes its command) and the
+    /// tangential stiffness (N/m) of a contact in `role`.
+    pub fn of(&self, role: &Role) -> (Option<f64>, f64) {
+        match role {
+            Role::Table { .. } => (Some(self.table_normal), self.table_tangential),
+            Role::Position => (Some(self.position_normal), self.position_tangential),
+            Role::Force { .. } => (None, self.force_tangential),
+        }
+    }
+
+    /// The largest of the stiffnesses (N/m): the unit of the model's scaled stiffnesses.
+    pub fn largest(&self) -> f64 {
+        self.named().iter().map(|n| n.1).fold(0.0, f64::max)
     }
 
     /// Errors (naming the field, under `prefix`) when a stiffness is not a positive finite number
