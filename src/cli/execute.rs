@@ -25,19 +25,10 @@ pub(crate) struct ExecuteArgs {
 #[derive(serde::Serialize)]
 struct Report<'a> {
     plan: &'a str,
-    stiffness: StiffnessRecord,
+    stiffness: &'a Stiffness,
     limits: &'a Limits,
     executes: bool,
     steps: &'a [graspless::execution::StepCheck],
-}
-
-#[derive(serde::Serialize)]
-struct StiffnessRecord {
-    table_normal: f64,
-    table_tangential: f64,
-    position_normal: f64,
-    position_tangential: f64,
-    force_tangential: f64,
 }
 
 pub(crate) fn run(args: &ExecuteArgs) -> Result<Outcome> {
@@ -68,13 +59,7 @@ pub(crate) fn run(args: &ExecuteArgs) -> Result<Outcome> {
     if args.json {
         let report = Report {
             plan: &plan.task,
-            stiffness: StiffnessRecord {
-                table_normal: stiffness.table_normal,
-                table_tangential: stiffness.table_tangential,
-                position_normal: stiffness.position_normal,
-                position_tangential: stiffness.position_tangential,
-                force_tangential: stiffness.force_tangential,
-            },
+            stiffness: &stiffness,
             limits: &limits,
             executes,
             steps: &checks,

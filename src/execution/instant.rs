@@ -418,11 +418,7 @@ fn solve_bounded(
             _ => 0.0,
         };
         // The stretch before slip, per tangent; a sticking contact keeps all of it.
-        let mut free = Vector3::zeros();
-        for (a, t) in slot.tangents.iter().enumerate() {
-            let b = motion_row(t, &slot.r);
-            free += *t * (slot.offsets[a] + b.dot(&xi));
-        }
+        let free = slot.free(&xi);
         let k_t = slot.k_t;
         let sliding = matches!(c.role, Role::Table { sliding: Some(_) });
         let (e, slip) = match friction {
@@ -536,11 +532,7 @@ fn consistent(
             let depth = -n_row.dot(xi);
             let normal_ok =
                 slot.k_n.is_none() || if *pushes { depth >= -tol } else { depth <= tol };
-            let mut free = Vector3::zeros();
-            for (a, t) in slot.tangents.iter().enumerate() {
-                let b = motion_row(t, &slot.r);
-                free += *t * (slot.offsets[a] + b.dot(xi));
-            }
+            let free = slot.free(xi);
             let k_t = slot.k_t;
             let limit = c.friction * bound.max(0.0);
             let sliding = matches!(c.role, Role::Table { sliding: Some(_) });
@@ -571,4 +563,15 @@ struct Slot {
     k_t: f64,
     /// The contact point in radii.
     r: Vector3<f64>,
+}
+
+impl Slot {
+    /// The tangential stretch (object frame, scaled) before any slip, at the deviation `xi`.
+    fn free(&self, xi: &Vector6<f64>) -> Vector3<f64> {
+        let mut free = Vector3::zeros();
+        for (a, t) in self.tangents.iter().enumerate() {
+            free += *t * (self.offsets[a] + motion_row(t, &self.r).dot(xi));
+        }
+        free
+    }
 }

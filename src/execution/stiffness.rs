@@ -8,7 +8,7 @@ use crate::error::{Error, Result};
 /// and across their normal, force fingers with 1e5 N/m across it (a force-controlled fingertip
 /// still holds its point sideways, as the physics replay's do; with 1e3 N/m the model loses most
 /// slides whose fingers press from above).
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct Stiffness {
     /// Normal stiffness of each table contact (N/m).
     pub table_normal: f64,
