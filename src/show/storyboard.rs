@@ -403,37 +403,30 @@ fn faces(
     dashed: bool,
 ) {
     let light = Vector3::new(0.3, -0.5, 0.8).normalize();
-    if !solid && view.faces.len() > MAX_GHOST_FACES {
-        // A finely tessellated object's later poses: its outline only.
-        let screen = outline(world.iter().map(|p| proj.screen(p)).collect());
-        let _ = writeln!(
-            svg,
-            r##"<path d="{}" fill="none" stroke="#55606e" stroke-opacity="{opacity}" stroke-width="1"{}/>"##,
-            path(&screen, true),
-            if dashed {
-                r#" stroke-dasharray="4 3""#
-            } else {
-                ""
-            }
-        );
-        return;
-    }
-    let mut visible = visible_faces(&view.faces, proj, world);
+    let fine = view.faces.len() > MAX_GHOST_FACES;
     if !solid {
-        for (_, _, screen) in &visible {
+        // Outlines of the visible faces; of a finely tessellated object, its outline only.
+        let outlines: Vec<ScreenPolygon> = if fine {
+            vec![outline(world.iter().map(|p| proj.screen(p)).collect())]
+        } else {
+            let visible = visible_faces(&view.faces, proj, world);
+            visible.into_iter().map(|(_, _, screen)| screen).collect()
+        };
+        let dash = if dashed {
+            r#" stroke-dasharray="4 3""#
+        } else {
+            ""
+        };
+        for screen in &outlines {
             let _ = writeln!(
                 svg,
-                r##"<path d="{}" fill="none" stroke="#55606e" stroke-opacity="{opacity}" stroke-width="1"{}/>"##,
-                path(screen, true),
-                if dashed {
-                    r#" stroke-dasharray="4 3""#
-                } else {
-                    ""
-                }
+                r##"<path d="{}" fill="none" stroke="#55606e" stroke-opacity="{opacity}" stroke-width="1"{dash}/>"##,
+                path(screen, true)
             );
         }
         return;
     }
+    let mut visible = visible_faces(&view.faces, proj, world);
     // A shaded triangle (object frame) with its seams hidden by a stroke of its own fill.
     let triangle = |svg: &mut String, t: &[[f64; 3]; 3], n: &Vector3<f64>| {
         let fill = face_fill(n, &light);
@@ -460,7 +453,6 @@ fn faces(
         triangle(svg, &view.concave[*k], n);
     }
     let partial = |i: usize| view.material.get(i).is_some_and(Option::is_some);
-    let fine = view.faces.len() > MAX_GHOST_FACES;
     visible.sort_by_key(|&(i, _, _)| !partial(i));
     for (i, n, screen) in &visible {
         let d = path(screen, true);
