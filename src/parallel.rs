@@ -1,33 +1,24 @@
-//! Order-preserving parallel map over the available cores (std threads, no extra crate).
+//! Order-preserving parallel maps on rayon's work-stealing pool (nested maps share its threads).
 
-/// The number of cores to use (read once per call site; the OS query is not free).
+use rayon::prelude::*;
+
+/// The number of threads rayon's pool runs (all cores unless `RAYON_NUM_THREADS` says otherwise).
 pub fn available_threads() -> usize {
-    std::thread::available_parallelism().map_or(1, |n| n.get())
+    rayon::current_num_threads()
 }
 
-/// `items.iter().map(f).collect()`, computed in up to `threads` contiguous chunks in parallel. The
-/// result is in input order and does not depend on `threads`. A panic in `f` is re-raised.
+/// `items.iter().map(f).collect()`, computed in parallel when `threads > 1` (sequentially
+/// otherwise). The result is in input order and does not depend on `threads`. A panic in `f` is
+/// re-raised.
 pub fn map_in_order<T: Sync, R: Send>(
     items: &[T],
     threads: usize,
-    f: impl Fn(&T) -> R + Sync,
+    f: impl Fn(&T) -> R + Sync + Send,
 ) -> Vec<R> {
-    let threads = threads.min(items.len());
-    if threads <= 1 {
+    if threads <= 1 || items.len() <= 1 {
         return items.iter().map(f).collect();
     }
-    let chunk = items.len().div_ceil(threads);
-    let f = &f;
-    std::thread::scope(|s| {
-        let handles: Vec<_> = items
-            .chunks(chunk)
-            .map(|part| s.spawn(move || part.iter().map(f).collect::<Vec<R>>()))
-            .collect();
-        handles
-            .into_iter()
-            .flat_map(|h| h.join().unwrap_or_else(|p| std::panic::resume_unwind(p)))
-            .collect()
-    })
+    items.par_iter().map(f).collect()
 }
 
 #[cfg(test)]

@@ -155,6 +155,17 @@ proptest! {
             same_value(p, q)?;
         }
         prop_assert!(pruned.lp_solves <= all.lp_solves);
+        // Completing the pruned determination gives the exhaustive one exactly, for both
+        // criteria, with no more LPs (the evaluated vectors are not solved again).
+        for criterion in [Criterion::MaxStability, Criterion::MinForce { z_min: 0.5 }] {
+            let opts = DetermineOptions { criterion, ..Default::default() };
+            let exhaustive = DetermineOptions { exhaustive: true, ..opts };
+            let done = a.complete(a.determine(&opts).unwrap(), &opts).unwrap();
+            let all = a.determine(&exhaustive).unwrap();
+            prop_assert_eq!(&done.combinations, &all.combinations);
+            prop_assert_eq!(done.best, all.best);
+            prop_assert!(done.lp_solves <= all.lp_solves);
+        }
     }
 
     /// The lazy direction generation gives the full 76-direction LP's answer.

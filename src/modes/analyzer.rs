@@ -419,45 +419,59 @@ impl Analyzer {
     /// prune with the paper's two monotonicity facts (unless `exhaustive`), and choose by the
     /// criterion. Ties (relative [`TIE_TOLERANCE`]) go to fewer force fingers, then to the earlier
     /// vector in enumeration order.
+    ///
+    /// The vectors with the same number of force fingers do not prune one another, so each such
+    /// level is evaluated in parallel (rayon); the result does not depend on the number of threads.
     pub fn determine(&self, options: &DetermineOptions) -> Result<Determination> {
         let vectors = enumerate_mode_vectors(self.finger_count());
         let mut combinations: Vec<Combination> = Vec::with_capacity(vectors.len());
         let mut solves = 0;
         // Force-finger sets (bit masks) of vectors known to be free of excessive internal force.
         let mut bounded_sets: Vec<u32> = Vec::new();
-        for modes in vectors {
-            if options
-                .deadline
-                .is_some_and(|d| std::time::Instant::now() >= d)
-            {
-                return Err(crate::Error::Deadline);
-            }
-            let mask = force_mask(&modes);
-            let dominated = bounded_sets.iter().any(|&u| u & mask == u && u != mask);
-            if dominated && !options.exhaustive {
-                combinations.push(Combination {
-                    modes,
-                    outcome: Outcome::Pruned,
-                });
-                continue;
-            }
-            // More force fingers than a bounded vector: bounded too (paper fact 2), no LP needed.
-            let evaluation = if dominated {
-                self.solve_criterion(&modes, options.criterion, &mut solves)?
-            } else {
-                self.evaluate_counted(&modes, options.criterion, &mut solves)?
-            };
-            let outcome = match evaluation {
-                Evaluation::ExcessiveInternalForce => Outcome::ExcessiveInternalForce,
-                Evaluation::Infeasible => Outcome::Infeasible,
-                Evaluation::Stable { stability, forces } => {
-                    Outcome::Evaluated { stability, forces }
+        let mut rest = vectors.as_slice();
+        while let Some(first) = rest.first() {
+            let level = rest
+                .iter()
+                .take_while(|v| force_count(v) == force_count(first))
+                .count();
+            let (this, next) = rest.split_at(level);
+            rest = next;
+            // More force fingers than a bounded vector: bounded too (paper fact 2), no
+            // internal-force test needed; without `exhaustive` such a vector cannot do better
+            // (fact 1) and is skipped.
+            let dominated: Vec<bool> = this
+                .iter()
+                .map(|m| {
+                    let mask = force_mask(m);
+                    bounded_sets.iter().any(|&u| u & mask == u && u != mask)
+                })
+                .collect();
+            let work: Vec<(&Vec<Mode>, bool)> = this
+                .iter()
+                .zip(&dominated)
+                .filter(|(_, d)| options.exhaustive || !**d)
+                .map(|(m, d)| (m, *d))
+                .collect();
+            let mut evaluated = crate::parallel::map_in_order(&work, usize::MAX, |(modes, d)| {
+                self.evaluate_vector(modes, *d, options)
+            })
+            .into_iter();
+            for (modes, d) in this.iter().zip(dominated) {
+                let outcome = if options.exhaustive || !d {
+                    let (outcome, n) = evaluated.next().expect("one result per vector")?;
+                    solves += n;
+                    outcome
+                } else {
+                    Outcome::Pruned
+                };
+                if !matches!(outcome, Outcome::ExcessiveInternalForce | Outcome::Pruned) {
+                    bounded_sets.push(force_mask(modes));
                 }
-            };
-            if outcome != Outcome::ExcessiveInternalForce {
-                bounded_sets.push(mask);
+                combinations.push(Combination {
+                    modes: modes.clone(),
+                    outcome,
+                });
             }
-            combinations.push(Combination { modes, outcome });
         }
         let best = choose(&combinations, options.criterion);
         Ok(Determination {
@@ -466,6 +480,61 @@ impl Analyzer {
             lp_solves: solves,
         })
     }
+
+    /// Evaluate the vectors a pruned determination (`determine` without `exhaustive`) skipped: the
+    /// result equals `determine` with `exhaustive` and the same criterion, without solving the
+    /// evaluated vectors' LPs again. The skipped vectors are independent and run in parallel.
+    pub fn complete(
+        &self,
+        pruned: Determination,
+        options: &DetermineOptions,
+    ) -> Result<Determination> {
+        let skipped: Vec<usize> = (0..pruned.combinations.len())
+            .filter(|&i| pruned.combinations[i].outcome == Outcome::Pruned)
+            .collect();
+        let results = crate::parallel::map_in_order(&skipped, usize::MAX, |&i| {
+            self.evaluate_vector(&pruned.combinations[i].modes, true, options)
+        });
+        let mut d = pruned;
+        for (i, r) in skipped.into_iter().zip(results) {
+            let (outcome, n) = r?;
+            d.combinations[i].outcome = outcome;
+            d.lp_solves += n;
+        }
+        d.best = choose(&d.combinations, options.criterion);
+        Ok(d)
+    }
+
+    /// One vector's outcome and LP count; `dominated` vectors skip the internal-force test.
+    fn evaluate_vector(
+        &self,
+        modes: &[Mode],
+        dominated: bool,
+        options: &DetermineOptions,
+    ) -> Result<(Outcome, usize)> {
+        if options
+            .deadline
+            .is_some_and(|d| std::time::Instant::now() >= d)
+        {
+            return Err(crate::Error::Deadline);
+        }
+        let mut solves = 0;
+        let evaluation = if dominated {
+            self.solve_criterion(modes, options.criterion, &mut solves)?
+        } else {
+            self.evaluate_counted(modes, options.criterion, &mut solves)?
+        };
+        let outcome = match evaluation {
+            Evaluation::ExcessiveInternalForce => Outcome::ExcessiveInternalForce,
+            Evaluation::Infeasible => Outcome::Infeasible,
+            Evaluation::Stable { stability, forces } => Outcome::Evaluated { stability, forces },
+        };
+        Ok((outcome, solves))
+    }
+}
+
+fn force_count(modes: &[Mode]) -> usize {
+    modes.iter().filter(|m| **m == Mode::Force).count()
 }
 
 fn force_mask(modes: &[Mode]) -> u32 {

@@ -38,11 +38,13 @@ pub fn certify(
             lp_solves: quick.lp_solves,
         });
     }
-    let d = analyzer.determine(&DetermineOptions {
-        exhaustive: true,
-        deadline,
-        ..Default::default()
-    })?;
+    let d = analyzer.complete(
+        quick,
+        &DetermineOptions {
+            deadline,
+            ..Default::default()
+        },
+    )?;
     let choices = d
         .combinations
         .iter()
@@ -52,6 +54,6 @@ pub fn certify(
     Ok(Certificate {
         choices,
         best,
-        lp_solves: quick.lp_solves + d.lp_solves,
+        lp_solves: d.lp_solves,
     })
 }
