@@ -57,6 +57,11 @@ fn main() {
     // `cargo bench` passes `--bench`; `cargo test --benches` passes nothing and wants a quick run.
     let quick = !std::env::args().any(|a| a == "--bench");
     let reps = if quick { 3 } else { 41 };
+    // One thread: the engine would otherwise evaluate each level of mode vectors in parallel.
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build_global()
+        .expect("the global pool is built once, here");
     println!("mode determination per paper case (median of {reps}, one thread)");
     println!(
         "{:<16} {:>10} {:>7} {:>10} {:>7} {:>8}",
