@@ -53,6 +53,11 @@ fn small_tasks() -> Vec<Task> {
             s.fingers.grid = Some(1);
             s.fingers.max_normal_force = 60.0;
         }),
+        // Only tumbles turn the object: the yaw-route bound without rotations.
+        task("tumble", |s| {
+            s.planner.primitives = vec!["tumble".into(), "slide".into()];
+            s.goal.yaw_deg = Some(0.0);
+        }),
         task("pivot_walk", |s| s.planner.mode_switch_cost = 0.3),
         task("switches_free", |s| s.planner.mode_switch_cost = 0.2),
         task("hex_prism_rotate", |s| {
@@ -291,4 +296,41 @@ fn plans_in_other_units_of_mass_and_force() {
             );
         }
     }
+}
+
+/// Without rotations or pivots only tumbles turn the object: a goal yaw that no tumble route gives
+/// is `infeasible` before any search, and the yaw the message names is one the planner reaches.
+#[test]
+fn a_yaw_only_tumbles_could_give_is_infeasible_and_the_named_one_plans() {
+    let at_yaw = |yaw: f64| {
+        task("prism_roll", move |s| {
+            s.goal.yaw_deg = Some(yaw);
+            s.goal.position = [0.0, 0.0];
+            s.goal.position_tolerance = 1.0;
+        })
+    };
+    let (p, _) = plan(&at_yaw(90.0), &mut |_| {}).unwrap();
+    assert_eq!(p.status, PlanStatus::NoPlan);
+    let why = p.summary.no_plan.expect("a no_plan record");
+    assert_eq!(why.reason, graspless::plan::StopKind::Infeasible);
+    assert!(
+        why.detail.contains("goal yaw 90.0 deg cannot be reached"),
+        "{}",
+        why.detail
+    );
+    assert_eq!(p.summary.expanded, 0, "decided before any search");
+    let named: f64 = why
+        .detail
+        .rsplit("at yaw ")
+        .next()
+        .and_then(|t| t.split(' ').next())
+        .and_then(|t| t.parse().ok())
+        .expect("the reachable yaw is named");
+    let (q, _) = plan(&at_yaw(named), &mut |_| {}).unwrap();
+    assert_eq!(
+        q.status,
+        PlanStatus::Found,
+        "yaw {named} deg is named reachable"
+    );
+    assert!(graspless::verify::verify_with_task(&q, &at_yaw(named)).is_empty());
 }

@@ -103,6 +103,9 @@ fn yaw_offsets(faces: &FaceGraph, goal: usize, to_goal: &[f64]) -> Vec<f64> {
     offsets
 }
 
+/// Two route turns closer than this (rad) are the same turn (sums of a few tumbles' turns).
+const SAME_TURN: f64 = 1e-9;
+
 /// Most labels the yaw-route table keeps per face. A dropped label could be some yaw's cheapest
 /// route, so a table that would need more is not used at all (the bound stays admissible).
 const MAX_YAW_LABELS: usize = 256;
@@ -130,11 +133,16 @@ impl YawRoutes {
         let window = per_radian * std::f64::consts::PI;
         while let Some(Cheapest(c, _, (f, turn))) = heap.pop() {
             let list = &mut labels[f];
-            if c > cheapest[f] + window + 1e-12
-                || list
-                    .iter()
-                    .any(|&(t, c0)| c0 + per_radian * wrap(turn - t).abs() <= c + 1e-12)
-            {
+            // Without a rotating primitive a label is dominated only by one of the same turn.
+            let dominated = |&(t, c0): &(f64, f64)| {
+                let apart = wrap(turn - t).abs();
+                if per_radian.is_finite() {
+                    c0 + per_radian * apart <= c + 1e-12
+                } else {
+                    apart <= SAME_TURN && c0 <= c + 1e-12
+                }
+            };
+            if c > cheapest[f] + window + 1e-12 || list.iter().any(dominated) {
                 continue;
             }
             if list.len() >= MAX_YAW_LABELS {
@@ -156,7 +164,10 @@ impl YawRoutes {
     fn value(&self, face: usize, error: impl Fn(f64) -> f64) -> f64 {
         self.labels[face]
             .iter()
-            .map(|&(turn, c)| c + self.per_radian * error(turn))
+            .map(|&(turn, c)| match error(turn) {
+                e if e > SAME_TURN => c + self.per_radian * e,
+                _ => c,
+            })
             .fold(f64::INFINITY, f64::min)
     }
 }
@@ -297,7 +308,10 @@ impl Heuristic {
         .filter(|(on, _)| *on)
         .map(|(_, w)| *w)
         .fold(f64::INFINITY, f64::min);
-        let yaw_routes = if primitives.tumble && goal.yaw.is_some() && per_radian.is_finite() {
+        // With rotations or pivots, a route's turn can be made up at `per_radian`; without them
+        // (`per_radian` infinite) only tumbles turn the object, and a route must land within the
+        // yaw tolerance by itself.
+        let yaw_routes = if primitives.tumble && goal.yaw.is_some() {
             YawRoutes::new(faces, goal.face, weights.tumble, per_radian)
         } else {
             None
@@ -311,6 +325,17 @@ impl Heuristic {
             without_tumbles: primitives.tumble.then(|| DualBound::new(&rows[1..])),
             to_goal,
         }
+    }
+
+    /// The yaw turns (rad, sorted) of the tumble routes from `face` to the goal face, when the
+    /// task has a goal yaw and tumbles are allowed and the routes' turns are few enough to list
+    /// (at most 256 per face); `None` otherwise.
+    pub fn route_turns(&self, face: usize) -> Option<Vec<f64>> {
+        let routes = self.yaw_routes.as_ref()?;
+        let mut turns: Vec<f64> = routes.labels[face].iter().map(|l| l.0).collect();
+        turns.sort_by(f64::total_cmp);
+        turns.dedup_by(|a, b| (*a - *b).abs() <= SAME_TURN);
+        Some(turns)
     }
 
     /// The least total rolling angle (rad) from `face` to the goal face (infinite: unreachable).

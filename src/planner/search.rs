@@ -423,10 +423,17 @@ impl<'a> Search<'a> {
                 Some(d),
             )));
         }
-        if start.face == goal {
+        // Breadth first over the tumbles some finger set can do, until the goal face is reached.
+        // When only tumbles can turn the object (a goal yaw, no rotations or pivots), every
+        // tumble out of every reachable face is decided instead: which turns the routes to the goal
+        // face give then decides whether the goal yaw can be reached at all.
+        let turns_by_tumbles_only = task.primitives.tumble
+            && task.goal.yaw.is_some()
+            && !task.primitives.rotate
+            && !task.primitives.pivot;
+        if start.face == goal && !turns_by_tumbles_only {
             return Ok(None);
         }
-        // Breadth first over the tumbles some finger set can do, until the goal face is reached.
         let graph = self.lattice.face_graph().clone();
         let mut reached = vec![false; graph.faces()];
         reached[start.face] = true;
@@ -440,7 +447,7 @@ impl<'a> Search<'a> {
         'faces: while let Some(f) = queue.pop_front() {
             for (next, t) in graph.tumbles_out(f) {
                 let edge = t.edge;
-                if reached[next] {
+                if reached[next] && !turns_by_tumbles_only {
                     continue;
                 }
                 let from = ObjectState {
@@ -451,8 +458,11 @@ impl<'a> Search<'a> {
                 let motion = tumble(edge);
                 match self.can_do(&from, &motion)? {
                     Some(true) => {
+                        if reached[next] {
+                            continue;
+                        }
                         reached[next] = true;
-                        if next == goal {
+                        if next == goal && !turns_by_tumbles_only {
                             break 'faces;
                         }
                         queue.push_back(next);
@@ -500,6 +510,32 @@ impl<'a> Search<'a> {
             )));
         }
         self.lattice.use_feasible_faces(&feasible);
+        if turns_by_tumbles_only
+            && complete
+            && let (Some((yaw, tol)), Some(turns)) =
+                (task.goal.yaw, self.lattice.bound().route_turns(start.face))
+            && !turns
+                .iter()
+                .any(|t| wrap(start.yaw + t - yaw).abs() <= tol + 1e-9)
+        {
+            let landing: Vec<String> = turns
+                .iter()
+                .take(12)
+                .map(|t| format!("{:.1}", wrap(start.yaw + t).to_degrees()))
+                .collect();
+            return Ok(Some((
+                format!(
+                    "the goal yaw {:.1} deg cannot be reached: without `rotate` or `pivot` only \
+                     tumbles turn the object, and the tumble routes some finger set can do from \
+                     the start face {} land on the goal face {goal} at yaw {}{} deg only",
+                    yaw.to_degrees(),
+                    start.face,
+                    landing.join(", "),
+                    if turns.len() > 12 { ", ..." } else { "" }
+                ),
+                None,
+            )));
+        }
         Ok(None)
     }
 
