@@ -1046,3 +1046,114 @@ fn fuzz_findings_stay_fixed() {
     }
     assert!(n >= 1);
 }
+
+/// A copy of some of `plans/`'s tasks in a fresh directory (model paths made absolute).
+fn task_dir(name: &str, tasks: &[&str]) -> PathBuf {
+    let root = env!("CARGO_MANIFEST_DIR");
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(name);
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    for t in tasks {
+        let text = std::fs::read_to_string(format!("{root}/plans/{t}.toml")).unwrap();
+        let text = text.replace("\"../models/", &format!("\"{root}/models/"));
+        std::fs::write(dir.join(format!("{t}.toml")), text).unwrap();
+    }
+    dir
+}
+
+#[test]
+fn batches_plan_in_parallel_and_check_against_expected_plans() {
+    let dir = task_dir("batch_tasks", &["slide", "tumble", "yaw_change"]);
+    let out = dir.with_file_name("batch_out");
+    let _ = std::fs::remove_dir_all(&out);
+    let (d, o) = (dir.to_str().unwrap(), out.to_str().unwrap());
+    let p = run(&["plan", d, "--out-dir", o, "--json"]);
+    assert_eq!(p.status.code(), Some(0), "{}", stderr(&p));
+    let summary: serde_json::Value = serde_json::from_slice(&p.stdout).unwrap();
+    let on_disk: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary, on_disk);
+    assert_eq!(summary["found"], 3);
+    // Independent of the summary: every plan written verifies against its task.
+    for t in ["slide", "tumble", "yaw_change"] {
+        let plan = out.join(format!("{t}.plan.json"));
+        let task = dir.join(format!("{t}.toml"));
+        let v = run(&[
+            "verify",
+            plan.to_str().unwrap(),
+            "--task",
+            task.to_str().unwrap(),
+        ]);
+        assert_eq!(v.status.code(), Some(0), "{t}: {}", stderr(&v));
+    }
+    // One job of two takes every second task.
+    let half = dir.with_file_name("batch_half");
+    let _ = std::fs::remove_dir_all(&half);
+    let s = run(&[
+        "plan",
+        d,
+        "--out-dir",
+        half.to_str().unwrap(),
+        "--shard",
+        "2/2",
+    ]);
+    assert_eq!(s.status.code(), Some(0), "{}", stderr(&s));
+    assert!(half.join("tumble.plan.json").exists());
+    assert!(!half.join("slide.plan.json").exists() && !half.join("yaw_change.plan.json").exists());
+
+    // No expected plans yet: exit 1; --bless writes them; then the check passes.
+    let c = run(&["check", d]);
+    assert_eq!(c.status.code(), Some(1), "{}", stderr(&c));
+    assert!(String::from_utf8_lossy(&c.stdout).contains("new"));
+    let b = run(&["check", d, "--bless"]);
+    assert_eq!(b.status.code(), Some(0), "{}", stderr(&b));
+    let c = run(&["check", d, "--json"]);
+    assert_eq!(c.status.code(), Some(0), "{}", stderr(&c));
+    let records: serde_json::Value = serde_json::from_slice(&c.stdout).unwrap();
+    assert_eq!(records["regressed"], 0);
+    assert!(
+        records["records"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .all(|r| r["verdict"] == "same")
+    );
+
+    // A tampered expected plan (a step 1 cm off) is a regression, named per task.
+    let expected = dir.join("tumble.plan.json");
+    let mut plan: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&expected).unwrap()).unwrap();
+    let x = plan["steps"][1]["pose"]["position"][0].as_f64().unwrap();
+    plan["steps"][1]["pose"]["position"][0] = (x + 0.01).into();
+    std::fs::write(&expected, serde_json::to_string_pretty(&plan).unwrap()).unwrap();
+    let c = run(&["check", d]);
+    assert_eq!(c.status.code(), Some(1), "{}", stderr(&c));
+    let err = stderr(&c);
+    assert!(err.contains("tumble: step 1: position"), "{err}");
+    assert!(!err.contains("slide:"), "{err}");
+
+    // A bad task among good ones: reported on its own line, the others still planned, exit 2.
+    std::fs::write(dir.join("broken.toml"), "name = 3\n").unwrap();
+    let bad = dir.with_file_name("batch_bad");
+    let _ = std::fs::remove_dir_all(&bad);
+    let p = run(&["plan", d, "--out-dir", bad.to_str().unwrap()]);
+    assert_eq!(p.status.code(), Some(2), "{}", stderr(&p));
+    assert!(stderr(&p).contains("broken: error:"), "{}", stderr(&p));
+    assert!(bad.join("slide.plan.json").exists() && !bad.join("broken.plan.json").exists());
+
+    // Several tasks without --out-dir, and a malformed shard, are usage errors.
+    for args in [
+        vec!["plan", d],
+        vec!["plan", d, "--out-dir", o, "--shard", "3/2"],
+        vec!["check", d, "--shard", "0/4"],
+    ] {
+        let e = run(&args);
+        assert_eq!(e.status.code(), Some(2), "{args:?}");
+        assert_eq!(
+            stderr(&e).trim().lines().count(),
+            1,
+            "{args:?}: {}",
+            stderr(&e)
+        );
+    }
+}

@@ -3,6 +3,7 @@
 //! Exit codes: 0 success, 1 "not stable" / "no plan", 2 error (one line on stderr, never a
 //! backtrace). JSON goes to stdout; progress and diagnostics to stderr.
 
+mod batch;
 mod chart;
 mod execute;
 mod inspect;
@@ -22,6 +23,10 @@ use terminal::say;
 /// Exit codes, listed in every `--help`.
 const EXIT_CODES: &str = "Exit codes: 0 success (stable, plan found, verified), 1 not stable / no plan / \
                           verification failed, 2 bad input or error (one line on stderr).";
+/// `check`'s own exit codes.
+const CHECK_EXIT_CODES: &str = "Exit codes: 0 every task plans as expected (or --bless wrote the new \
+                                plans), 1 a plan differs or a task has no expected plan, 2 bad input \
+                                (each bad task on stderr; the others are still checked).";
 /// `execute`'s own exit codes.
 const EXECUTE_EXIT_CODES: &str = "Exit codes: 0 every step executes in the model, 1 a step does \
                                   not (or the plan does not verify), 2 bad input or error (one line \
@@ -49,6 +54,9 @@ enum Command {
     /// Plan slides, tumbles and pivots from a start to a goal placement (task file, TOML).
     #[command(after_help = EXIT_CODES)]
     Plan(plan::PlanArgs),
+    /// Re-plan every task that has an expected plan beside it (`NAME.plan.json`) and compare.
+    #[command(after_help = CHECK_EXIT_CODES)]
+    Check(batch::CheckArgs),
     /// Re-check every step of a plan file (geometry, consistency, modes, summary).
     #[command(after_help = EXIT_CODES)]
     Verify(plan::VerifyArgs),
@@ -70,6 +78,8 @@ pub(crate) enum Outcome {
     Success,
     /// The answer is "not stable" / "no plan" (exit 1).
     Negative,
+    /// Some inputs of a batch were bad (each reported on stderr; the others were done): exit 2.
+    BadInput,
 }
 
 /// Parse the command line, run, and map the outcome to an exit code.
@@ -108,12 +118,14 @@ pub fn run() -> ExitCode {
         Command::Sweep(args) => run::sweep(&args),
         Command::Plan(args) => plan::run(&args),
         Command::Verify(args) => plan::verify(&args),
+        Command::Check(args) => batch::check(&args),
         Command::Show(args) => show::run(&args),
         Command::Execute(args) => execute::run(&args),
     };
     match result {
         Ok(Outcome::Success) => ExitCode::SUCCESS,
         Ok(Outcome::Negative) => ExitCode::from(1),
+        Ok(Outcome::BadInput) => ExitCode::from(2),
         // A reader that stops reading (`graspless ... | head`) is not an error.
         Err(e)
             if e.chain().any(|c| {

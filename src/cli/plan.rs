@@ -16,15 +16,27 @@ use graspless::verify::{load_plan, verify_plan, verify_with_task};
 
 #[derive(Debug, Args)]
 pub(crate) struct PlanArgs {
-    /// Task file (TOML).
-    task: PathBuf,
+    /// Task file (TOML). Several files or directories of them (`*.toml`) plan as a batch, in
+    /// parallel, and need `--out-dir`.
+    #[arg(required = true, value_name = "TASK")]
+    tasks: Vec<PathBuf>,
     /// Write the plan (JSON) here; the step table then goes to stdout. Without it the plan goes to
-    /// stdout and the table to stderr.
-    #[arg(short, long, value_name = "PLAN")]
+    /// stdout and the table to stderr. One task only.
+    #[arg(short, long, value_name = "PLAN", conflicts_with = "out_dir")]
     output: Option<PathBuf>,
-    /// Write the explored contact-state graph (Graphviz DOT) here.
-    #[arg(long, value_name = "FILE")]
+    /// Write the explored contact-state graph (Graphviz DOT) here. One task only.
+    #[arg(long, value_name = "FILE", conflicts_with = "out_dir")]
     dot: Option<PathBuf>,
+    /// Batch: write each task's plan to `DIR/NAME.plan.json` and the batch's records to
+    /// `DIR/summary.json`; a table of the tasks goes to stdout.
+    #[arg(long, value_name = "DIR")]
+    out_dir: Option<PathBuf>,
+    /// Batch: only every N-th task, starting at the I-th (1-based), for one job of a job array.
+    #[arg(long, value_name = "I/N", requires = "out_dir")]
+    shard: Option<graspless::planner::Shard>,
+    /// Batch: print the summary as JSON on stdout instead of the table.
+    #[arg(long, requires = "out_dir")]
+    json: bool,
 }
 
 #[derive(Debug, Args)]
@@ -38,18 +50,37 @@ pub(crate) struct VerifyArgs {
 }
 
 pub(crate) fn run(args: &PlanArgs) -> Result<Outcome> {
+    if let Some(dir) = &args.out_dir {
+        return super::batch::plan_many(&args.tasks, dir, args.shard, args.json);
+    }
+    let [task] = args.tasks.as_slice() else {
+        anyhow::bail!(
+            "tasks: {} task files given; a batch needs --out-dir DIR",
+            args.tasks.len()
+        );
+    };
+    if task.is_dir() {
+        anyhow::bail!(
+            "tasks: {} is a directory; a batch needs --out-dir DIR",
+            task.display()
+        );
+    }
+    plan_one(task, args)
+}
+
+fn plan_one(task_path: &std::path::Path, args: &PlanArgs) -> Result<Outcome> {
     // Outputs are checked before any work: the right extension, never one of the inputs.
     if let Some(o) = &args.output {
         require_extension("--output", o, &["json"])?;
-        refuse_overwrite("--output", o, &[&args.task])?;
+        refuse_overwrite("--output", o, &[task_path])?;
     }
     if let Some(d) = &args.dot {
         require_extension("--dot", d, &["dot", "gv"])?;
-        let mut inputs: Vec<&std::path::Path> = vec![&args.task];
+        let mut inputs: Vec<&std::path::Path> = vec![task_path];
         inputs.extend(args.output.as_deref());
         refuse_overwrite("--dot", d, &inputs)?;
     }
-    let task = Task::load(&args.task)?;
+    let task = Task::load(task_path)?;
     for w in &task.warnings {
         say!("warning: {}", terminal::shown(w));
     }

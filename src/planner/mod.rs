@@ -2,6 +2,7 @@
 //! `search`), the reference exhaustive planner and plan building.
 
 mod assign;
+mod batch;
 mod build;
 mod cheapest;
 mod diagnosis;
@@ -17,6 +18,7 @@ mod stop;
 mod task;
 
 pub use assign::{PlannedMotion, PlannedPath, mode_switches};
+pub use batch::{BatchItem, MAX_BATCH_TASKS, Shard, plan_batch, stem, task_files};
 pub use build::{build_plan, to_dot};
 pub use diagnosis::{Diagnosis, Limitation};
 pub use edge::EdgeRecord;

@@ -8,15 +8,18 @@
 //!
 //! Files: `structure` (what every reader of a plan file needs, shared with `show`), `motions`
 //! (the motions re-applied), `steps` (scenes, fingers, modes), `summary` (counts and cost), `task`
-//! (the plan against its task), `compare` (the tolerances).
+//! (the plan against its task), `compare` (the tolerances), `regression` (a re-planned task against
+//! its expected plan).
 
 mod compare;
 mod motions;
+mod regression;
 mod steps;
 mod structure;
 mod summary;
 mod task;
 
+pub use regression::{Verdict, check_against, compare_plans, reaches_goal};
 pub use structure::{check_structure, load_plan, plan_object};
 pub use task::verify_with_task;
 
