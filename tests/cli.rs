@@ -1157,3 +1157,62 @@ fn batches_plan_in_parallel_and_check_against_expected_plans() {
         );
     }
 }
+
+#[test]
+fn plan_and_verify_report_as_json() {
+    let root = env!("CARGO_MANIFEST_DIR");
+    let out = temp_file("json_slide.plan.json", "");
+    std::fs::remove_file(&out).unwrap();
+    let o = out.to_str().unwrap();
+    let p = run(&[
+        "plan",
+        &format!("{root}/plans/slide.toml"),
+        "-o",
+        o,
+        "--json",
+    ]);
+    assert_eq!(p.status.code(), Some(0), "{}", stderr(&p));
+    let report: serde_json::Value = serde_json::from_slice(&p.stdout).unwrap();
+    assert_eq!(report["status"], "found");
+    assert_eq!(
+        report["search"]["lp_solves"],
+        report["summary"]["lp_solves"]
+    );
+    let v = run(&["verify", o, "--json"]);
+    assert_eq!(v.status.code(), Some(0), "{}", stderr(&v));
+    let r: serde_json::Value = serde_json::from_slice(&v.stdout).unwrap();
+    assert_eq!(
+        (r["verified"].clone(), r["problems"].clone()),
+        (true.into(), serde_json::json!([]))
+    );
+    // A tampered step is a record naming the step.
+    let mut plan: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    let z = plan["steps"][1]["stability"].as_f64().unwrap();
+    plan["steps"][1]["stability"] = (z * 2.0).into();
+    std::fs::write(&out, serde_json::to_string_pretty(&plan).unwrap()).unwrap();
+    let v = run(&["verify", o, "--json"]);
+    assert_eq!(v.status.code(), Some(1));
+    let r: serde_json::Value = serde_json::from_slice(&v.stdout).unwrap();
+    assert_eq!(r["verified"], false);
+    assert!(
+        r["problems"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .any(|p| p["field"] == "steps[1]"),
+        "{r}"
+    );
+    // No plan: exit 1, with the reason in the report.
+    let w = run(&[
+        "plan",
+        &format!("{root}/plans/too_weak.toml"),
+        "-o",
+        o,
+        "--json",
+    ]);
+    assert_eq!(w.status.code(), Some(1));
+    let report: serde_json::Value = serde_json::from_slice(&w.stdout).unwrap();
+    assert_eq!(report["summary"]["no_plan"]["reason"], "infeasible");
+    assert!(report["summary"]["cost"].is_null());
+}

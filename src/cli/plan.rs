@@ -34,8 +34,10 @@ pub(crate) struct PlanArgs {
     /// Batch: only every N-th task, starting at the I-th (1-based), for one job of a job array.
     #[arg(long, value_name = "I/N", requires = "out_dir")]
     shard: Option<graspless::planner::Shard>,
-    /// Batch: print the summary as JSON on stdout instead of the table.
-    #[arg(long, requires = "out_dir")]
+    /// Print a JSON report on stdout instead of the table: with `-o`, the plan's status, summary
+    /// (cost, no-plan reason and diagnosis) and search statistics; with `--out-dir`, the batch
+    /// summary. Without either, the plan itself is the JSON on stdout.
+    #[arg(long)]
     json: bool,
 }
 
@@ -47,9 +49,56 @@ pub(crate) struct VerifyArgs {
     /// the goal's tolerances).
     #[arg(long, value_name = "TASK")]
     task: Option<PathBuf>,
+    /// Print the verdict as JSON on stdout: `{format, plan, verified, steps, problems: [{field,
+    /// message}]}`; the problems are not repeated on stderr.
+    #[arg(long)]
+    json: bool,
+}
+
+/// `verify --json`'s record.
+#[derive(serde::Serialize)]
+struct VerifyRecord {
+    format: &'static str,
+    plan: String,
+    verified: bool,
+    steps: usize,
+    problems: Vec<graspless::verify::Problem>,
+}
+
+/// `plan -o PLAN --json`'s report.
+#[derive(serde::Serialize)]
+struct PlanReport<'a> {
+    format: &'static str,
+    task: &'a str,
+    plan: String,
+    status: PlanStatus,
+    summary: &'a graspless::plan::Summary,
+    /// Why the search stopped before proving the plan the best (a found plan), if it did.
+    stopped_early: Option<String>,
+    search: SearchCounts,
+}
+
+/// The search statistics of a plan run.
+#[derive(serde::Serialize)]
+struct SearchCounts {
+    expanded: usize,
+    motions_checked: usize,
+    finger_sets_decided: usize,
+    admitted: usize,
+    rejected_by_finger_rules: usize,
+    rejected_by_cuts: usize,
+    rejected_by_bound: usize,
+    rejected_by_mode_engine: usize,
+    lp_solves: usize,
+    solver_failures: usize,
 }
 
 pub(crate) fn run(args: &PlanArgs) -> Result<Outcome> {
+    if args.json && args.output.is_none() && args.out_dir.is_none() {
+        anyhow::bail!(
+            "--json: needs -o PLAN or --out-dir DIR (without them the plan itself is the JSON on stdout)"
+        );
+    }
     if let Some(dir) = &args.out_dir {
         return super::batch::plan_many(&args.tasks, dir, args.shard, args.json);
     }
@@ -117,6 +166,38 @@ fn plan_one(task_path: &std::path::Path, args: &PlanArgs) -> Result<Outcome> {
         }
     };
     let st = &result.stats;
+    if let (true, Some(path)) = (args.json, &args.output) {
+        let p = &st.placement;
+        let report = PlanReport {
+            format: "graspless-plan-report/1",
+            task: &task.name,
+            plan: path.display().to_string(),
+            status: plan_file.status,
+            summary: &plan_file.summary,
+            stopped_early: match plan_file.status {
+                PlanStatus::Found => result.stop.as_ref().map(|s| s.to_string()),
+                PlanStatus::NoPlan => None,
+            },
+            search: SearchCounts {
+                expanded: st.expanded,
+                motions_checked: st.checked,
+                finger_sets_decided: p.sets_decided,
+                admitted: p.admitted,
+                rejected_by_finger_rules: p.rejected_by_rule,
+                rejected_by_cuts: p.rejected_by_cut,
+                rejected_by_bound: p.rejected_by_bound,
+                rejected_by_mode_engine: p.rejected_by_engine,
+                lp_solves: st.lp_solves,
+                solver_failures: p.solver_failures,
+            },
+        };
+        let text = graspless::io::to_json(&report, true)? + "\n";
+        terminal::stdout().write_all(text.as_bytes())?;
+        return Ok(match plan_file.status {
+            PlanStatus::Found => Outcome::Success,
+            PlanStatus::NoPlan => Outcome::Negative,
+        });
+    }
     let counts = format!(
         "{} states expanded, {} motions checked, {} finger sets decided ({} admitted; rejected: {} by the finger rules, {} by cuts, {} by the all-position bound, {} by the mode engine), {} LPs",
         st.expanded,
@@ -195,6 +276,25 @@ pub(crate) fn verify(args: &VerifyArgs) -> Result<Outcome> {
         Some(t) => verify_with_task(&plan, &Task::load(t)?),
         None => verify_plan(&plan),
     };
+    if args.json {
+        let record = VerifyRecord {
+            format: "graspless-verify/1",
+            plan: args.plan.display().to_string(),
+            verified: problems.is_empty(),
+            steps: plan.steps.len(),
+            problems: problems
+                .iter()
+                .map(|p| graspless::verify::Problem::of(p))
+                .collect(),
+        };
+        let text = graspless::io::to_json(&record, true)? + "\n";
+        terminal::stdout().write_all(text.as_bytes())?;
+        return Ok(if problems.is_empty() {
+            Outcome::Success
+        } else {
+            Outcome::Negative
+        });
+    }
     if problems.is_empty() {
         writeln!(
             terminal::stdout(),

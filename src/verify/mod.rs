@@ -25,6 +25,33 @@ pub use task::verify_with_task;
 
 use crate::plan::{Plan, PlanStatus};
 
+/// One problem of a plan as a record: the field it concerns (`plan`, `summary`, `steps[3]`, `start`,
+/// `goal`, ...) and the message.
+#[derive(Debug, Clone, PartialEq, Eq, serde::Serialize)]
+pub struct Problem {
+    /// Where: `steps[i]` for a step, otherwise the part of the plan or task (`plan`, `summary`, ...).
+    pub field: String,
+    /// What is wrong, in words.
+    pub message: String,
+}
+
+impl Problem {
+    /// The record of one line of [`verify_plan`] or [`verify_with_task`] (`step 3: ...` is field
+    /// `steps[3]`; `plan: ...`, `summary: ...` and the task's `start: ...`, `goal: ...` keep their
+    /// prefix as the field).
+    pub fn of(line: &str) -> Problem {
+        let (head, message) = line.split_once(": ").unwrap_or(("plan", line));
+        let field = match head.strip_prefix("step ").map(str::parse::<usize>) {
+            Some(Ok(i)) => format!("steps[{i}]"),
+            _ => head.to_string(),
+        };
+        Problem {
+            field,
+            message: message.to_string(),
+        }
+    }
+}
+
 struct Problems(Vec<String>);
 
 impl Problems {
