@@ -658,12 +658,22 @@ fn oversized_and_non_finite_inputs_exit_2_with_one_line() {
             "{err}"
         );
     }
-    // Every subcommand's help lists the exit codes.
-    for sub in ["modes", "inspect", "run", "plan", "verify", "sweep", "show"] {
+    // Every subcommand's help lists its own exit codes.
+    let mut seen = std::collections::HashSet::new();
+    for sub in [
+        "modes", "inspect", "run", "plan", "verify", "sweep", "show", "execute", "check",
+    ] {
         let o = run(&[sub, "--help"]);
+        let text = String::from_utf8_lossy(&o.stdout).into_owned();
+        let codes = text
+            .split("Exit codes: ")
+            .nth(1)
+            .unwrap_or_default()
+            .to_string();
+        assert!(codes.starts_with("0 "), "{sub}: {text}");
         assert!(
-            String::from_utf8_lossy(&o.stdout).contains("Exit codes: 0 success"),
-            "{sub}"
+            seen.insert(codes),
+            "{sub} repeats another subcommand's exit codes"
         );
     }
 }

@@ -45,8 +45,9 @@ pub(crate) struct PlanArgs {
 pub(crate) struct VerifyArgs {
     /// Plan file (JSON).
     plan: PathBuf,
-    /// Also check the plan's start and goal against this task file (face, position, yaw within
-    /// the goal's tolerances).
+    /// Also check the plan against this task file: the start (face, position, yaw), the goal
+    /// (within its tolerances), the analysis settings, the finger count, the object (hull and mass
+    /// properties) and the task name.
     #[arg(long, value_name = "TASK")]
     task: Option<PathBuf>,
     /// Print the verdict as JSON on stdout: `{format, plan, verified, steps, problems: [{field,
