@@ -1225,4 +1225,22 @@ fn plan_and_verify_report_as_json() {
     let report: serde_json::Value = serde_json::from_slice(&w.stdout).unwrap();
     assert_eq!(report["summary"]["no_plan"]["reason"], "infeasible");
     assert!(report["summary"]["cost"].is_null());
+    // run: the table's rows, one per step of the plan file written.
+    let r = run(&[
+        "run",
+        &format!("{root}/examples/scripts/tumble_pinch.toml"),
+        "-o",
+        o,
+        "--json",
+    ]);
+    assert_eq!(r.status.code(), Some(1), "{}", stderr(&r));
+    let report: serde_json::Value = serde_json::from_slice(&r.stdout).unwrap();
+    let plan: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    let rows = report["steps"].as_array().unwrap();
+    assert_eq!(rows.len(), plan["steps"].as_array().unwrap().len());
+    for (row, step) in rows.iter().zip(plan["steps"].as_array().unwrap()) {
+        assert_eq!(row["modes"], step["modes"]);
+        assert_eq!(row["stability"], step["stability"]);
+    }
 }

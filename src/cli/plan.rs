@@ -77,6 +77,8 @@ struct PlanReport<'a> {
     /// Why the search stopped before proving the plan the best (a found plan), if it did.
     stopped_early: Option<String>,
     search: SearchCounts,
+    /// The step table's rows.
+    steps: Vec<super::run::StepRow>,
 }
 
 /// The search statistics of a plan run.
@@ -191,6 +193,7 @@ fn plan_one(task_path: &std::path::Path, args: &PlanArgs) -> Result<Outcome> {
                 lp_solves: st.lp_solves,
                 solver_failures: p.solver_failures,
             },
+            steps: super::run::step_rows(&plan_file),
         };
         let text = graspless::io::to_json(&report, true)? + "\n";
         terminal::stdout().write_all(text.as_bytes())?;

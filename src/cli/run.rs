@@ -20,6 +20,21 @@ pub(crate) struct RunArgs {
     /// stdout and the table to stderr.
     #[arg(short, long, value_name = "PLAN")]
     output: Option<PathBuf>,
+    /// With `-o`: print a JSON report on stdout instead of the table (`{format, task, plan,
+    /// status, summary, steps}`, the steps as the table's rows).
+    #[arg(long, requires = "output")]
+    json: bool,
+}
+
+/// `run -o PLAN --json`'s report.
+#[derive(serde::Serialize)]
+struct RunReport<'a> {
+    format: &'static str,
+    task: &'a str,
+    plan: String,
+    status: PlanStatus,
+    summary: &'a graspless::plan::Summary,
+    steps: Vec<StepRow>,
 }
 
 #[derive(Debug, Args)]
@@ -60,6 +75,55 @@ fn forces_text(f: &Option<Vec<Option<f64>>>) -> String {
     })
 }
 
+/// One row of the step table, as `--json` reports print it.
+#[derive(serde::Serialize)]
+pub(crate) struct StepRow {
+    index: usize,
+    primitive: &'static str,
+    /// `face`, `edge` or `vertex`.
+    support: String,
+    /// Per finger `position` / `force`; null when no vector is admissible.
+    modes: Option<Vec<graspless::modes::Mode>>,
+    stability: Option<f64>,
+    mode_switches: usize,
+    /// N per force finger, null per position finger.
+    commanded_normal_forces: Option<Vec<Option<f64>>>,
+    /// The motion as the table words it (`0 tumble edge 2-3, 90.0 deg (1/4)`).
+    motion: String,
+}
+
+/// The step table's rows.
+pub(crate) fn step_rows(plan: &Plan) -> Vec<StepRow> {
+    plan.steps
+        .iter()
+        .map(|s| {
+            let m = &s.motion;
+            let angle = if m.angle_deg != 0.0 {
+                format!(", at {:.1} deg", m.angle_deg)
+            } else {
+                String::new()
+            };
+            StepRow {
+                index: s.index,
+                primitive: s.primitive.name(),
+                support: format!("{:?}", s.support.kind).to_lowercase(),
+                modes: s.modes.clone(),
+                stability: s.stability,
+                mode_switches: s.mode_switches,
+                commanded_normal_forces: s.commanded_normal_forces.clone(),
+                motion: format!(
+                    "{} {} {}{angle} ({}/{})",
+                    m.index,
+                    m.params.name(),
+                    m.params.summary(),
+                    m.instant + 1,
+                    m.instants
+                ),
+            }
+        })
+        .collect()
+}
+
 /// One line per step: primitive, modes, forces, stability.
 pub(crate) fn write_steps(out: &mut dyn Write, plan: &Plan) -> std::io::Result<()> {
     writeln!(
@@ -73,36 +137,20 @@ pub(crate) fn write_steps(out: &mut dyn Write, plan: &Plan) -> std::io::Result<(
         "  {:>4}  {:<9} {:<8} {:<11} {:>9}  {:>8}  {:<16} motion",
         "step", "primitive", "support", "modes", "stability", "switches", "forces (N)"
     )?;
-    for s in &plan.steps {
-        let modes = s.modes.as_deref().map_or("none".to_string(), mode_string);
-        let z = s.stability.map_or("-".to_string(), number);
-        let kind = format!("{:?}", s.support.kind).to_lowercase();
-        let prim = s.primitive.name();
-        let m = &s.motion;
-        let name = m.params.name();
-        let angle = if m.angle_deg != 0.0 {
-            format!(", at {:.1} deg", m.angle_deg)
-        } else {
-            String::new()
-        };
-        let motion = format!(
-            "{} {name} {}{angle} ({}/{})",
-            m.index,
-            m.params.summary(),
-            m.instant + 1,
-            m.instants
-        );
+    for r in step_rows(plan) {
+        let modes = r.modes.as_deref().map_or("none".to_string(), mode_string);
+        let z = r.stability.map_or("-".to_string(), number);
         writeln!(
             out,
             "  {:>4}  {:<9} {:<8} {:<11} {:>9}  {:>8}  {:<16} {}",
-            s.index,
-            prim,
-            kind,
+            r.index,
+            r.primitive,
+            r.support,
             modes,
             z,
-            s.mode_switches,
-            forces_text(&s.commanded_normal_forces),
-            motion.replace("  ", " ")
+            r.mode_switches,
+            forces_text(&r.commanded_normal_forces),
+            r.motion.replace("  ", " ")
         )?;
     }
     let m = &plan.summary;
@@ -136,7 +184,20 @@ pub(crate) fn run(args: &RunArgs) -> Result<Outcome> {
     match &args.output {
         Some(path) => {
             graspless::io::write_atomic(path, (json + "\n").as_bytes())?;
-            write_steps(&mut terminal::stdout(), &plan)?;
+            if args.json {
+                let report = RunReport {
+                    format: "graspless-run-report/1",
+                    task: &plan.task,
+                    plan: path.display().to_string(),
+                    status: plan.status,
+                    summary: &plan.summary,
+                    steps: step_rows(&plan),
+                };
+                let text = graspless::io::to_json(&report, true)? + "\n";
+                terminal::stdout().write_all(text.as_bytes())?;
+            } else {
+                write_steps(&mut terminal::stdout(), &plan)?;
+            }
         }
         None => {
             let mut out = terminal::stdout();
