@@ -140,6 +140,17 @@ fn selected(inputs: &[PathBuf], shard: Option<Shard>) -> Result<Vec<PathBuf>> {
     })
 }
 
+/// The tasks planned in parallel (saying so on stderr), and when the batch started.
+fn planned(tasks: &[PathBuf], doing: &str) -> (Vec<BatchItem>, Instant) {
+    let clock = Instant::now();
+    say!(
+        "{doing} {} tasks on {} threads",
+        tasks.len(),
+        rayon::current_num_threads()
+    );
+    (plan_batch(tasks), clock)
+}
+
 /// `plan` with several tasks, a directory or `--out-dir`.
 pub(crate) fn plan_many(
     inputs: &[PathBuf],
@@ -153,13 +164,7 @@ pub(crate) fn plan_many(
     let tasks = selected(inputs, shard)?;
     std::fs::create_dir_all(out_dir)
         .with_context(|| format!("--out-dir: cannot create {}", out_dir.display()))?;
-    let clock = Instant::now();
-    say!(
-        "planning {} tasks on {} threads",
-        tasks.len(),
-        rayon::current_num_threads()
-    );
-    let items = plan_batch(&tasks);
+    let (items, clock) = planned(&tasks, "planning");
     let mut records = Vec::with_capacity(items.len());
     for item in &items {
         let mut r = Record::of(item);
@@ -180,13 +185,7 @@ pub(crate) fn plan_many(
 /// `check`: re-plan every task that has an expected plan and compare.
 pub(crate) fn check(args: &CheckArgs) -> Result<Outcome> {
     let tasks = selected(&args.tasks, args.shard)?;
-    let clock = Instant::now();
-    say!(
-        "checking {} tasks on {} threads",
-        tasks.len(),
-        rayon::current_num_threads()
-    );
-    let items = plan_batch(&tasks);
+    let (items, clock) = planned(&tasks, "checking");
     let mut records = Vec::with_capacity(items.len());
     for item in &items {
         let mut r = Record::of(item);

@@ -66,19 +66,12 @@ struct VerifyRecord {
     problems: Vec<graspless::verify::Problem>,
 }
 
-/// `plan -o PLAN --json`'s report.
+/// What `plan -o PLAN --json` adds to a [`Report`](super::run::Report).
 #[derive(serde::Serialize)]
-struct PlanReport<'a> {
-    format: &'static str,
-    task: &'a str,
-    plan: String,
-    status: PlanStatus,
-    summary: &'a graspless::plan::Summary,
+struct PlanSearch {
     /// Why the search stopped before proving the plan the best (a found plan), if it did.
     stopped_early: Option<String>,
     search: SearchCounts,
-    /// The step table's rows.
-    steps: Vec<super::run::StepRow>,
 }
 
 /// The search statistics of a plan run.
@@ -171,32 +164,33 @@ fn plan_one(task_path: &std::path::Path, args: &PlanArgs) -> Result<Outcome> {
     let st = &result.stats;
     if let (true, Some(path)) = (args.json, &args.output) {
         let p = &st.placement;
-        let report = PlanReport {
+        super::run::Report {
             format: "graspless-plan-report/1",
             task: &task.name,
             plan: path.display().to_string(),
             status: plan_file.status,
             summary: &plan_file.summary,
-            stopped_early: match plan_file.status {
-                PlanStatus::Found => result.stop.as_ref().map(|s| s.to_string()),
-                PlanStatus::NoPlan => None,
-            },
-            search: SearchCounts {
-                expanded: st.expanded,
-                motions_checked: st.checked,
-                finger_sets_decided: p.sets_decided,
-                admitted: p.admitted,
-                rejected_by_finger_rules: p.rejected_by_rule,
-                rejected_by_cuts: p.rejected_by_cut,
-                rejected_by_bound: p.rejected_by_bound,
-                rejected_by_mode_engine: p.rejected_by_engine,
-                lp_solves: st.lp_solves,
-                solver_failures: p.solver_failures,
-            },
+            search: Some(PlanSearch {
+                stopped_early: match plan_file.status {
+                    PlanStatus::Found => result.stop.as_ref().map(|s| s.to_string()),
+                    PlanStatus::NoPlan => None,
+                },
+                search: SearchCounts {
+                    expanded: st.expanded,
+                    motions_checked: st.checked,
+                    finger_sets_decided: p.sets_decided,
+                    admitted: p.admitted,
+                    rejected_by_finger_rules: p.rejected_by_rule,
+                    rejected_by_cuts: p.rejected_by_cut,
+                    rejected_by_bound: p.rejected_by_bound,
+                    rejected_by_mode_engine: p.rejected_by_engine,
+                    lp_solves: st.lp_solves,
+                    solver_failures: p.solver_failures,
+                },
+            }),
             steps: super::run::step_rows(&plan_file),
-        };
-        let text = graspless::io::to_json(&report, true)? + "\n";
-        terminal::stdout().write_all(text.as_bytes())?;
+        }
+        .print()?;
         return Ok(match plan_file.status {
             PlanStatus::Found => Outcome::Success,
             PlanStatus::NoPlan => Outcome::Negative,

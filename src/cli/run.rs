@@ -26,15 +26,29 @@ pub(crate) struct RunArgs {
     json: bool,
 }
 
-/// `run -o PLAN --json`'s report.
+/// `run -o PLAN --json`'s and `plan -o PLAN --json`'s report (docs/design.md section 5).
 #[derive(serde::Serialize)]
-struct RunReport<'a> {
-    format: &'static str,
-    task: &'a str,
-    plan: String,
-    status: PlanStatus,
-    summary: &'a graspless::plan::Summary,
-    steps: Vec<StepRow>,
+pub(crate) struct Report<'a, S: serde::Serialize> {
+    pub(crate) format: &'static str,
+    pub(crate) task: &'a str,
+    /// The plan file written.
+    pub(crate) plan: String,
+    pub(crate) status: PlanStatus,
+    pub(crate) summary: &'a graspless::plan::Summary,
+    /// The planner's: why a found plan's search stopped early (or null) and its statistics.
+    #[serde(flatten)]
+    pub(crate) search: Option<S>,
+    /// The step table's rows.
+    pub(crate) steps: Vec<StepRow>,
+}
+
+impl<S: serde::Serialize> Report<'_, S> {
+    /// Print on stdout.
+    pub(crate) fn print(&self) -> Result<()> {
+        let text = graspless::io::to_json(self, true)? + "\n";
+        terminal::stdout().write_all(text.as_bytes())?;
+        Ok(())
+    }
 }
 
 #[derive(Debug, Args)]
@@ -185,16 +199,16 @@ pub(crate) fn run(args: &RunArgs) -> Result<Outcome> {
         Some(path) => {
             graspless::io::write_atomic(path, (json + "\n").as_bytes())?;
             if args.json {
-                let report = RunReport {
+                Report::<()> {
                     format: "graspless-run-report/1",
                     task: &plan.task,
                     plan: path.display().to_string(),
                     status: plan.status,
                     summary: &plan.summary,
+                    search: None,
                     steps: step_rows(&plan),
-                };
-                let text = graspless::io::to_json(&report, true)? + "\n";
-                terminal::stdout().write_all(text.as_bytes())?;
+                }
+                .print()?;
             } else {
                 write_steps(&mut terminal::stdout(), &plan)?;
             }
