@@ -1,0 +1,91 @@
+"""The Python package against the command line's results: every task in plans/ plans to its
+expected plan (which `graspless check` and `cargo test` reproduce with the CLI), every found plan
+verifies, dicts equal files, and bad input raises GrasplessError with the CLI's message."""
+
+import json
+import math
+import pathlib
+
+import numpy as np
+import pytest
+
+import graspless
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+TASKS = sorted((ROOT / "plans").glob("*.toml"))
+
+
+def without_seconds(d):
+    if isinstance(d, dict):
+        return {k: without_seconds(v) for k, v in d.items() if k != "seconds"}
+    if isinstance(d, list):
+        return [without_seconds(v) for v in d]
+    return d
+
+
+@pytest.mark.parametrize("task", TASKS, ids=[t.stem for t in TASKS])
+def test_every_task_plans_as_the_cli(task):
+    got = graspless.plan(task)
+    want = json.loads(task.with_suffix(".plan.json").read_text())
+    assert without_seconds(got.to_dict()) == without_seconds(want)
+    if got.found:
+        assert graspless.verify(got, task) == []
+        assert got.positions.shape == (len(got), 3)
+        assert got.forces.shape[0] == len(got)
+        # NaN exactly where a finger is position-controlled.
+        for i, modes in enumerate(got.modes):
+            for j, m in enumerate(modes):
+                assert math.isnan(got.forces[i, j]) == (m == "position")
+    else:
+        assert got.cost is None and got.no_plan["reason"] in ("infeasible", "budget")
+
+
+def test_a_dict_task_equals_its_file():
+    import tomllib  # Python 3.11+
+
+    path = ROOT / "plans" / "tumble.toml"
+    spec = tomllib.loads(path.read_text())
+    from_dict = graspless.plan(spec, base=path.parent)
+    from_file = graspless.plan(path)
+    assert without_seconds(from_dict.to_dict()) == without_seconds(from_file.to_dict())
+
+
+def test_modes_of_the_paper_case():
+    r = graspless.modes(ROOT / "examples" / "scenes" / "case1_pinch.toml")
+    assert r.stable and r.best_modes == ["position", "force"]
+    assert abs(r.best_stability - 2.372) < 1e-3
+    assert np.isnan(r.best_forces[0]) and abs(r.best_forces[1] - 6.480) < 1e-3
+
+
+def test_run_a_script_and_show_it(tmp_path):
+    p = graspless.run(ROOT / "examples" / "scripts" / "tumble_pinch.toml")
+    assert p.status == "no_plan" and np.isnan(p.stability[0])
+    good = graspless.plan(ROOT / "plans" / "slide.toml")
+    out = tmp_path / "slide.html"
+    graspless.show(good, out)
+    assert out.read_text().startswith("<!DOCTYPE html>")
+    graspless.show(good, tmp_path / "slide.svg")
+    assert "<svg" in (tmp_path / "slide.svg").read_text()
+
+
+def test_a_tampered_plan_is_reported_by_field():
+    p = graspless.plan(ROOT / "plans" / "slide.toml").to_dict()
+    p["steps"][1]["stability"] *= 2
+    problems = graspless.verify(p)
+    assert problems and any(q.field == "steps[1]" for q in problems)
+
+
+def test_bad_input_raises_the_cli_message(tmp_path):
+    with pytest.raises(graspless.GrasplessError, match="No such file"):
+        graspless.plan(tmp_path / "missing.toml")
+    spec = {"name": "x", "object": {"model": "nowhere.obj", "mass": 1.0}}
+    with pytest.raises(graspless.GrasplessError, match="environment|fingers|start|goal|missing field"):
+        graspless.plan(spec)
+    bad = tmp_path / "bad.toml"
+    bad.write_text((ROOT / "plans" / "slide.toml").read_text().replace("mass = 1.0", "mass = -1.0"))
+    with pytest.raises(graspless.GrasplessError, match="mass"):
+        graspless.plan(bad)
+    with pytest.raises(TypeError):
+        graspless.plan(42)
+    with pytest.raises(graspless.GrasplessError, match="extension"):
+        graspless.show(ROOT / "plans" / "slide.plan.json", tmp_path / "x.png")
