@@ -33,6 +33,7 @@
 pub mod error;
 pub mod execution;
 pub mod geometry;
+pub mod interrupt;
 pub mod io;
 pub mod lp;
 pub mod mechanics;

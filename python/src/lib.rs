@@ -1,6 +1,7 @@
 //! `graspless._native`: the library's entry points for Python. Every function takes its input as a
 //! file path or as JSON text (a dict serialised by the Python package, with the directory that
-//! relative model paths are read from), releases the GIL while it works, and returns JSON text in the
+//! relative model paths are read from), releases the GIL while it works (and stops on Ctrl-C, see
+//! [`interruptible`]), and returns JSON text in the
 //! same schema as the files and the command line's `--json`. Errors raise `GrasplessError` with the
 //! command line's one-line message (file, field and contact index included).
 
@@ -26,6 +27,34 @@ create_exception!(
 
 fn err(e: graspless_core::Error) -> PyErr {
     GrasplessError::new_err(e.to_string())
+}
+
+/// Run `work` on a thread of its own with the GIL released, while this thread checks for signals
+/// every 20 ms. On Ctrl-C (or any signal handler raising) the library is asked to stop
+/// ([`graspless_core::interrupt`]: at the points where it checks its time limit), the work is
+/// waited for, and the handler's exception (`KeyboardInterrupt`) is raised.
+fn interruptible<T: Send>(
+    py: Python<'_>,
+    work: impl FnOnce() -> graspless_core::Result<T> + Send,
+) -> PyResult<T> {
+    std::thread::scope(|s| {
+        let handle = s.spawn(work);
+        while !handle.is_finished() {
+            if let Err(signal) = py.check_signals() {
+                graspless_core::interrupt::request();
+                let _ = handle.join();
+                graspless_core::interrupt::clear();
+                return Err(signal);
+            }
+            py.allow_threads(|| std::thread::sleep(std::time::Duration::from_millis(20)));
+        }
+        match handle.join() {
+            Ok(result) => result.map_err(err),
+            Err(_) => Err(GrasplessError::new_err(
+                "internal error: the computation panicked",
+            )),
+        }
+    })
 }
 
 fn json_err(e: serde_json::Error) -> PyErr {
@@ -70,7 +99,7 @@ fn modes(
     all: bool,
 ) -> PyResult<String> {
     let source = Source::of(path, json, None)?;
-    py.allow_threads(move || {
+    interruptible(py, move || {
         let (name, scene) = match &source {
             Source::File(p) => (p.display().to_string(), load_scene(p)?),
             Source::Text { json, .. } => (
@@ -84,7 +113,6 @@ fn modes(
         })?;
         Ok(ModesReport::new(name, &d))
     })
-    .map_err(err)
     .and_then(|r: ModesReport| to_json(&r, false).map_err(json_err))
 }
 
@@ -98,18 +126,16 @@ fn run(
     base: Option<PathBuf>,
 ) -> PyResult<String> {
     let source = Source::of(path, json, base)?;
-    let plan = py
-        .allow_threads(move || {
-            let (script, _warnings) = match &source {
-                Source::File(p) => Script::load(p)?,
-                Source::Text { json, base } => {
-                    Script::from_spec(&Source::spec::<ScriptSpec>(json)?, base, "script")?
-                }
-            };
-            let expansion = script.expand(None)?;
-            analyse(&script, &expansion)
-        })
-        .map_err(err)?;
+    let plan = interruptible(py, move || {
+        let (script, _warnings) = match &source {
+            Source::File(p) => Script::load(p)?,
+            Source::Text { json, base } => {
+                Script::from_spec(&Source::spec::<ScriptSpec>(json)?, base, "script")?
+            }
+        };
+        let expansion = script.expand(None)?;
+        analyse(&script, &expansion)
+    })?;
     to_json(&plan, false).map_err(json_err)
 }
 
@@ -130,12 +156,10 @@ fn plan(
     base: Option<PathBuf>,
 ) -> PyResult<String> {
     let source = Source::of(path, json, base)?;
-    let plan = py
-        .allow_threads(move || {
-            let task = task_of(&source)?;
-            graspless_core::planner::plan(&task, &mut |_| {}).map(|(p, _)| p)
-        })
-        .map_err(err)?;
+    let plan = interruptible(py, move || {
+        let task = task_of(&source)?;
+        graspless_core::planner::plan(&task, &mut |_| {}).map(|(p, _)| p)
+    })?;
     to_json(&plan, false).map_err(json_err)
 }
 
@@ -167,15 +191,13 @@ fn verify(
         (None, None) => None,
         (p, j) => Some(Source::of(p, j, base)?),
     };
-    let problems = py
-        .allow_threads(move || {
-            let plan = plan_of(&source)?;
-            Ok(match &task {
-                Some(t) => verify_with_task(&plan, &task_of(t)?),
-                None => verify_plan(&plan),
-            })
+    let problems = interruptible(py, move || {
+        let plan = plan_of(&source)?;
+        Ok(match &task {
+            Some(t) => verify_with_task(&plan, &task_of(t)?),
+            None => verify_plan(&plan),
         })
-        .map_err(err)?;
+    })?;
     let records: Vec<Problem> = problems.iter().map(|p| Problem::of(p)).collect();
     to_json(&records, false).map_err(json_err)
 }
@@ -190,7 +212,7 @@ fn show(
     json: Option<String>,
 ) -> PyResult<()> {
     let source = Source::of(path, json, None)?;
-    py.allow_threads(move || {
+    interruptible(py, move || {
         let plan = plan_of(&source)?;
         let view = graspless_core::show::View::of(&plan)?;
         let text = match output.extension().and_then(|e| e.to_str()) {
@@ -208,7 +230,6 @@ fn show(
         };
         graspless_core::io::write_atomic(&output, text.as_bytes())
     })
-    .map_err(err)
 }
 
 #[pymodule]

@@ -89,3 +89,65 @@ def test_bad_input_raises_the_cli_message(tmp_path):
         graspless.plan(42)
     with pytest.raises(graspless.GrasplessError, match="extension"):
         graspless.show(ROOT / "plans" / "slide.plan.json", tmp_path / "x.png")
+
+
+STICK = """
+name = "stick"
+[object]
+model = "stick.obj"
+mass = 0.3
+[environment]
+gravity = 9.8
+friction = 0.4
+[fingers]
+count = 2
+friction = 0.6
+max_normal_force = 10.0
+grid = 3
+[planner]
+primitives = ["slide", "tumble"]
+time_limit_s = 120.0
+max_expansions = 100000
+[start]
+down = [0.0, 0.0, -1.0]
+position = [0.0, 0.0]
+[goal]
+down = [0.0, 0.0, 1.0]
+position = [0.0, 0.0]
+yaw_deg = 90.0
+position_tolerance = 0.1
+"""
+
+
+def test_ctrl_c_stops_a_long_plan(tmp_path):
+    """SIGINT during a plan of several seconds raises KeyboardInterrupt within a second."""
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    a, b, c = 0.3, 0.03, 0.02
+    v = [(x, y, z) for x in (-a, a) for y in (-b, b) for z in (-c, c)]
+    f = [(1, 3, 4, 2), (5, 6, 8, 7), (1, 2, 6, 5), (3, 7, 8, 4), (1, 5, 7, 3), (2, 4, 8, 6)]
+    (tmp_path / "stick.obj").write_text(
+        "".join("v %g %g %g\n" % p for p in v) + "".join("f %d %d %d %d\n" % q for q in f)
+    )
+    (tmp_path / "stick.toml").write_text(STICK)
+    code = (
+        "import sys, graspless\n"
+        "print('started', flush=True)\n"
+        "try:\n"
+        f"    graspless.plan({str(tmp_path / 'stick.toml')!r})\n"
+        "except KeyboardInterrupt:\n"
+        "    print('interrupted', flush=True); sys.exit(3)\n"
+        "print('finished', flush=True)\n"
+    )
+    p = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE, text=True)
+    assert p.stdout.readline().strip() == "started"
+    time.sleep(1.5)
+    sent = time.perf_counter()
+    p.send_signal(signal.SIGINT)
+    out, _ = p.communicate(timeout=30)
+    took = time.perf_counter() - sent
+    assert p.returncode == 3 and "interrupted" in out, out
+    assert took < 1.0, f"stopped {took:.2f} s after Ctrl-C"

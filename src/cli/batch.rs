@@ -132,8 +132,8 @@ fn summary(records: Vec<Record>, clock: Instant) -> Summary {
 }
 
 /// The tasks of a batch, this shard's.
-fn selected(inputs: &[PathBuf], shard: Option<Shard>) -> Result<Vec<PathBuf>> {
-    let all = task_files(inputs)?;
+fn selected(inputs: &[PathBuf], shard: Option<Shard>, unique_names: bool) -> Result<Vec<PathBuf>> {
+    let all = task_files(inputs, unique_names)?;
     Ok(match shard {
         Some(s) => s.select(&all),
         None => all,
@@ -144,8 +144,9 @@ fn selected(inputs: &[PathBuf], shard: Option<Shard>) -> Result<Vec<PathBuf>> {
 fn planned(tasks: &[PathBuf], doing: &str) -> (Vec<BatchItem>, Instant) {
     let clock = Instant::now();
     say!(
-        "{doing} {} tasks on {} threads",
+        "{doing} {} task{} on {} threads",
         tasks.len(),
+        if tasks.len() == 1 { "" } else { "s" },
         rayon::current_num_threads()
     );
     (plan_batch(tasks), clock)
@@ -161,7 +162,7 @@ pub(crate) fn plan_many(
     if out_dir.exists() && !out_dir.is_dir() {
         anyhow::bail!("--out-dir: {} is not a directory", out_dir.display());
     }
-    let tasks = selected(inputs, shard)?;
+    let tasks = selected(inputs, shard, true)?;
     std::fs::create_dir_all(out_dir)
         .with_context(|| format!("--out-dir: cannot create {}", out_dir.display()))?;
     let (items, clock) = planned(&tasks, "planning");
@@ -169,22 +170,28 @@ pub(crate) fn plan_many(
     for item in &items {
         let mut r = Record::of(item);
         if let Ok(plan) = &item.outcome {
+            // A plan that cannot be written is that task's error; the others are still written.
             let path = out_dir.join(format!("{}.plan.json", stem(&item.task)));
-            write_atomic(&path, plan_json(plan)?.as_bytes())?;
-            r.plan = Some(path.display().to_string());
+            match plan_json(plan).and_then(|t| Ok(write_atomic(&path, t.as_bytes())?)) {
+                Ok(()) => r.plan = Some(path.display().to_string()),
+                Err(e) => {
+                    r.status = "error";
+                    r.detail = Some(format!("{e:#}"));
+                }
+            }
         }
         records.push(r);
     }
     let s = summary(records, clock);
     let text = graspless::io::to_json(&s, true)? + "\n";
-    write_atomic(&out_dir.join("summary.json"), text.as_bytes())?;
     report(&s, json, &text)?;
+    write_atomic(&out_dir.join("summary.json"), text.as_bytes())?;
     Ok(outcome(&s, s.no_plan > 0))
 }
 
 /// `check`: re-plan every task that has an expected plan and compare.
 pub(crate) fn check(args: &CheckArgs) -> Result<Outcome> {
-    let tasks = selected(&args.tasks, args.shard)?;
+    let tasks = selected(&args.tasks, args.shard, false)?;
     let (items, clock) = planned(&tasks, "checking");
     let mut records = Vec::with_capacity(items.len());
     for item in &items {
@@ -288,8 +295,13 @@ fn report(s: &Summary, json: bool, text: &str) -> Result<()> {
             )?;
         }
         let mut line = format!(
-            "{} tasks: {} found, {} no plan, {} errors",
-            s.tasks, s.found, s.no_plan, s.errors
+            "{} task{}: {} found, {} no plan, {} error{}",
+            s.tasks,
+            if s.tasks == 1 { "" } else { "s" },
+            s.found,
+            s.no_plan,
+            s.errors,
+            if s.errors == 1 { "" } else { "s" }
         );
         if let (Some(reg), Some(new)) = (s.regressed, s.new) {
             line += &format!(", {reg} regressed, {new} without an expected plan");

@@ -95,6 +95,9 @@ pub(crate) fn run(args: &PlanArgs) -> Result<Outcome> {
             "--json: needs -o PLAN or --out-dir DIR (without them the plan itself is the JSON on stdout)"
         );
     }
+    if args.shard.is_some() && args.out_dir.is_none() {
+        anyhow::bail!("--shard: only with --out-dir DIR (a batch)");
+    }
     if let Some(dir) = &args.out_dir {
         return super::batch::plan_many(&args.tasks, dir, args.shard, args.json);
     }

@@ -512,10 +512,7 @@ impl Analyzer {
         dominated: bool,
         options: &DetermineOptions,
     ) -> Result<(Outcome, usize)> {
-        if options
-            .deadline
-            .is_some_and(|d| std::time::Instant::now() >= d)
-        {
+        if crate::interrupt::must_stop(options.deadline) {
             return Err(crate::Error::Deadline);
         }
         let mut solves = 0;

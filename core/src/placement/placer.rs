@@ -275,7 +275,7 @@ impl<'a> Placer<'a> {
         }
         if self.work_left == 0 {
             self.limit = Some(LimitReached::SetChecks);
-        } else if self.deadline.is_some_and(|d| Clock::now() >= d) {
+        } else if crate::interrupt::must_stop(self.deadline) {
             self.limit = Some(LimitReached::Time);
         }
         self.limit.is_some()

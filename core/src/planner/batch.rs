@@ -59,9 +59,10 @@ impl Shard {
 }
 
 /// The task files of a batch: each file as given, each directory as its `*.toml` files sorted by
-/// name. Refused: an input that is neither, more than [`MAX_BATCH_TASKS`] tasks, and two tasks of
-/// the same file name (their plans would be written to the same file).
-pub fn task_files(inputs: &[PathBuf]) -> Result<Vec<PathBuf>> {
+/// name (entries that are not files, such as a directory or a dangling link named `x.toml`, are
+/// skipped). Refused: an input that is neither, more than [`MAX_BATCH_TASKS`] tasks, and, with
+/// `unique_names` (plans written to one directory), two tasks of the same file name.
+pub fn task_files(inputs: &[PathBuf], unique_names: bool) -> Result<Vec<PathBuf>> {
     let mut files = Vec::new();
     for input in inputs {
         if input.is_dir() {
@@ -97,6 +98,9 @@ pub fn task_files(inputs: &[PathBuf]) -> Result<Vec<PathBuf>> {
                 ),
             ));
         }
+    }
+    if !unique_names {
+        return Ok(files);
     }
     let mut stems: Vec<(String, &PathBuf)> = files.iter().map(|f| (stem(f), f)).collect();
     stems.sort();

@@ -103,8 +103,9 @@ fn yaw_offsets(faces: &FaceGraph, goal: usize, to_goal: &[f64]) -> Vec<f64> {
     offsets
 }
 
-/// Two route turns closer than this (rad) are the same turn (sums of a few tumbles' turns).
-const SAME_TURN: f64 = 1e-9;
+/// Two route turns closer than this (rad) are the same turn: sums of tumbles' turns drift by more
+/// than 1e-9 over long routes (at 1e-9 a hexagonal prism's 6 turns per face became over 256).
+pub(crate) const SAME_TURN: f64 = 1e-6;
 
 /// Most labels the yaw-route table keeps per face. A dropped label could be some yaw's cheapest
 /// route, so a table that would need more is not used at all (the bound stays admissible).

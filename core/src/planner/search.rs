@@ -516,13 +516,14 @@ impl<'a> Search<'a> {
                 (task.goal.yaw, self.lattice.bound().route_turns(start.face))
             && !turns
                 .iter()
-                .any(|t| wrap(start.yaw + t - yaw).abs() <= tol + 1e-9)
+                .any(|t| wrap(start.yaw + t - yaw).abs() <= tol + super::heuristic::SAME_TURN)
         {
-            let landing: Vec<String> = turns
+            let mut yaws: Vec<f64> = turns
                 .iter()
-                .take(12)
-                .map(|t| format!("{:.1}", wrap(start.yaw + t).to_degrees()))
+                .map(|t| wrap(start.yaw + t).to_degrees())
                 .collect();
+            yaws.sort_by(f64::total_cmp);
+            let landing: Vec<String> = yaws.iter().take(12).map(|y| format!("{y:.1}")).collect();
             return Ok(Some((
                 format!(
                     "the goal yaw {:.1} deg cannot be reached: without `rotate` or `pivot` only \

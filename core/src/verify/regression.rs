@@ -14,32 +14,67 @@ fn close(a: f64, b: f64, tol: f64) -> bool {
     (a - b).abs() <= tol * (1.0 + a.abs().max(b.abs()))
 }
 
-/// Every difference of `got` from `want` beyond the tolerances, one line each (empty: the same
-/// plan).
+/// Every difference of `got` (the new plan) from `want` (the expected one) beyond the tolerances,
+/// one line each, the new value first: `step 3: position [..] vs [..]`, `summary.cost 1.9 vs 2.0`
+/// (empty: the same plan). Relative tolerances: `|a - b| <= tol (1 + max(|a|, |b|))`.
 pub fn compare_plans(got: &Plan, want: &Plan) -> Vec<String> {
     let mut d = Vec::new();
+    let name = |s: &crate::plan::PlanStatus| {
+        serde_json::to_value(s)
+            .map_or_else(|_| format!("{s:?}"), |v| v.to_string().replace('"', ""))
+    };
+    if got.task != want.task {
+        d.push(format!("task {:?} vs {:?}", got.task, want.task));
+    }
     if got.status != want.status {
-        d.push(format!("status {:?} vs {:?}", got.status, want.status));
+        d.push(format!(
+            "status {} vs {}",
+            name(&got.status),
+            name(&want.status)
+        ));
     }
     if got.steps.len() != want.steps.len() {
         d.push(format!("{} steps vs {}", got.steps.len(), want.steps.len()));
         return d;
     }
+    let modes = |m: &Option<Vec<crate::modes::Mode>>| {
+        m.as_deref()
+            .map_or("none".to_string(), crate::modes::mode_string)
+    };
+    let forces = |f: &[Option<f64>]| {
+        f.iter()
+            .map(|x| x.map_or("-".to_string(), |v| format!("{v:.6}")))
+            .collect::<Vec<_>>()
+            .join(" ")
+    };
     for (g, w) in got.steps.iter().zip(&want.steps) {
         let i = g.index;
-        if g.primitive != w.primitive
-            || g.support != w.support
-            || g.modes != w.modes
-            || g.mode_switches != w.mode_switches
-        {
-            d.push(format!(
-                "step {i}: skeleton {:?} {:?} {:?} vs {:?} {:?} {:?}",
-                g.primitive, g.support.vertices, g.modes, w.primitive, w.support.vertices, w.modes
+        let mut step = |what: String| d.push(format!("step {i}: {what}"));
+        if g.primitive != w.primitive {
+            step(format!(
+                "primitive {} vs {}",
+                g.primitive.name(),
+                w.primitive.name()
+            ));
+        }
+        if g.support != w.support {
+            step(format!(
+                "support {:?} {:?} vs {:?} {:?}",
+                g.support.kind, g.support.vertices, w.support.kind, w.support.vertices
+            ));
+        }
+        if g.modes != w.modes {
+            step(format!("modes {} vs {}", modes(&g.modes), modes(&w.modes)));
+        }
+        if g.mode_switches != w.mode_switches {
+            step(format!(
+                "mode_switches {} vs {}",
+                g.mode_switches, w.mode_switches
             ));
         }
         if g.fingers.len() != w.fingers.len() {
-            d.push(format!(
-                "step {i}: {} fingers vs {}",
+            step(format!(
+                "{} fingers vs {}",
                 g.fingers.len(),
                 w.fingers.len()
             ));
@@ -50,8 +85,8 @@ pub fn compare_plans(got: &Plan, want: &Plan) -> Vec<String> {
             same || negated
         };
         if !q(&g.pose.quaternion, &w.pose.quaternion) {
-            d.push(format!(
-                "step {i}: orientation {:?} vs {:?}",
+            step(format!(
+                "orientation {:?} vs {:?}",
                 g.pose.quaternion, w.pose.quaternion
             ));
         }
@@ -61,54 +96,88 @@ pub fn compare_plans(got: &Plan, want: &Plan) -> Vec<String> {
             .zip(&w.pose.position)
             .any(|(x, y)| !close(*x, *y, 1e-6))
         {
-            d.push(format!(
-                "step {i}: position {:?} vs {:?}",
+            step(format!(
+                "position {:?} vs {:?}",
                 g.pose.position, w.pose.position
             ));
         }
         match (g.stability, w.stability) {
             (Some(a), Some(b)) if close(a, b, 1e-4) => {}
             (None, None) => {}
-            (a, b) => d.push(format!("step {i}: stability {a:?} vs {b:?}")),
+            (a, b) => step(format!(
+                "stability {} vs {}",
+                a.map_or("none".into(), |z| z.to_string()),
+                b.map_or("none".into(), |z| z.to_string())
+            )),
         }
-        let (fa, fb) = (
-            g.commanded_normal_forces.clone().unwrap_or_default(),
-            w.commanded_normal_forces.clone().unwrap_or_default(),
-        );
-        if fa.len() != fb.len() {
-            d.push(format!("step {i}: {} forces vs {}", fa.len(), fb.len()));
-        }
-        for (a, b) in g.fingers.iter().zip(&w.fingers) {
+        for (k, (a, b)) in g.fingers.iter().zip(&w.fingers).enumerate() {
             if a.point
                 .iter()
                 .zip(&b.point)
                 .any(|(x, y)| !close(*x, *y, 1e-6))
             {
-                d.push(format!(
-                    "step {i}: finger at {:?} vs {:?}",
-                    a.point, b.point
-                ));
+                step(format!("finger {k} at {:?} vs {:?}", a.point, b.point));
             }
         }
-        for (a, b) in fa.iter().zip(&fb) {
-            match (a, b) {
-                (Some(a), Some(b)) if close(*a, *b, 1e-3) => {}
-                (None, None) => {}
-                _ => d.push(format!("step {i}: forces {fa:?} vs {fb:?}")),
-            }
+        let (fa, fb) = (
+            g.commanded_normal_forces.clone().unwrap_or_default(),
+            w.commanded_normal_forces.clone().unwrap_or_default(),
+        );
+        let forces_differ = fa.len() != fb.len()
+            || fa.iter().zip(&fb).any(|(a, b)| match (a, b) {
+                (Some(a), Some(b)) => !close(*a, *b, 1e-3),
+                (None, None) => false,
+                _ => true,
+            });
+        if forces_differ {
+            step(format!(
+                "commanded forces {} vs {}",
+                forces(&fa),
+                forces(&fb)
+            ));
         }
     }
     let (g, w) = (&got.summary, &want.summary);
+    let cost = |c: Option<f64>| c.map_or("null".to_string(), |c| c.to_string());
     let same_cost = match (g.cost, w.cost) {
         (Some(a), Some(b)) => close(a, b, 1e-6),
         (a, b) => a.is_none() && b.is_none(),
     };
-    if !same_cost
-        || g.mode_switches != w.mode_switches
-        || g.relocations != w.relocations
-        || g.steps != w.steps
-    {
-        d.push(format!("summary {g:?} vs {w:?}"));
+    if !same_cost {
+        d.push(format!("summary.cost {} vs {}", cost(g.cost), cost(w.cost)));
+    }
+    for (field, a, b) in [
+        ("mode_switches", g.mode_switches, w.mode_switches),
+        ("relocations", g.relocations, w.relocations),
+        ("steps", g.steps, w.steps),
+    ] {
+        if a != b {
+            d.push(format!("summary.{field} {a} vs {b}"));
+        }
+    }
+    // A no-plan's reason and its words; the diagnosis is not compared (it shares the search's
+    // deadline, so which sets it reaches can vary).
+    match (&g.no_plan, &w.no_plan) {
+        (Some(a), Some(b)) => {
+            if a.reason != b.reason {
+                d.push(format!(
+                    "summary.no_plan.reason {:?} vs {:?}",
+                    a.reason, b.reason
+                ));
+            }
+            if a.detail != b.detail {
+                d.push(format!(
+                    "summary.no_plan.detail {:?} vs {:?}",
+                    a.detail, b.detail
+                ));
+            }
+        }
+        (None, None) => {}
+        (a, b) => d.push(format!(
+            "summary.no_plan {} vs {}",
+            if a.is_some() { "present" } else { "absent" },
+            if b.is_some() { "present" } else { "absent" }
+        )),
     }
     d
 }
