@@ -334,3 +334,69 @@ fn a_yaw_only_tumbles_could_give_is_infeasible_and_the_named_one_plans() {
     );
     assert!(graspless::verify::verify_with_task(&q, &at_yaw(named)).is_empty());
 }
+
+/// The cost-to-go bound is consistent along every motion of the lattice: `h(s) <= cost + h(end)`
+/// out of every state a breadth-first walk reaches (pivots about every rim vertex of a cylinder,
+/// pivots of a cuboid, tumbles, slides and rotations of default-primitive tasks), and 0 at the goal.
+/// Consistency with `h = 0` at the goal gives admissibility.
+#[test]
+fn the_cost_to_go_bound_is_consistent_on_every_motion() {
+    use graspless::planner::{Lattice, SearchStats};
+    let tasks = [
+        task("urdf_cylinder_pivot_walk", |s| s.goal.position = [0.3, 0.1]),
+        task("pivot_walk", |_| {}),
+        task("tall_box_pivot", |_| {}),
+        task("rock12_two_faces", |_| {}),
+        task("cylinder16_roll_four_faces", |_| {}),
+        task("cube_flip_yaw_far", |_| {}),
+    ];
+    for t in &tasks {
+        let lattice = Lattice::new(t);
+        let mut stats = SearchStats::default();
+        let mut queue = std::collections::VecDeque::from([lattice.start()]);
+        let mut seen = std::collections::HashSet::new();
+        let mut checked = 0;
+        while let Some(s) = queue.pop_front() {
+            if !seen.insert(s.key()) || seen.len() > 60 {
+                continue;
+            }
+            let h = lattice.heuristic(&s);
+            if lattice.at_goal(&s) {
+                assert_eq!(h, 0.0, "{}: h at the goal", t.name);
+            }
+            for e in lattice.successors(&s, true, &mut stats) {
+                let cost = e.motion_cost + e.extra_cost;
+                let after = lattice.heuristic(&e.end);
+                assert!(
+                    h <= cost + after + 1e-9,
+                    "{}: {} costs {cost} but the bound falls from {h} to {after}",
+                    t.name,
+                    e.motion.name()
+                );
+                checked += 1;
+                queue.push_back(e.end);
+            }
+        }
+        assert!(checked > 100, "{}: {checked} motions", t.name);
+    }
+}
+
+/// A pivot walk five object widths long (the URDF cylinder, pivots only, default limits) plans in
+/// the skeleton: the walk is found, reaches the goal, verifies, and its stated bound is within 15%
+/// of its cost. Before the skeleton walked by pivots this task ran out of expansions.
+#[test]
+fn a_long_pivot_walk_plans_with_a_close_bound() {
+    let t = task("urdf_cylinder_pivot_walk", |s| s.goal.position = [0.5, 0.0]);
+    let (p, r) = plan(&t, &mut |_| {}).unwrap();
+    assert_eq!(p.status, PlanStatus::Found, "{:?}", p.summary.no_plan);
+    assert!(graspless::verify::verify_with_task(&p, &t).is_empty());
+    let (cost, lb) = (p.summary.cost.unwrap(), r.lower_bound.unwrap());
+    assert!(lb <= cost + 1e-9 && cost <= 1.15 * lb, "[{lb}, {cost}]");
+    let pivots = p
+        .steps
+        .iter()
+        .filter(|s| s.motion.instant == 0 && s.motion.params.name() == "pivot")
+        .count();
+    // Each pivot of 30 degrees about a rim vertex moves the centre 2 r sin 15 deg = 25.9 mm.
+    assert!(pivots >= 18, "{pivots} pivots for 0.47 m");
+}

@@ -7,8 +7,9 @@
 //! most `rho_t` metres (the largest chord per radian its centre of mass travels about an edge) and
 //! `pi / phi_min` radians of yaw (a tumble turns the yaw by at most half a turn); a slide (m) covers
 //! a metre; a rotation about the centre of mass (rad) a radian of yaw; a pivot (rad of turn) a
-//! radian of yaw and at most `rho_p` metres (the largest distance from the centre of mass to a
-//! vertex), and it also tilts by `2 tilt` per `pivot_angle` turned. With the cost weights `w`, the
+//! radian of yaw and at most `rho_p` metres (the largest horizontal distance from the centre of
+//! mass to a vertex it can turn about, resting on a face: the whole pivot is a turn about that
+//! vertex's vertical), and it also tilts by `2 tilt` per `pivot_angle` turned. With the cost weights `w`, the
 //! least cost is at least
 //!
 //! `min w_t x_t + w_s x_s + w_r x_r + w_p' x_p` subject to `x_t >= F`,
@@ -59,13 +60,14 @@ pub struct Coverage {
 impl Coverage {
     /// The coverage of the tumbles of `faces` with each face's yaw read as `yaw + offsets[face]`,
     /// and of pivots of `angle` (rad) in stances tilted by `tilt` (rad) on `hull` (object frame,
-    /// centre of mass at the origin).
+    /// centre of mass at the origin) while resting on a face for which `rests_on` holds (those
+    /// from which the goal can be reached).
     pub fn of(
         faces: &FaceGraph,
         offsets: &[f64],
         hull: &ConvexObject,
-        angle: f64,
-        tilt: f64,
+        (angle, tilt): (f64, f64),
+        rests_on: impl Fn(usize) -> bool,
     ) -> Coverage {
         let (mut metres, mut yaw) = (0.0f64, 0.0f64);
         for (f, g, t) in faces.tumbles() {
@@ -76,10 +78,30 @@ impl Coverage {
         Coverage {
             tumble_metres: metres * (1.0 + 1e-9) + 1e-12,
             tumble_yaw: yaw * (1.0 + 1e-9) + 1e-12,
-            pivot_metres: hull.vertices.iter().map(|v| v.norm()).fold(0.0, f64::max),
+            pivot_metres: pivot_reach(hull, tilt, rests_on) * (1.0 + 1e-9) + 1e-12,
             pivot_factor: (angle + 2.0 * tilt) / angle.max(1e-12),
         }
     }
+}
+
+/// The largest distance (m) from the centre of mass's vertical to a vertex a lattice pivot turns
+/// about, over the faces the object rests on: an endpoint of an edge of the resting face whose
+/// rolling angle exceeds the stance tilt `tilt` (rad), on the faces `rests_on` admits. A pivot tilts about that edge, turns about
+/// the vertical through the vertex and lowers about the turned edge, so the whole motion is the
+/// turn about that vertical: the centre of mass moves along a chord of radius at most this, at
+/// most this many metres per radian turned. 0 when no edge can be pivoted on.
+fn pivot_reach(hull: &ConvexObject, tilt: f64, rests_on: impl Fn(usize) -> bool) -> f64 {
+    let mut reach = 0.0f64;
+    for e in hull.edges.iter().filter(|e| e.rolling_angle > tilt) {
+        for &f in e.faces.iter().filter(|&&f| rests_on(f)) {
+            let n = hull.faces[f].normal;
+            for &v in &e.vertices {
+                let p = hull.vertices[v];
+                reach = reach.max((p - n * p.dot(&n)).norm());
+            }
+        }
+    }
+    reach
 }
 
 /// Per-face yaw offsets: a face's yaw convention is arbitrary (near an upward normal it jumps), so
@@ -279,7 +301,9 @@ impl Heuristic {
                 .collect()
         };
         let yaw_offsets = yaw_offsets(faces, goal.face, &to_goal);
-        let cov = Coverage::of(faces, &yaw_offsets, hull, pivot_angle, pivot_tilt);
+        let cov = Coverage::of(faces, &yaw_offsets, hull, (pivot_angle, pivot_tilt), |f| {
+            to_goal[f].is_finite()
+        });
         // Rows a . l <= w of the allowed primitives, tumbles first.
         let mut rows: Vec<([f64; 3], f64)> = Vec::new();
         if primitives.tumble {

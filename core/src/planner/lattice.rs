@@ -24,6 +24,10 @@ pub struct ObjectState {
     pub yaw: f64,
 }
 
+/// Pivots per state in the skeleton (see [`Lattice::skeleton_successors`]): the best by cost plus
+/// cost to go.
+pub const WALK_PIVOTS: usize = 4;
+
 /// The quantised key of an [`ObjectState`].
 pub type StateKey = (usize, i64, i64, i64);
 
@@ -206,8 +210,10 @@ impl<'a> Lattice<'a> {
     }
 
     /// The motions of the *skeleton* out of `s`: tumbles, the direct motions, the straight slide
-    /// and rotation to the goal on the goal face, relocations and the rest; no fixed-step slides,
-    /// rotations or pivots. A subgraph of the lattice, searched first for a plan to beat.
+    /// and rotation to the goal on the goal face, the [`WALK_PIVOTS`] pivots that head best to the
+    /// goal when it [walks](Lattice::walks), relocations and the rest; no fixed-step slides or
+    /// rotations. A subgraph of the lattice,
+    /// searched first for a plan to beat.
     pub fn skeleton_successors(
         &self,
         s: &ObjectState,
@@ -298,7 +304,7 @@ impl<'a> Lattice<'a> {
                 ));
             }
         }
-        if task.primitives.pivot && !skeleton {
+        if task.primitives.pivot && (!skeleton || self.walks()) {
             for &e in &face_edges {
                 if obj.hull.edges[e].rolling_angle <= task.pivot_tilt {
                     continue;
@@ -323,7 +329,7 @@ impl<'a> Lattice<'a> {
         if fingers_placed && obj.hull.faces[s.face].is_stable() {
             motions.push((Motion::Relocate { fingers: None }, task.relocation_cost));
         }
-        let mut out = Vec::with_capacity(motions.len());
+        let mut out: Vec<MotionEdge> = Vec::with_capacity(motions.len());
         for (motion, extra) in motions {
             match motion.apply(obj, &from) {
                 Ok(o) => {
@@ -343,7 +349,38 @@ impl<'a> Lattice<'a> {
                 Err(_) => stats.reject(motion.name(), Rejection::Geometry),
             }
         }
+        if skeleton {
+            self.keep_walking_pivots(&mut out);
+        }
         out
+    }
+
+    /// Whether the skeleton walks by pivots: pivots are allowed and slides are not (with slides,
+    /// the direct slides cover the distance far more cheaply, and the skeleton has no pivots).
+    pub fn walks(&self) -> bool {
+        self.task.primitives.pivot && !self.task.primitives.slide
+    }
+
+    /// The skeleton's pivots when it [walks](Lattice::walks): of all the pivots out of a state, the [`WALK_PIVOTS`] that leave the
+    /// least cost plus cost to go (ties to the order generated), so a pivot walk toward the goal is
+    /// a chain of a few successors per state rather than every vertex and sign (~100 on a many-sided
+    /// prism). The whole lattice keeps every pivot.
+    fn keep_walking_pivots(&self, out: &mut Vec<MotionEdge>) {
+        let mut ranked: Vec<(f64, usize)> = out
+            .iter()
+            .enumerate()
+            .filter(|(_, e)| matches!(e.motion, Motion::Pivot { .. }))
+            .map(|(i, e)| (e.motion_cost + self.heuristic(&e.end), i))
+            .filter(|(f, _)| f.is_finite())
+            .collect();
+        ranked.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        let keep: Vec<usize> = ranked.iter().take(WALK_PIVOTS).map(|r| r.1).collect();
+        let mut i = 0;
+        out.retain(|e| {
+            let kept = !matches!(e.motion, Motion::Pivot { .. }) || keep.contains(&i);
+            i += 1;
+            kept
+        });
     }
 
     /// Direct connections out of `s` when the face must change: for each tumble out of its face,

@@ -23,14 +23,17 @@
 //! `StopReason::Infeasible`) and narrows the heuristic to the tumbles some finger set can do. Nodes
 //! dominated by another at the same state (a subset of its motions at no more cost, see
 //! `dominance`) are dropped; ties in `f` go to the deepest node. The search runs in two phases:
-//! first the skeleton (tumbles, direct motions, relocations: a subgraph, at most
-//! [`SKELETON_EXPANSIONS`]), whose plan, if any, is the one to beat; then the whole lattice, pruned
-//! by that plan's cost and given at most [`IMPROVE_EXPANSIONS`] to improve it (the stated bound is
-//! then the least `f` left open). After [`WEIGHTED_AFTER`]
-//! expansions without a plan the priority becomes `g + WEIGHT h` (weighted A*: with a consistent
-//! heuristic a plan then costs at most [`WEIGHT`] times the optimum, and the stated lower bound is
-//! divided by it). A search that ends without a plan says why: proved infeasible, or which budget
-//! ran out, with the checked state nearest the goal by the heuristic.
+//! first the skeleton (tumbles, direct motions, relocations, and without slides the pivots heading
+//! best to the goal: a subgraph, at most [`SKELETON_EXPANSIONS`]), whose plan, if any, is the one
+//! to beat; then the whole lattice, pruned by that plan's cost and given at most
+//! [`IMPROVE_EXPANSIONS`] to improve it (the stated bound is then the least `f` left open). Each
+//! phase starts as plain A*; after [`WEIGHTED_AFTER`] expansions of the whole lattice without a
+//! plan its priority becomes `g + WEIGHT h` (weighted A*: with a consistent heuristic a plan then
+//! costs at most [`WEIGHT`] times the optimum, and the stated lower bound is divided by it). A
+//! skeleton that walks by pivots goes weighted the same way: a pivot walk's depth is unbounded and
+//! plain A* would spread over every near-equal walk; it only finds the plan to beat. A search that ends without a plan says
+//! why: proved infeasible, or which budget ran out, with the checked state nearest the goal by the
+//! heuristic.
 
 use std::cmp::Ordering;
 use std::collections::{BinaryHeap, HashSet};
@@ -720,10 +723,10 @@ impl<'a> Search<'a> {
             terminal: false,
         });
         // The skeleton first (a plan to beat, found in few expansions when the route is the face
-        // graph's), then the whole lattice, pruned by that plan's cost. Without tumbles, slides or
-        // rotations there is no skeleton.
+        // graph's), then the whole lattice, pruned by that plan's cost. Without tumbles, slides,
+        // rotations or pivots there is no skeleton.
         let p = self.task.primitives;
-        let phases: &[Phase] = if (p.tumble || p.slide || p.rotate) && self.heuristic {
+        let phases: &[Phase] = if (p.tumble || p.slide || p.rotate || p.pivot) && self.heuristic {
             &[Phase::Skeleton, Phase::Lattice]
         } else {
             &[Phase::Lattice]
@@ -762,6 +765,8 @@ impl<'a> Search<'a> {
     ) -> Result<Option<StopReason>> {
         let lattice_phase = phase == Phase::Lattice;
         fr.heap.clear();
+        // Each phase starts as plain A*: a skeleton that went weighted only found a plan to beat.
+        fr.weight = 1.0;
         let mut seen = Dominance::default();
         let mut closed = Dominance::default();
         fr.push(0.0, h0, Item::Node(0));
@@ -813,7 +818,11 @@ impl<'a> Search<'a> {
             fr.stats.expanded += 1;
             expanded += 1;
             progress(fr.stats.expanded);
-            if lattice_phase && expanded == WEIGHTED_AFTER && fr.best.is_none() && self.heuristic {
+            if expanded == WEIGHTED_AFTER
+                && fr.best.is_none()
+                && self.heuristic
+                && (lattice_phase || self.lattice.walks())
+            {
                 fr.go_weighted();
             }
             self.expand(fr, index, phase);
