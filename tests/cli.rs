@@ -287,7 +287,7 @@ fn run_writes_a_plan_that_modes_can_recheck() {
     assert!(String::from_utf8_lossy(&o.stdout).contains("every step stable"));
     let plan: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(&plan_path).unwrap()).unwrap();
-    assert_eq!(plan["format"], "graspless-plan/2");
+    assert_eq!(plan["format"], "graspless-plan/3");
     assert_eq!(plan["status"], "found");
     let steps = plan["steps"].as_array().unwrap();
     assert_eq!(steps.last().unwrap()["primitive"], "rest");

@@ -164,7 +164,7 @@ fn malformed_plans_exit_2_with_one_line() {
         ),
         (
             "format",
-            good.replace("graspless-plan/2", "graspless-plan/9"),
+            good.replace("graspless-plan/3", "graspless-plan/9"),
             "format",
         ),
         (

@@ -501,7 +501,7 @@ fn malformed_plan_files_are_read_errors() {
     let cases: Vec<(&str, String, &str)> = vec![
         (
             "version",
-            text.replace("graspless-plan/2", "graspless-plan/9"),
+            text.replace("graspless-plan/3", "graspless-plan/9"),
             "format",
         ),
         (
@@ -549,4 +549,71 @@ fn malformed_plan_files_are_read_errors() {
         let e = load_plan(&path).expect_err(what).to_string();
         assert!(e.contains(expected) && !e.contains('\n'), "{what}: {e}");
     }
+}
+
+/// The steps' execution records are the execution model's: a changed verdict, force or missing
+/// record is reported by step, a `graspless-plan/2` file (no records) still verifies, and records in
+/// a `/2` file or with negative numbers are structure errors naming the field.
+#[test]
+fn execution_records_are_checked_against_the_model() {
+    let text = std::fs::read_to_string(plans_dir().join("slide.plan.json")).unwrap();
+    let base: Value = serde_json::from_str(&text).unwrap();
+    assert!(problems(&base).is_empty(), "{:?}", problems(&base));
+    assert_eq!(base["steps"][0]["execution"]["executes"], json!(false));
+    let mut noisy = base.clone();
+    map_floats(&mut noisy, &|x| x * (1.0 + 1e-12));
+    assert!(
+        problems(&noisy).is_empty(),
+        "1e-12 noise: {:?}",
+        problems(&noisy)
+    );
+    let edited = |f: &dyn Fn(&mut Value)| {
+        let mut v = base.clone();
+        f(&mut v);
+        problems(&v)
+    };
+    let p = edited(&|v| v["steps"][0]["execution"]["executes"] = json!(true));
+    assert_eq!(
+        p,
+        ["step 0: execution record: executes is yes, the model says NO"]
+    );
+    let p = edited(&|v| {
+        let f = &mut v["steps"][1]["execution"]["forces"][0]["normal"];
+        *f = json!(f.as_f64().unwrap() * 1.1 + 0.01);
+    });
+    assert!(
+        p.len() == 1 && p[0].starts_with("step 1: execution record: table contact 0 carries"),
+        "{p:?}"
+    );
+    let p = edited(&|v| {
+        v["steps"][1].as_object_mut().unwrap().remove("execution");
+    });
+    assert_eq!(p, ["step 1: has no execution record"]);
+    let without = |v: &mut Value| {
+        for s in v["steps"].as_array_mut().unwrap() {
+            s.as_object_mut().unwrap().remove("execution");
+        }
+    };
+    let p = edited(&|v| without(v));
+    assert!(
+        p.len() == 1 && p[0].contains("no step has an execution record"),
+        "{p:?}"
+    );
+    let p = edited(&|v| {
+        without(v);
+        v["format"] = json!("graspless-plan/2");
+    });
+    assert!(p.is_empty(), "a /2 plan without records: {p:?}");
+    let p = edited(&|v| v["format"] = json!("graspless-plan/2"));
+    assert!(
+        p.len() == 1
+            && p[0].contains("steps[0].execution")
+            && p[0].contains("no execution records"),
+        "{p:?}"
+    );
+    let p = edited(&|v| v["steps"][1]["execution"]["forces"][2]["friction_use"] = json!(-0.5));
+    assert!(
+        p.len() == 1 && p[0].contains("steps[1].execution.forces[2]"),
+        "{p:?}"
+    );
 }

@@ -90,11 +90,14 @@ class ModesResult:
 
 
 class Plan:
-    """A plan file (``graspless-plan/2``): a found plan or a ``no_plan`` with its reason.
+    """A plan file (``graspless-plan/3``): a found plan or a ``no_plan`` with its reason.
 
     Per-step arrays, step ``i`` in row ``i``: ``positions`` (N x 3, world, m), ``quaternions``
     (N x 4, w x y z), ``stability`` (N; NaN where no vector is admissible), ``forces`` (N x F
     commanded normal forces, N; NaN for position fingers), ``finger_points`` (N x F x 3, world, m).
+    ``executes``: per step the execution model's verdict (True, False, or None without admissible
+    modes or, in a ``graspless-plan/2`` file, without a record); the full records are in
+    ``to_dict()["steps"][i]["execution"]``.
     """
 
     def __init__(self, raw: Dict[str, Any]):
@@ -116,6 +119,8 @@ class Plan:
         self.modes: List[Optional[List[str]]] = [s["modes"] for s in steps]
         #: Per step, the primitive of the instant (slide, rotate, tumble, pivot, relocate, rest).
         self.primitives: List[str] = [s["primitive"] for s in steps]
+        #: Per step, whether it executes in the compliant execution model (None: no verdict).
+        self.executes: List[Optional[bool]] = [(s.get("execution") or {}).get("executes") for s in steps]
 
     @property
     def status(self) -> str:

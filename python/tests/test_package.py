@@ -40,6 +40,18 @@ def test_every_task_plans_as_the_cli(task):
         assert got.cost is None and got.no_plan["reason"] in ("infeasible", "budget")
 
 
+def test_execution_verdicts_are_the_records():
+    p = graspless.plan(ROOT / "plans" / "slide.toml")
+    records = [s["execution"] for s in p.to_dict()["steps"]]
+    assert p.executes == [r["executes"] for r in records]
+    # The slide's pushing step does not execute in the model; the rest does.
+    assert p.executes == [False, True] and records[0]["problems"]
+    tampered = p.to_dict()
+    tampered["steps"][0]["execution"]["executes"] = True
+    problems = graspless.verify(tampered)
+    assert [q.field for q in problems] == ["steps[0]"] and "execution record" in problems[0].message
+
+
 def test_a_dict_task_equals_its_file():
     import tomllib  # Python 3.11+
 

@@ -6,6 +6,7 @@ use std::path::PathBuf;
 use anyhow::Result;
 use clap::Args;
 use graspless::execution::{Limits, Stiffness, execute};
+use graspless::plan::{ContactKind, ExecutionRecord};
 use graspless::verify::{load_plan, verify_plan};
 
 use super::Outcome;
@@ -28,7 +29,15 @@ struct Report<'a> {
     stiffness: &'a Stiffness,
     limits: &'a Limits,
     executes: bool,
-    steps: &'a [graspless::execution::StepCheck],
+    steps: Vec<StepOut<'a>>,
+}
+
+/// One step of the report: its index and its execution record.
+#[derive(serde::Serialize)]
+struct StepOut<'a> {
+    step: usize,
+    #[serde(flatten)]
+    record: &'a ExecutionRecord,
 }
 
 pub(crate) fn run(args: &ExecuteArgs) -> Result<Outcome> {
@@ -62,7 +71,11 @@ pub(crate) fn run(args: &ExecuteArgs) -> Result<Outcome> {
             stiffness: &stiffness,
             limits: &limits,
             executes,
-            steps: &checks,
+            steps: checks
+                .iter()
+                .enumerate()
+                .map(|(step, record)| StepOut { step, record })
+                .collect(),
         };
         writeln!(out, "{}", graspless::io::to_json(&report, false)?)?;
     } else {
@@ -80,14 +93,10 @@ pub(crate) fn run(args: &ExecuteArgs) -> Result<Outcome> {
             let fingers: Vec<String> = c
                 .forces
                 .iter()
-                .filter(|f| f.kind == "finger")
+                .filter(|f| f.kind == ContactKind::Finger)
                 .map(|f| format!("{:.3}", f.normal))
                 .collect();
-            let verdict = match c.executes {
-                Some(true) => "yes",
-                Some(false) => "NO",
-                None => "-",
-            };
+            let verdict = ExecutionRecord::verdict(Some(c));
             let stick = c.stick_use.map_or("-".to_string(), |u| {
                 if u < 100.0 {
                     format!("{u:.2}")

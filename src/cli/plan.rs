@@ -63,6 +63,8 @@ struct VerifyRecord {
     plan: String,
     verified: bool,
     steps: usize,
+    /// Steps whose execution record says they do not execute in the model (or have no modes).
+    not_executing: Vec<usize>,
     problems: Vec<graspless::verify::Problem>,
 }
 
@@ -277,12 +279,23 @@ pub(crate) fn verify(args: &VerifyArgs) -> Result<Outcome> {
         Some(t) => verify_with_task(&plan, &Task::load(t)?),
         None => verify_plan(&plan),
     };
+    let not_executing: Vec<usize> = plan
+        .steps
+        .iter()
+        .filter(|s| {
+            s.execution
+                .as_ref()
+                .is_some_and(|x| x.executes != Some(true))
+        })
+        .map(|s| s.index)
+        .collect();
     if args.json {
         let record = VerifyRecord {
             format: "graspless-verify/1",
             plan: args.plan.display().to_string(),
             verified: problems.is_empty(),
             steps: plan.steps.len(),
+            not_executing,
             problems: problems
                 .iter()
                 .map(|p| graspless::verify::Problem::of(p))
@@ -303,6 +316,17 @@ pub(crate) fn verify(args: &VerifyArgs) -> Result<Outcome> {
             terminal::shown(args.plan.display()),
             plan.steps.len()
         )?;
+        if !not_executing.is_empty() {
+            writeln!(
+                terminal::stdout(),
+                "{}: not executable in the execution model: step{} {} ({} of {}; `graspless execute` says why)",
+                terminal::shown(args.plan.display()),
+                if not_executing.len() == 1 { "" } else { "s" },
+                ranges(&not_executing),
+                not_executing.len(),
+                plan.steps.len()
+            )?;
+        }
         Ok(Outcome::Success)
     } else {
         for p in &problems {
@@ -320,4 +344,23 @@ pub(crate) fn verify(args: &VerifyArgs) -> Result<Outcome> {
         );
         Ok(Outcome::Negative)
     }
+}
+
+/// Sorted step indices as ranges: `0-3, 7, 9-10`.
+fn ranges(steps: &[usize]) -> String {
+    let mut out: Vec<String> = Vec::new();
+    let mut i = 0;
+    while i < steps.len() {
+        let mut j = i;
+        while j + 1 < steps.len() && steps[j + 1] == steps[j] + 1 {
+            j += 1;
+        }
+        out.push(if i == j {
+            steps[i].to_string()
+        } else {
+            format!("{}-{}", steps[i], steps[j])
+        });
+        i = j + 1;
+    }
+    out.join(", ")
 }

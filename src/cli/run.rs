@@ -10,7 +10,9 @@ use super::Outcome;
 use super::table::number;
 use super::terminal::{self, say};
 use graspless::modes::mode_string;
-use graspless::plan::{Plan, PlanStatus, Script, SweepRow, analyse, sweep as sweep_script};
+use graspless::plan::{
+    ExecutionRecord, Plan, PlanStatus, Script, SweepRow, analyse, sweep as sweep_script,
+};
 
 #[derive(Debug, Args)]
 pub(crate) struct RunArgs {
@@ -100,6 +102,8 @@ pub(crate) struct StepRow {
     modes: Option<Vec<graspless::modes::Mode>>,
     stability: Option<f64>,
     mode_switches: usize,
+    /// The execution model's verdict (null: no record, or no admissible modes).
+    executes: Option<bool>,
     /// N per force finger, null per position finger.
     commanded_normal_forces: Option<Vec<Option<f64>>>,
     /// The motion as the table words it (`0 tumble edge 2-3, 90.0 deg (1/4)`).
@@ -124,6 +128,7 @@ pub(crate) fn step_rows(plan: &Plan) -> Vec<StepRow> {
                 modes: s.modes.clone(),
                 stability: s.stability,
                 mode_switches: s.mode_switches,
+                executes: s.execution.as_ref().and_then(|x| x.executes),
                 commanded_normal_forces: s.commanded_normal_forces.clone(),
                 motion: format!(
                     "{} {} {}{angle} ({}/{})",
@@ -148,25 +153,31 @@ pub(crate) fn write_steps(out: &mut dyn Write, plan: &Plan) -> std::io::Result<(
     )?;
     writeln!(
         out,
-        "  {:>4}  {:<9} {:<8} {:<11} {:>9}  {:>8}  {:<16} motion",
-        "step", "primitive", "support", "modes", "stability", "switches", "forces (N)"
+        "  {:>4}  {:<9} {:<8} {:<11} {:>9}  {:>8}  {:<8}  {:<16} motion",
+        "step", "primitive", "support", "modes", "stability", "switches", "executes", "forces (N)"
     )?;
-    for r in step_rows(plan) {
+    for (r, s) in step_rows(plan).into_iter().zip(&plan.steps) {
         let modes = r.modes.as_deref().map_or("none".to_string(), mode_string);
         let z = r.stability.map_or("-".to_string(), number);
         writeln!(
             out,
-            "  {:>4}  {:<9} {:<8} {:<11} {:>9}  {:>8}  {:<16} {}",
+            "  {:>4}  {:<9} {:<8} {:<11} {:>9}  {:>8}  {:<8}  {:<16} {}",
             r.index,
             r.primitive,
             r.support,
             modes,
             z,
             r.mode_switches,
+            ExecutionRecord::verdict(s.execution.as_ref()),
             forces_text(&r.commanded_normal_forces),
             r.motion.replace("  ", " ")
         )?;
     }
+    write_summary(out, plan)
+}
+
+/// The summary lines under the step table: the totals, and how many steps execute in the model.
+fn write_summary(out: &mut dyn Write, plan: &Plan) -> std::io::Result<()> {
     let m = &plan.summary;
     writeln!(
         out,
@@ -181,7 +192,26 @@ pub(crate) fn write_steps(out: &mut dyn Write, plan: &Plan) -> std::io::Result<(
         } else {
             "NOT every step reaches the required stability"
         }
-    )
+    )?;
+    let records: Vec<&ExecutionRecord> = plan
+        .steps
+        .iter()
+        .filter_map(|s| s.execution.as_ref())
+        .collect();
+    if !records.is_empty() {
+        let executing = records.iter().filter(|x| x.executes == Some(true)).count();
+        writeln!(
+            out,
+            "  execution model: {executing} of {} steps execute{}",
+            records.len(),
+            if executing == records.len() {
+                String::new()
+            } else {
+                "; `graspless execute PLAN` says why the others do not".to_string()
+            }
+        )?;
+    }
+    Ok(())
 }
 
 pub(crate) fn run(args: &RunArgs) -> Result<Outcome> {

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Physics replay of a graspless plan (`graspless-plan/2`) in MuJoCo.
+"""Physics replay of a graspless plan (`graspless-plan/3`) in MuJoCo.
 
 Usage:
     python tools/replay/replay.py [PLAN.json ...] [--json] [--control NAME] [--dt SECONDS]

@@ -14,12 +14,12 @@ use std::collections::HashMap;
 
 use nalgebra::{Isometry3, Vector3, Vector6};
 
-use super::check::{Limits, StepCheck, check_step};
+use super::check::{Limits, check_step};
 use super::instant::{ElasticContact, InstantOutcome, Load, Role, solve_instant};
 use super::stiffness::Stiffness;
 use crate::error::{Error, Result};
 use crate::modes::Mode;
-use crate::plan::Plan;
+use crate::plan::{ExecutionRecord, Plan};
 
 /// What the model carries from a step to the next.
 #[derive(Debug, Clone, Default)]
@@ -32,9 +32,13 @@ struct Carried {
     fingers: HashMap<usize, (Vector3<f64>, Vector3<f64>, f64)>,
 }
 
-/// Execute `plan` in the model: one [`StepCheck`] per step, in order. Steps without admissible
-/// modes are reported as such and carry nothing.
-pub fn execute(plan: &Plan, stiffness: &Stiffness, limits: &Limits) -> Result<Vec<StepCheck>> {
+/// Execute `plan` in the model: one [`ExecutionRecord`] per step, in order. Steps without
+/// admissible modes are reported as such and carry nothing.
+pub fn execute(
+    plan: &Plan,
+    stiffness: &Stiffness,
+    limits: &Limits,
+) -> Result<Vec<ExecutionRecord>> {
     let radius = plan
         .object
         .vertices
@@ -50,7 +54,7 @@ pub fn execute(plan: &Plan, stiffness: &Stiffness, limits: &Limits) -> Result<Ve
         let pose = step.pose.isometry();
         let scene = step.scene.to_scene()?;
         let (Some(modes), Some(forces)) = (&step.modes, &step.commanded_normal_forces) else {
-            out.push(StepCheck::no_modes(step.index));
+            out.push(ExecutionRecord::no_modes());
             carried = Carried::default();
             previous_pose = Some(pose);
             continue;
@@ -116,7 +120,7 @@ pub fn execute(plan: &Plan, stiffness: &Stiffness, limits: &Limits) -> Result<Ve
             Ok(outcome) => outcome,
             // A model the solver cannot answer is this step's finding, not the end of the run.
             Err(Error::Solver { status, .. }) => {
-                out.push(StepCheck::unsolved(step.index, &status));
+                out.push(ExecutionRecord::unsolved(&status));
                 carried = Carried::default();
                 previous_pose = Some(pose);
                 continue;
@@ -145,4 +149,14 @@ pub fn execute(plan: &Plan, stiffness: &Stiffness, limits: &Limits) -> Result<Ve
         previous_pose = Some(pose);
     }
     Ok(out)
+}
+
+/// Execute `plan` with the default [`Stiffness`] and [`Limits`] and store each step's record in
+/// its `execution` field.
+pub fn record_execution(plan: &mut Plan) -> Result<()> {
+    let records = execute(plan, &Stiffness::default(), &Limits::default())?;
+    for (step, record) in plan.steps.iter_mut().zip(records) {
+        step.execution = Some(record);
+    }
+    Ok(())
 }

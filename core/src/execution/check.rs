@@ -4,7 +4,7 @@ use serde::Serialize;
 
 use super::instant::{ElasticContact, InstantOutcome, Role};
 use crate::mechanics::Scene;
-use crate::plan::Step;
+use crate::plan::{ContactKind, ExecutionRecord, MAX_USE, RealisedForce, Step};
 use crate::states::SupportKind;
 
 /// What a step must keep to count as executable. Defaults: a contact planned to stick slips at most
@@ -41,76 +41,6 @@ impl Default for Limits {
     }
 }
 
-/// The realised force of one contact.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct RealisedForce {
-    /// `table` or `finger`.
-    pub kind: &'static str,
-    /// Index among the step's table contacts or fingers.
-    pub index: usize,
-    /// Normal force (N).
-    pub normal: f64,
-    /// Tangential force (N).
-    pub tangential: f64,
-    /// `|T| / (mu N)`.
-    pub friction_use: f64,
-}
-
-/// The execution check of one step.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct StepCheck {
-    /// Step index.
-    pub step: usize,
-    /// Whether the model says it executes (`None`: the step has no admissible modes).
-    pub executes: Option<bool>,
-    /// Every rule it breaks, one line each (the step does not execute).
-    pub problems: Vec<String>,
-    /// Margins it does not keep, one line each (it executes, close to a limit): friction use of a
-    /// sticking contact above [`Limits::stick_use`], force commands above
-    /// [`Limits::force_fraction`] of the limit.
-    pub warnings: Vec<String>,
-    /// Realised forces, table contacts first (empty when the object is not held).
-    pub forces: Vec<RealisedForce>,
-    /// Largest friction use of the contacts planned to stick (at most 1e6; `None` when the model
-    /// has no split for the step).
-    pub stick_use: Option<f64>,
-    /// Deviation of the centre of mass from the planned pose (m; `None` without a split).
-    pub deviation_m: Option<f64>,
-    /// Deviation of the orientation (deg; `None` without a split).
-    pub deviation_deg: Option<f64>,
-}
-
-/// The largest friction use reported: a tangential force on a contact without load.
-pub const MAX_USE: f64 = 1e6;
-
-impl StepCheck {
-    /// A step whose model the solver could not answer (`status`: what it said); the state carried
-    /// to the next step starts afresh.
-    pub fn unsolved(step: usize, status: &str) -> StepCheck {
-        StepCheck {
-            executes: Some(false),
-            problems: vec![format!(
-                "the execution model could not be solved ({status})"
-            )],
-            ..StepCheck::no_modes(step)
-        }
-    }
-
-    /// A step without admissible modes: nothing to execute.
-    pub fn no_modes(step: usize) -> StepCheck {
-        StepCheck {
-            step,
-            executes: None,
-            problems: vec!["no admissible mode vector".into()],
-            warnings: Vec::new(),
-            forces: Vec::new(),
-            stick_use: None,
-            deviation_m: None,
-            deviation_deg: None,
-        }
-    }
-}
-
 /// Check `step` from the model's `outcome` for its `contacts` (table contacts first, then the
 /// fingers, as in `scene`); `radius` is the object's (m).
 pub fn check_step(
@@ -120,9 +50,8 @@ pub fn check_step(
     outcome: &InstantOutcome,
     radius: f64,
     limits: &Limits,
-) -> StepCheck {
-    let mut check = StepCheck {
-        step: step.index,
+) -> ExecutionRecord {
+    let mut check = ExecutionRecord {
         executes: Some(false),
         problems: Vec::new(),
         warnings: Vec::new(),
@@ -158,11 +87,11 @@ pub fn check_step(
     let noise = 1e-9 * weight;
     for (k, (c, f)) in contacts.iter().zip(&split.contacts).enumerate() {
         let (kind, index) = if k < env {
-            ("table", k)
+            (ContactKind::Table, k)
         } else {
-            ("finger", k - env)
+            (ContactKind::Finger, k - env)
         };
-        let name = format!("{kind} contact {index}");
+        let name = format!("{} contact {index}", kind.name());
         // Forces below 1e-9 of the force scale are the solver's noise.
         let used = if f.tangential.norm() <= noise {
             0.0
@@ -242,5 +171,5 @@ pub fn check_step(
         ));
     }
     check.executes = Some(check.problems.is_empty());
-    check
+    check.tidied()
 }

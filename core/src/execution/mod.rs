@@ -4,8 +4,9 @@
 //! that split per instant and carries the elastic state along a plan.
 //!
 //! Status: the model of an instant, the state carried along a plan ([`execute`]) and the per-step
-//! check ([`check`]) are built; the planner and `run` do not use the check yet, and plan files do
-//! not store it.
+//! check ([`check`]) are built, and the planner and `run` store each step's check in the plan
+//! ([`record_execution`], the step's `execution` record, with the default stiffnesses and limits);
+//! they do not yet use it to choose plans.
 
 pub mod active_set;
 pub mod along;
@@ -13,8 +14,8 @@ pub mod check;
 pub mod instant;
 pub mod stiffness;
 
-pub use along::execute;
-pub use check::{Limits, RealisedForce, StepCheck};
+pub use along::{execute, record_execution};
+pub use check::Limits;
 
 pub use instant::{ContactForce, ElasticContact, InstantOutcome, Load, Role, Split, solve_instant};
 pub use stiffness::Stiffness;

@@ -25,7 +25,7 @@ pub fn analyse_instant(
 }
 
 /// Analyse every instant of `expansion` (in parallel over the available cores; the result does not
-/// depend on the thread count) and write the plan.
+/// depend on the thread count) and write the plan, with each step's execution record.
 pub fn analyse(script: &Script, expansion: &Expansion) -> Result<Plan> {
     let clock = Clock::now();
     let items = &expansion.instants;
@@ -53,7 +53,7 @@ pub fn analyse(script: &Script, expansion: &Expansion) -> Result<Plan> {
     } else {
         PlanStatus::NoPlan
     };
-    Ok(steps.into_plan(
+    let mut plan = steps.into_plan(
         &script.name,
         status,
         &script.object,
@@ -67,7 +67,10 @@ pub fn analyse(script: &Script, expansion: &Expansion) -> Result<Plan> {
             cost,
             expanded: 0,
             lp_solves,
-            seconds: clock.elapsed().as_secs_f64(),
+            seconds: 0.0,
         },
-    ))
+    );
+    crate::execution::record_execution(&mut plan)?;
+    plan.summary.seconds = crate::numeric::round_at(clock.elapsed().as_secs_f64(), -3);
+    Ok(plan)
 }

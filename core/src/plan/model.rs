@@ -1,7 +1,8 @@
-//! The plan file (`graspless-plan/2`, JSON), written by `graspless run` and the planner.
+//! The plan file (`graspless-plan/3`, JSON), written by `graspless run` and the planner.
 
 use serde::{Deserialize, Serialize};
 
+use super::execution_record::ExecutionRecord;
 use super::motion_record::MotionRecord;
 use crate::geometry::RigidObject;
 use crate::io::SceneSpec;
@@ -10,7 +11,11 @@ use crate::numeric::{clean, clean3};
 use crate::states::{ContactParams, CostWeights, FingerPlacement, Instant, Primitive, SupportKind};
 
 /// Format tag of plan files.
-pub const PLAN_FORMAT: &str = "graspless-plan/2";
+pub const PLAN_FORMAT: &str = "graspless-plan/3";
+
+/// Plan formats read besides [`PLAN_FORMAT`]: `graspless-plan/2` is `/3` without the steps'
+/// `execution` records.
+pub const OLDER_PLAN_FORMATS: &[&str] = &["graspless-plan/2"];
 
 /// Whether a plan was found.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -173,6 +178,10 @@ pub struct Step {
     pub mode_switches: usize,
     /// The full contact scene of this instant (re-check it with `graspless modes`).
     pub scene: SceneSpec,
+    /// What the compliant execution model says about executing this step (`graspless execute`
+    /// recomputes it); absent in `graspless-plan/2` files.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub execution: Option<ExecutionRecord>,
 }
 
 /// The two kinds of "no plan".
@@ -325,6 +334,7 @@ impl Step {
             stability,
             mode_switches,
             scene,
+            execution: None,
         }
     }
 }

@@ -14,7 +14,8 @@ use crate::plan::{
 };
 use crate::states::FingerPlacement;
 
-/// The plan of a planned path (`no_plan` with no steps when there is none).
+/// The plan of a planned path, with each step's execution record (`no_plan` with no steps when
+/// there is none).
 pub fn plan_of(
     task: &Task,
     path: Option<&PlannedPath>,
@@ -48,7 +49,7 @@ pub fn plan_of(
         Some(p) => (PlanStatus::Found, p.cost),
         None => (PlanStatus::NoPlan, 0.0),
     };
-    Ok(steps.into_plan(
+    let mut plan = steps.into_plan(
         &task.name,
         status,
         &task.object,
@@ -67,7 +68,9 @@ pub fn plan_of(
             lp_solves,
             seconds,
         },
-    ))
+    );
+    crate::execution::record_execution(&mut plan)?;
+    Ok(plan)
 }
 
 /// The plan of a search result, with its cost lower bound.

@@ -33,13 +33,16 @@ pub use search::{
 pub use stop::{Budget, StopKind, StopReason};
 pub use task::{Goal, Primitives, Task};
 
-/// Plan a task: returns the plan (status `no_plan` when the search gave up) and the search result.
+/// Plan a task: returns the plan (status `no_plan` when the search gave up; a found plan with each
+/// step's execution record) and the search result.
 pub fn plan(
     task: &Task,
     progress: &mut dyn FnMut(usize),
 ) -> crate::error::Result<(crate::plan::Plan, SearchResult)> {
     let clock = std::time::Instant::now();
     let result = Search::new(task).run(progress)?;
-    let plan = build_plan(task, &result, clock.elapsed().as_secs_f64())?;
+    let mut plan = build_plan(task, &result, 0.0)?;
+    // The time includes writing the plan and its execution records.
+    plan.summary.seconds = crate::numeric::round_at(clock.elapsed().as_secs_f64(), -3);
     Ok((plan, result))
 }

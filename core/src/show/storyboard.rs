@@ -793,6 +793,16 @@ fn caption(svg: &mut String, view: &View, steps: &[ViewStep], x: f64, y: f64) {
             r##"<rect x="{cx:.2}" y="{cy:.1}" width="{:.2}" height="14" fill="{}"/>"##,
             strip_w, s.colour
         );
+        if s.executes == Some(false) {
+            // Under the strip: the instant does not execute in the execution model.
+            let _ = writeln!(
+                svg,
+                r##"<rect x="{cx:.2}" y="{:.1}" width="{:.2}" height="3" fill="{}"/>"##,
+                cy + 15.0,
+                strip_w,
+                FAIL.hex()
+            );
+        }
         let new = i == 0 || steps[i - 1].modes != s.modes;
         if new && cx >= free_from && cx + letters_w(&s.modes) <= x + PANEL_W - 14.0 {
             let _ = writeln!(
@@ -868,6 +878,26 @@ fn caption(svg: &mut String, view: &View, steps: &[ViewStep], x: f64, y: f64) {
         if text.chars().count() > 50 { 10 } else { 12 },
         xml_text(&text)
     );
+    let not_executing: Vec<String> = steps
+        .iter()
+        .filter(|s| s.executes == Some(false))
+        .map(|s| s.index.to_string())
+        .collect();
+    if !not_executing.is_empty() {
+        let text = format!(
+            "does not execute in the execution model at step{} {}",
+            if not_executing.len() == 1 { "" } else { "s" },
+            list(&not_executing)
+        );
+        let _ = writeln!(
+            svg,
+            r#"<text x="{:.1}" y="{:.1}" fill="{}" font-size="10">{}</text>"#,
+            x + 14.0,
+            cy + 44.0,
+            FAIL.hex(),
+            xml_text(&text)
+        );
+    }
 }
 
 #[cfg(test)]

@@ -130,6 +130,10 @@ pub struct ViewStep {
     pub colour: String,
     /// Fingers whose mode differs from the previous step's.
     pub switched: Vec<usize>,
+    /// The execution model's verdict (`None`: no record, or no admissible modes).
+    pub executes: Option<bool>,
+    /// Why the step does not execute in the model, one line each (empty when it does).
+    pub execution_problems: Vec<String>,
 }
 
 /// One finger of a step.
@@ -354,6 +358,12 @@ fn view_step(
         modes: modes.map_or("none".to_string(), |m| mode_string(m)),
         colour: vector_colour(modes.map(Vec::as_slice)).hex(),
         switched,
+        executes: s.execution.as_ref().and_then(|x| x.executes),
+        execution_problems: s
+            .execution
+            .as_ref()
+            .map(|x| x.problems.clone())
+            .unwrap_or_default(),
     };
     step.supports = s
         .scene

@@ -3,15 +3,19 @@
 //! The object is rebuilt from the plan's own vertices and faces; the motions are re-applied from the
 //! first pose with the recorded parameters, so every pose, support and contact velocity is compared
 //! with what the motion really does; the scenes are compared with the poses; the mode engine
-//! re-evaluates every step's modes and commanded forces; the counts and the cost are recomputed.
+//! re-evaluates every step's modes and commanded forces; the counts and the cost are recomputed;
+//! the execution model is re-run and each step's `execution` record compared with it (a step that
+//! does not execute in the model is not a problem of the plan file: its record says so).
 //! Each problem is one line naming the step (or `plan`/`summary`) and the field.
 //!
 //! Files: `structure` (what every reader of a plan file needs, shared with `show`), `motions`
-//! (the motions re-applied), `steps` (scenes, fingers, modes), `summary` (counts and cost), `task`
+//! (the motions re-applied), `steps` (scenes, fingers, modes), `summary` (counts and cost),
+//! `execution` (the execution records), `task`
 //! (the plan against its task), `compare` (the tolerances), `regression` (a re-planned task against
 //! its expected plan).
 
 mod compare;
+mod execution;
 mod motions;
 mod regression;
 mod steps;
@@ -95,5 +99,6 @@ pub fn verify_plan(plan: &Plan) -> Vec<String> {
     };
     let (switches, relocations, min_z) = steps::check_steps(plan, &object, &mut p);
     summary::check_summary(plan, &mut p, motion_cost, switches, relocations, min_z);
+    execution::check_execution(plan, &mut p);
     p.0
 }

@@ -2,8 +2,8 @@
 //! tolerances `graspless check` and the project's own regression test use, and an independent check
 //! that a found plan ends where its task says.
 //!
-//! The discrete skeleton (step count, primitives, supports, fingers, modes, switches) must match
-//! exactly; poses and finger points within a relative 1e-6, stabilities 1e-4, commanded forces 1e-3,
+//! The discrete skeleton (step count, primitives, supports, fingers, modes, switches, the execution
+//! model's verdict per step) must match exactly; poses and finger points within a relative 1e-6, stabilities 1e-4, commanded forces 1e-3,
 //! the cost 1e-6. Search statistics (expansions, LP counts, seconds) are not compared.
 
 use crate::plan::Plan;
@@ -135,6 +135,11 @@ pub fn compare_plans(got: &Plan, want: &Plan) -> Vec<String> {
                 forces(&fa),
                 forces(&fb)
             ));
+        }
+        let verdict =
+            |s: &crate::plan::Step| crate::plan::ExecutionRecord::verdict(s.execution.as_ref());
+        if verdict(g) != verdict(w) {
+            step(format!("executes {} vs {}", verdict(g), verdict(w)));
         }
     }
     let (g, w) = (&got.summary, &want.summary);

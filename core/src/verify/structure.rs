@@ -6,7 +6,7 @@ use nalgebra::Vector3;
 use crate::error::{Error, Result};
 use crate::geometry::{ConvexObject, MassProperties, Material, RigidObject};
 use crate::modes::Mode;
-use crate::plan::{MotionParams, PLAN_FORMAT, Plan, PlanObject};
+use crate::plan::{MotionParams, OLDER_PLAN_FORMATS, PLAN_FORMAT, Plan, PlanObject};
 
 /// The object of a plan file, rebuilt from its vertices, faces and mass properties.
 pub fn plan_object(o: &PlanObject) -> crate::error::Result<RigidObject> {
@@ -68,7 +68,8 @@ pub fn load_plan(path: &std::path::Path) -> Result<Plan> {
 ///   forces and `stability` come together, the stability is not negative; the pose's quaternion
 ///   is a rotation (norm within [0.5, 2]); every coordinate is a finite number.
 pub fn check_structure(plan: &Plan) -> Result<RigidObject> {
-    if plan.format != PLAN_FORMAT {
+    let older = OLDER_PLAN_FORMATS.contains(&plan.format.as_str());
+    if plan.format != PLAN_FORMAT && !older {
         return Err(Error::invalid(
             "format",
             format!(
@@ -165,8 +166,73 @@ pub fn check_structure(plan: &Plan) -> Result<RigidObject> {
                 finite(field(&format!("scene.environment[{k}].velocity")), v)?;
             }
         }
+        if let Some(x) = &s.execution {
+            if older {
+                return Err(Error::invalid(
+                    field("execution"),
+                    format!("`{}` plans have no execution records", plan.format),
+                ));
+            }
+            check_execution(s, x, &field)?;
+        }
     }
     Ok(object)
+}
+
+/// A step's execution record: one force per contact of its scene at most, each index in range and
+/// its numbers non-negative.
+fn check_execution(
+    s: &crate::plan::Step,
+    x: &crate::plan::ExecutionRecord,
+    field: &dyn Fn(&str) -> String,
+) -> Result<()> {
+    use crate::plan::ContactKind;
+    let (env, fingers) = (s.scene.environment.len(), s.scene.fingers.len());
+    if x.forces.len() > env + fingers {
+        return Err(Error::invalid(
+            field("execution.forces"),
+            format!(
+                "has {} entries for {} contacts",
+                x.forces.len(),
+                env + fingers
+            ),
+        ));
+    }
+    for (k, f) in x.forces.iter().enumerate() {
+        let count = match f.kind {
+            ContactKind::Table => env,
+            ContactKind::Finger => fingers,
+        };
+        let problem = if f.index >= count {
+            format!("contact {} does not exist (the step has {count})", f.index)
+        } else if let Some(v) = [f.normal, f.tangential, f.friction_use]
+            .into_iter()
+            .find(|v| v.is_nan() || *v < 0.0)
+        {
+            format!("{v} is negative")
+        } else {
+            continue;
+        };
+        return Err(Error::invalid(
+            field(&format!("execution.forces[{k}]")),
+            problem,
+        ));
+    }
+    for (name, v) in [
+        ("stick_use", x.stick_use),
+        ("deviation_m", x.deviation_m),
+        ("deviation_deg", x.deviation_deg),
+    ] {
+        if let Some(v) = v
+            && (v.is_nan() || v < 0.0)
+        {
+            return Err(Error::invalid(
+                field(&format!("execution.{name}")),
+                format!("{v} is negative"),
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// A step's modes, commanded forces and stability: one per finger, a force exactly for each force

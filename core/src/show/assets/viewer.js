@@ -38,12 +38,14 @@
   $('title').textContent = D.task;
   const achieved = steps.some((s) => s.stability === null) ? null : minOf(steps.map((s) => s.stability), Infinity);
   const failing = steps.filter((s) => !s.meets).length;
+  const notExecuting = steps.filter((s) => s.executes === false).length;
   $('summary').textContent = n === 0
     ? 'no plan: the planner found none, so there are no steps to show (the object is drawn alone)'
     : (D.found ? 'plan found' : 'no plan') + ' · ' + n + ' steps · cost ' + fmt(D.cost, 3) + ' · ' +
       D.mode_switches + ' mode switches · ' + (achieved === null ? 'no admissible modes at some steps'
       : 'stability at least ' + num(achieved)) + ' (required ' + D.min_stability + ')' +
-      (failing ? ' · ' + failing + (failing === 1 ? ' step fails' : ' steps fail') : '');
+      (failing ? ' · ' + failing + (failing === 1 ? ' step fails' : ' steps fail') : '') +
+      (notExecuting ? ' · ' + notExecuting + (notExecuting === 1 ? ' step does' : ' steps do') + ' not execute in the model' : '');
   if (!D.found) $('summary').classList.add('fail');
   $('slider').max = String(Math.max(0, n - 1));
   for (const id of ['prev', 'next', 'play', 'slider']) $(id).disabled = n === 0;
@@ -62,6 +64,8 @@
     s.motion + ' ' + s.primitive + (s.label ? ' ' + s.label : '') +
     (Math.abs(s.angle_deg) > 1e-9 && s.instant > 0 && s.instant + 1 < s.instants ? ', at ' + s.angle_deg.toFixed(1) + ' deg' : '') +
     ' (' + (s.instant + 1) + '/' + s.instants + ')';
+  // The execution model's verdict as the step table prints it.
+  const execText = (s) => (s.executes === true ? 'yes' : s.executes === false ? 'NO' : '-');
   const tbody = $('steps').querySelector('tbody');
   const rows = steps.map((s, i) => {
     const tr = document.createElement('tr');
@@ -77,6 +81,8 @@
     cell(forcesText(s));
     cell(fmt(s.stability, 3));
     cell(s.switched.length ? String(s.switched.length) : '');
+    const exec = cell(execText(s));
+    if (s.executes === false) { exec.className = 'noexec'; exec.title = s.execution_problems.join('; '); }
     if (!s.meets) tr.classList.add('fail');
     tr.addEventListener('click', () => go(i));
     tbody.appendChild(tr);
@@ -176,6 +182,10 @@
         g.strokeStyle = C.fail;
         const y = s.stability === null ? chartY(0) - 6 : chartY(s.stability);
         g.beginPath(); g.moveTo(x - 4, y - 4); g.lineTo(x + 4, y + 4); g.moveTo(x + 4, y - 4); g.lineTo(x - 4, y + 4); g.stroke();
+      }
+      if (s.executes === false) {
+        g.fillStyle = C.fail;
+        g.fillRect(x - 2.5, chartY(0) - 6, 5, 5);
       }
       if (s.switched.length) {
         g.fillStyle = '#000';
@@ -474,6 +484,12 @@
     line('forces (N)', forcesText(s));
     line('stability', s.stability === null ? 'none: no admissible mode vector (this instant fails)' : num(s.stability) + (s.meets ? '' : ' (fails: the plan requires ' + (D.min_stability > 0 ? D.min_stability : 'more than 0') + ')'));
     line('mode switches', s.switched.length ? s.switched.map((k) => 'f' + k).join(', ') : 'none');
+    const why = document.createElement('span');
+    why.textContent = s.executes === true ? 'executes in the execution model'
+      : s.executes === false ? 'does NOT execute in the execution model: ' + s.execution_problems.join('; ')
+      : 'no execution record';
+    if (s.executes === false) why.className = 'fail';
+    line('execution', why);
     info.classList.toggle('fail', !s.meets);
   }
   function go(i, fromPlay) {
