@@ -11,7 +11,7 @@ mod common;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-use graspless::show::colour::{FORCE, POSITION, Rgb};
+use graspless::show::colour::{FORCE, NOT_EXECUTING, POSITION, Rgb};
 use resvg::tiny_skia::Pixmap;
 
 fn bin() -> &'static str {
@@ -353,6 +353,16 @@ fn storyboards_render_with_objects_and_mode_colours() {
             red > 400,
             "{name}: failing panel framed in red ({red} red pixels)"
         );
+        // Steps the execution model says do not execute: a brown bar and caption in their panel.
+        let not_executing = steps
+            .iter()
+            .any(|s| s["execution"]["executes"] == serde_json::json!(false));
+        let brown = count(&pix, w, (top, u32::MAX), |p| near(p, NOT_EXECUTING, 12));
+        assert_eq!(
+            not_executing,
+            brown > 30,
+            "{name}: {brown} brown pixels for steps that do not execute"
+        );
     }
 }
 
@@ -568,6 +578,37 @@ fn viewer_draws_the_object_and_follows_the_step_fragment() {
             differ > 10_000,
             "{name}: step 0 and step {last} look alike ({differ} pixels differ)"
         );
+    }
+}
+
+/// The viewer marks steps that do not execute in the execution model in brown (the details of the
+/// step, its table cell, squares on the chart's axis): seen in the side panel of a plan with such
+/// steps, and nowhere in the side panel of a plan whose steps all execute.
+#[test]
+fn viewer_marks_steps_that_do_not_execute() {
+    let Some(chrome) = chromium() else { return };
+    for (name, step, marked) in [
+        ("cube_three_tumbles", 14, true),
+        ("tumble_then_slide", 0, false),
+    ] {
+        let plan = Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("plans")
+            .join(format!("{name}.plan.json"));
+        let html = tmp(&format!("{name}.exec.html"));
+        show(&plan, &html);
+        let shot = tmp(&format!("{name}.exec.png"));
+        let (pix, dom) = open(
+            &chrome,
+            &format!("file://{}#step={step}", html.display()),
+            &shot,
+        );
+        assert_eq!(body_attr(&dom, "data-errors"), Some("0"), "{name}: {dom}");
+        // In the side panel (the right 430 px): the 3D view's shaded force arrows come near brown.
+        let is_brown = |p: &[u8]| near(p, NOT_EXECUTING, 20);
+        let brown = count(&pix, pix.width(), (0, u32::MAX), is_brown)
+            - count(&pix, pix.width() - 430, (0, u32::MAX), is_brown);
+        eprintln!("{name} step {step}: {brown} brown pixels");
+        assert_eq!(marked, brown > 100, "{name}: {brown} brown pixels");
     }
 }
 

@@ -35,6 +35,9 @@ pub const SLIDING: Rgb = Rgb(227, 119, 194);
 pub const MOTION: Rgb = Rgb(148, 103, 189);
 /// Failing instants and the required stability line (red).
 pub const FAIL: Rgb = Rgb(200, 20, 20);
+/// Instants that do not execute in the execution model (brown: the plan is stable, the model
+/// doubts it; apart from the red of failing instants and the orange of force fingers).
+pub const NOT_EXECUTING: Rgb = Rgb(150, 75, 0);
 
 /// The colour of one finger's mode.
 pub fn mode_colour(mode: Mode) -> Rgb {

@@ -2,7 +2,7 @@
 //! plan's [`View`] as JSON), which opens from disk with no network. `#step=N` in the address selects
 //! step N.
 
-use super::colour::{FAIL, FORCE, MOTION, NONE, POSITION, SLIDING, STICKING};
+use super::colour::{FAIL, FORCE, MOTION, NONE, NOT_EXECUTING, POSITION, SLIDING, STICKING};
 use super::view::View;
 use crate::io::{escape_markup, xml_text};
 
@@ -14,14 +14,15 @@ const THREE_LICENSE: &str = include_str!("assets/THREE-LICENSE");
 /// The viewer page of `view`.
 pub fn html(view: &View) -> String {
     let colours = format!(
-        r#"{{"position":"{}","force":"{}","none":"{}","sticking":"{}","sliding":"{}","motion":"{}","fail":"{}"}}"#,
+        r#"{{"position":"{}","force":"{}","none":"{}","sticking":"{}","sliding":"{}","motion":"{}","fail":"{}","noexec":"{}"}}"#,
         POSITION.hex(),
         FORCE.hex(),
         NONE.hex(),
         STICKING.hex(),
         SLIDING.hex(),
         MOTION.hex(),
-        FAIL.hex()
+        FAIL.hex(),
+        NOT_EXECUTING.hex()
     );
     let data = crate::io::to_json(view, false).expect("a view serialises (its numbers are finite)");
     fill(
@@ -36,6 +37,7 @@ pub fn html(view: &View) -> String {
             ("SLIDING", SLIDING.hex()),
             ("MOTION", MOTION.hex()),
             ("FAIL", FAIL.hex()),
+            ("NOEXEC", NOT_EXECUTING.hex()),
             ("THREE_LICENSE", escape_markup(THREE_LICENSE)),
             ("DATA", data),
             ("COLOURS", colours),

@@ -13,7 +13,9 @@ use std::fmt::Write;
 
 use nalgebra::Vector3;
 
-use super::colour::{FAIL, FORCE, MOTION, NONE, POSITION, SLIDING, STICKING, mode_colour};
+use super::colour::{
+    FAIL, FORCE, MOTION, NONE, NOT_EXECUTING, POSITION, SLIDING, STICKING, mode_colour,
+};
 use super::projection::Projection;
 use super::view::{View, ViewStep};
 use crate::io::xml_text;
@@ -800,7 +802,7 @@ fn caption(svg: &mut String, view: &View, steps: &[ViewStep], x: f64, y: f64) {
                 r##"<rect x="{cx:.2}" y="{:.1}" width="{:.2}" height="3" fill="{}"/>"##,
                 cy + 15.0,
                 strip_w,
-                FAIL.hex()
+                NOT_EXECUTING.hex()
             );
         }
         let new = i == 0 || steps[i - 1].modes != s.modes;
@@ -894,7 +896,7 @@ fn caption(svg: &mut String, view: &View, steps: &[ViewStep], x: f64, y: f64) {
             r#"<text x="{:.1}" y="{:.1}" fill="{}" font-size="10">{}</text>"#,
             x + 14.0,
             cy + 44.0,
-            FAIL.hex(),
+            NOT_EXECUTING.hex(),
             xml_text(&text)
         );
     }

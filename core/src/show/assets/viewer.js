@@ -184,7 +184,7 @@
         g.beginPath(); g.moveTo(x - 4, y - 4); g.lineTo(x + 4, y + 4); g.moveTo(x + 4, y - 4); g.lineTo(x - 4, y + 4); g.stroke();
       }
       if (s.executes === false) {
-        g.fillStyle = C.fail;
+        g.fillStyle = C.noexec;
         g.fillRect(x - 2.5, chartY(0) - 6, 5, 5);
       }
       if (s.switched.length) {
@@ -488,7 +488,7 @@
     why.textContent = s.executes === true ? 'executes in the execution model'
       : s.executes === false ? 'does NOT execute in the execution model: ' + s.execution_problems.join('; ')
       : 'no execution record';
-    if (s.executes === false) why.className = 'fail';
+    if (s.executes === false) why.className = 'noexec';
     line('execution', why);
     info.classList.toggle('fail', !s.meets);
   }
