@@ -185,7 +185,7 @@ fn readers_open_regular_files_only() {
     );
     let (o, _) = load_object(&with_mtl, Some(MassSpec::Mass(1.0))).unwrap();
     assert_eq!(o.hull.faces.len(), 6);
-    let dir = std::env::temp_dir().join(format!("graspless_readers_{}", std::process::id()));
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("readers");
     std::fs::create_dir_all(&dir).unwrap();
     let link = dir.join("zero.obj");
     let _ = std::fs::remove_file(&link);

@@ -13,7 +13,7 @@ use graspless_core::io::{
 use graspless_core::modes::{Analyzer, DetermineOptions};
 use graspless_core::plan::{Plan, Script, analyse};
 use graspless_core::planner::Task;
-use graspless_core::verify::{Problem, check_structure, load_plan, verify_plan, verify_with_task};
+use graspless_core::verify::{check_structure, load_plan, plan_problems, task_problems};
 use pyo3::create_exception;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
@@ -194,12 +194,11 @@ fn verify(
     let problems = interruptible(py, move || {
         let plan = plan_of(&source)?;
         Ok(match &task {
-            Some(t) => verify_with_task(&plan, &task_of(t)?),
-            None => verify_plan(&plan),
+            Some(t) => task_problems(&plan, &task_of(t)?),
+            None => plan_problems(&plan),
         })
     })?;
-    let records: Vec<Problem> = problems.iter().map(|p| Problem::of(p)).collect();
-    to_json(&records, false).map_err(json_err)
+    to_json(&problems, false).map_err(json_err)
 }
 
 /// `show`: draw a plan to `output` (`.html`: the 3D viewer; `.svg`: the storyboard).

@@ -196,8 +196,8 @@ pub(crate) fn check(args: &CheckArgs) -> Result<Outcome> {
     let mut records = Vec::with_capacity(items.len());
     for item in &items {
         let mut r = Record::of(item);
-        if let Ok(got) = &item.outcome {
-            match check_one(&item.task, got) {
+        if let (Ok(got), Some(task)) = (&item.outcome, &item.loaded) {
+            match check_one(&item.task, task, got) {
                 Ok((verdict, problems)) => {
                     let expected = item.task.with_extension("plan.json");
                     if args.bless && verdict != Verdict::Same {
@@ -230,16 +230,15 @@ pub(crate) fn check(args: &CheckArgs) -> Result<Outcome> {
     Ok(outcome(&s, regressed + new > 0))
 }
 
-/// The task reloaded (planning already succeeded, so it loads) and its expected plan, compared.
-fn check_one(task: &Path, got: &Plan) -> Result<(Verdict, Vec<String>)> {
-    let t = Task::load(task)?;
+/// The planned task (file `task`, loaded as `t`) against its expected plan.
+fn check_one(task: &Path, t: &Task, got: &Plan) -> Result<(Verdict, Vec<String>)> {
     let expected = task.with_extension("plan.json");
     let want = if expected.exists() {
         Some(load_plan(&expected).with_context(|| "the expected plan".to_string())?)
     } else {
         None
     };
-    Ok(check_against(&t, got, want.as_ref()))
+    Ok(check_against(t, got, want.as_ref()))
 }
 
 fn plan_json(plan: &Plan) -> Result<String> {

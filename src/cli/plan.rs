@@ -12,7 +12,7 @@ use super::terminal::{self, say};
 use graspless::io::{refuse_overwrite, require_extension, write_atomic};
 use graspless::plan::PlanStatus;
 use graspless::planner::{StopReason, Task, plan, to_dot};
-use graspless::verify::{load_plan, verify_plan, verify_with_task};
+use graspless::verify::{load_plan, plan_problems, task_problems};
 
 #[derive(Debug, Args)]
 pub(crate) struct PlanArgs {
@@ -89,6 +89,51 @@ struct SearchCounts {
     rejected_by_mode_engine: usize,
     lp_solves: usize,
     solver_failures: usize,
+}
+
+impl SearchCounts {
+    fn of(st: &graspless::planner::SearchStats) -> SearchCounts {
+        let p = &st.placement;
+        SearchCounts {
+            expanded: st.expanded,
+            motions_checked: st.checked,
+            finger_sets_decided: p.sets_decided,
+            admitted: p.admitted,
+            rejected_by_finger_rules: p.rejected_by_rule,
+            rejected_by_cuts: p.rejected_by_cut,
+            rejected_by_bound: p.rejected_by_bound,
+            rejected_by_mode_engine: p.rejected_by_engine,
+            lp_solves: st.lp_solves,
+            solver_failures: p.solver_failures,
+        }
+    }
+}
+
+impl std::fmt::Display for SearchCounts {
+    /// The line under the step table.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "{} states expanded, {} motions checked, {} finger sets decided ({} admitted; rejected: {} by the finger rules, {} by cuts, {} by the all-position bound, {} by the mode engine), {} LPs",
+            self.expanded,
+            self.motions_checked,
+            self.finger_sets_decided,
+            self.admitted,
+            self.rejected_by_finger_rules,
+            self.rejected_by_cuts,
+            self.rejected_by_bound,
+            self.rejected_by_mode_engine,
+            self.lp_solves
+        )?;
+        if self.solver_failures > 0 {
+            write!(
+                f,
+                ", solver failures: {} (those sets were not admitted)",
+                self.solver_failures
+            )?;
+        }
+        Ok(())
+    }
 }
 
 pub(crate) fn run(args: &PlanArgs) -> Result<Outcome> {
@@ -168,7 +213,6 @@ fn plan_one(task_path: &std::path::Path, args: &PlanArgs) -> Result<Outcome> {
     };
     let st = &result.stats;
     if let (true, Some(path)) = (args.json, &args.output) {
-        let p = &st.placement;
         super::run::Report {
             format: "graspless-plan-report/1",
             task: &task.name,
@@ -180,18 +224,7 @@ fn plan_one(task_path: &std::path::Path, args: &PlanArgs) -> Result<Outcome> {
                     PlanStatus::Found => result.stop.as_ref().map(|s| s.to_string()),
                     PlanStatus::NoPlan => None,
                 },
-                search: SearchCounts {
-                    expanded: st.expanded,
-                    motions_checked: st.checked,
-                    finger_sets_decided: p.sets_decided,
-                    admitted: p.admitted,
-                    rejected_by_finger_rules: p.rejected_by_rule,
-                    rejected_by_cuts: p.rejected_by_cut,
-                    rejected_by_bound: p.rejected_by_bound,
-                    rejected_by_mode_engine: p.rejected_by_engine,
-                    lp_solves: st.lp_solves,
-                    solver_failures: p.solver_failures,
-                },
+                search: SearchCounts::of(st),
             }),
             steps: super::run::step_rows(&plan_file),
         }
@@ -201,25 +234,7 @@ fn plan_one(task_path: &std::path::Path, args: &PlanArgs) -> Result<Outcome> {
             PlanStatus::NoPlan => Outcome::Negative,
         });
     }
-    let counts = format!(
-        "{} states expanded, {} motions checked, {} finger sets decided ({} admitted; rejected: {} by the finger rules, {} by cuts, {} by the all-position bound, {} by the mode engine), {} LPs",
-        st.expanded,
-        st.checked,
-        st.placement.sets_decided,
-        st.placement.admitted,
-        st.placement.rejected_by_rule,
-        st.placement.rejected_by_cut,
-        st.placement.rejected_by_bound,
-        st.placement.rejected_by_engine,
-        st.lp_solves
-    ) + &if st.placement.solver_failures > 0 {
-        format!(
-            ", solver failures: {} (those sets were not admitted)",
-            st.placement.solver_failures
-        )
-    } else {
-        String::new()
-    };
+    let counts = SearchCounts::of(st).to_string();
     if plan_file.status == PlanStatus::Found {
         super::run::write_steps(&mut table, &plan_file)?;
         if let (Some(lb), Some(cost)) = (plan_file.summary.cost_lower_bound, plan_file.summary.cost)
@@ -276,8 +291,8 @@ fn plan_one(task_path: &std::path::Path, args: &PlanArgs) -> Result<Outcome> {
 pub(crate) fn verify(args: &VerifyArgs) -> Result<Outcome> {
     let plan = load_plan(&args.plan)?;
     let problems = match &args.task {
-        Some(t) => verify_with_task(&plan, &Task::load(t)?),
-        None => verify_plan(&plan),
+        Some(t) => task_problems(&plan, &Task::load(t)?),
+        None => plan_problems(&plan),
     };
     let not_executing: Vec<usize> = plan
         .steps
@@ -296,14 +311,11 @@ pub(crate) fn verify(args: &VerifyArgs) -> Result<Outcome> {
             verified: problems.is_empty(),
             steps: plan.steps.len(),
             not_executing,
-            problems: problems
-                .iter()
-                .map(|p| graspless::verify::Problem::of(p))
-                .collect(),
+            problems,
         };
         let text = graspless::io::to_json(&record, true)? + "\n";
         terminal::stdout().write_all(text.as_bytes())?;
-        return Ok(if problems.is_empty() {
+        return Ok(if record.verified {
             Outcome::Success
         } else {
             Outcome::Negative

@@ -29,7 +29,7 @@ fn main() {
     );
     // The models of `models/`, then meshes as users have them, written here: a 5,000-sided
     // cylinder and a jittered ball of 99,500 triangles.
-    let dir = std::env::temp_dir().join(format!("graspless_models_bench_{}", std::process::id()));
+    let dir = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("models_bench");
     std::fs::create_dir_all(&dir).unwrap();
     let mut models: Vec<_> = common::project_files("models", None)
         .into_iter()

@@ -130,6 +130,8 @@ pub struct BatchItem {
     pub task: PathBuf,
     /// The plan (status `found` or `no_plan`), or why the task could not be planned (bad input).
     pub outcome: Result<Plan>,
+    /// The task as loaded (`None` when the file could not be), for comparisons after planning.
+    pub loaded: Option<Task>,
     /// Wall time of this task, loading included (s).
     pub seconds: f64,
 }
@@ -140,11 +142,17 @@ pub fn plan_batch(tasks: &[PathBuf]) -> Vec<BatchItem> {
         .par_iter()
         .map(|path| {
             let clock = Instant::now();
-            let outcome = Task::load(path)
-                .and_then(|task| crate::planner::plan(&task, &mut |_| {}).map(|(p, _)| p));
+            let (outcome, loaded) = match Task::load(path) {
+                Ok(task) => (
+                    crate::planner::plan(&task, &mut |_| {}).map(|(p, _)| p),
+                    Some(task),
+                ),
+                Err(e) => (Err(e), None),
+            };
             BatchItem {
                 task: path.clone(),
                 outcome,
+                loaded,
                 seconds: clock.elapsed().as_secs_f64(),
             }
         })

@@ -25,51 +25,64 @@ mod task;
 
 pub use regression::{Verdict, check_against, compare_plans, reaches_goal};
 pub use structure::{check_structure, load_plan, plan_object};
-pub use task::verify_with_task;
+pub use task::{task_problems, verify_with_task};
 
 use crate::plan::{Plan, PlanStatus};
 
-/// One problem of a plan as a record: the field it concerns (`plan`, `summary`, `steps[3]`, `start`,
-/// `goal`, ...) and the message.
+/// One problem of a plan as a record: the part it concerns (`plan`, `summary`, `steps[3]`) and the
+/// message; displayed as the line `verify` prints (`step 3: ...`, `plan: ...`).
 #[derive(Debug, Clone, PartialEq, Eq, serde::Serialize)]
 pub struct Problem {
-    /// Where: `steps[i]` for a step, otherwise the part of the plan or task (`plan`, `summary`, ...).
+    /// Where: `steps[i]` for a step (the task's start and goal are checked on the first and last
+    /// step), `plan` or `summary` otherwise.
     pub field: String,
     /// What is wrong, in words.
     pub message: String,
 }
 
-impl Problem {
-    /// The record of one line of [`verify_plan`] or [`verify_with_task`] (`step 3: ...` is field
-    /// `steps[3]`; `plan: ...`, `summary: ...` and the task's `start: ...`, `goal: ...` keep their
-    /// prefix as the field).
-    pub fn of(line: &str) -> Problem {
-        let (head, message) = line.split_once(": ").unwrap_or(("plan", line));
-        let field = match head.strip_prefix("step ").map(str::parse::<usize>) {
-            Some(Ok(i)) => format!("steps[{i}]"),
-            _ => head.to_string(),
-        };
-        Problem {
-            field,
-            message: message.to_string(),
+impl std::fmt::Display for Problem {
+    /// One line: `step 3: ...` for field `steps[3]`, otherwise `field: ...` (`plan: ...`).
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let step = self
+            .field
+            .strip_prefix("steps[")
+            .and_then(|r| r.strip_suffix(']'));
+        match step {
+            Some(i) => write!(f, "step {i}: {}", self.message),
+            None => write!(f, "{}: {}", self.field, self.message),
         }
     }
 }
 
-struct Problems(Vec<String>);
+struct Problems(Vec<Problem>);
 
 impl Problems {
+    fn push(&mut self, field: String, msg: impl std::fmt::Display) {
+        self.0.push(Problem {
+            field,
+            message: msg.to_string(),
+        });
+    }
     fn step(&mut self, i: usize, msg: impl std::fmt::Display) {
-        self.0.push(format!("step {i}: {msg}"));
+        self.push(format!("steps[{i}]"), msg);
     }
     fn plan(&mut self, msg: impl std::fmt::Display) {
-        self.0.push(format!("plan: {msg}"));
+        self.push("plan".into(), msg);
+    }
+    fn summary(&mut self, msg: impl std::fmt::Display) {
+        self.push("summary".into(), msg);
     }
 }
 
-/// Every problem found in `plan` (empty when it verifies). A plan whose structure is broken (see
-/// [`check_structure`]) gets that one problem and no further checks.
+/// Every problem found in `plan`, one line each (empty when it verifies): [`plan_problems`] as
+/// text.
 pub fn verify_plan(plan: &Plan) -> Vec<String> {
+    plan_problems(plan).iter().map(Problem::to_string).collect()
+}
+
+/// Every problem found in `plan` as records (empty when it verifies). A plan whose structure is
+/// broken (see [`check_structure`]) gets that one problem and no further checks.
+pub fn plan_problems(plan: &Plan) -> Vec<Problem> {
     let mut p = Problems(Vec::new());
     let object = match check_structure(plan) {
         Ok(o) => o,

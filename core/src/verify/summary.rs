@@ -14,7 +14,7 @@ pub(super) fn check_summary(
 ) {
     let m = &plan.summary;
     let a = &plan.analysis;
-    let mut bad = |msg: String| p.0.push(format!("summary: {msg}"));
+    let mut bad = |msg: String| p.summary(msg);
     if m.steps != plan.steps.len() {
         bad(format!(
             "steps is {}, the plan has {}",

@@ -3,18 +3,26 @@
 use nalgebra::Vector3;
 
 use super::compare::*;
-use super::{Problems, verify_plan};
+use super::{Problem, Problems, plan_problems};
 use crate::plan::{Plan, Step};
 use crate::planner::{Task, wrap};
 use crate::states::face_rest_yaw;
 
-/// [`verify_plan`] plus the task's start and goal: the first step rests on the start face at the
-/// start position and yaw, the last on the goal face within the goal's tolerances.
+/// [`verify_plan`](super::verify_plan) plus the task's start and goal, one line each:
+/// [`task_problems`] as text.
 pub fn verify_with_task(plan: &Plan, task: &Task) -> Vec<String> {
-    let mut problems = verify_plan(plan);
-    let mut p = Problems(Vec::new());
+    task_problems(plan, task)
+        .iter()
+        .map(Problem::to_string)
+        .collect()
+}
+
+/// [`plan_problems`] plus the task's start and goal: the first step rests on the start face at the
+/// start position and yaw, the last on the goal face within the goal's tolerances.
+pub fn task_problems(plan: &Plan, task: &Task) -> Vec<Problem> {
+    let mut p = Problems(plan_problems(plan));
     let (Some(first), Some(last)) = (plan.steps.first(), plan.steps.last()) else {
-        return problems;
+        return p.0;
     };
     let object = &task.object;
     let o = &plan.object;
@@ -139,6 +147,5 @@ pub fn verify_with_task(plan: &Plan, task: &Task) -> Vec<String> {
             }
         }
     }
-    problems.extend(p.0);
-    problems
+    p.0
 }
