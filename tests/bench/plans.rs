@@ -1,7 +1,9 @@
 //! Benchmark of the planner: `cargo bench --bench plans`.
 //!
 //! Plans every task in `plans/`, each in a child process of its own so that its peak memory (VmHWM)
-//! is its own, and prints seconds, peak memory, states expanded, LP solves and the plan cost; beside
+//! is its own, and prints seconds, the execution model's share of them (the planner runs it on the
+//! plan it writes; timed again on the same plan), peak memory, states expanded, LP solves and the
+//! plan cost, and the total share of the execution model; beside
 //! it, in the same run, the exhaustive reference planner (every finger set a start state) on the
 //! same task, where it has at most `EXHAUSTIVE_MAX_SETS` finger sets and finishes within its limits.
 
@@ -11,6 +13,7 @@ mod common;
 use std::process::Command;
 use std::time::Instant;
 
+use graspless::execution::{Limits, Stiffness, execute};
 use graspless::placement::set_count;
 use graspless::planner::{Task, plan, plan_exhaustive};
 
@@ -37,12 +40,13 @@ fn peak_kib() -> u64 {
 fn child(path: &str, exhaustive: bool) {
     let task = Task::load(path.as_ref()).unwrap();
     let t = Instant::now();
-    let (expanded, lps, cost) = if exhaustive {
+    let (expanded, lps, cost, found) = if exhaustive {
         let r = plan_exhaustive(&task, EXHAUSTIVE_MAX_EXPANSIONS, EXHAUSTIVE_MAX_SECONDS).unwrap();
         (
             r.stats.expanded,
             r.stats.lp_solves,
             r.path.map(|p| format!("{:.4}", p.cost)),
+            None,
         )
     } else {
         let (p, r) = plan(&task, &mut |_| {}).unwrap();
@@ -51,15 +55,23 @@ fn child(path: &str, exhaustive: bool) {
             r.stats.lp_solves,
             (p.status == graspless::plan::PlanStatus::Found)
                 .then(|| format!("{:.4}", p.summary.cost.unwrap_or(f64::NAN))),
+            Some(p),
         )
     };
     let (seconds, peak) = (t.elapsed().as_secs_f64(), peak_kib());
+    // The execution model's share of `seconds` (the planner ran it on the plan it wrote): timed
+    // again on the same plan.
+    let t = Instant::now();
+    if let Some(p) = found.as_ref().filter(|p| !p.steps.is_empty()) {
+        execute(p, &Stiffness::default(), &Limits::default()).unwrap();
+    }
+    let execution = t.elapsed().as_secs_f64();
     // After the measurement, so that neither its time nor its memory is counted.
     let lattice = graspless::planner::Lattice::new(&task)
         .optimum(LATTICE_MAX_EXPANSIONS)
         .map_or("-".to_string(), |c| format!("{c:.4}"));
     println!(
-        "{seconds:.3} {peak} {} {} {} {lattice}",
+        "{seconds:.3} {peak} {} {} {} {lattice} {execution:.3}",
         expanded,
         lps,
         cost.unwrap_or_else(|| "-".into())
@@ -91,11 +103,12 @@ fn main() {
     }
     println!("planning every task in plans/ (one child process per run, release build)");
     println!(
-        "{:<34} {:>5} {:>8} | {:>8} {:>8} {:>8} {:>7} {:>8} {:>8} | {:>9} {:>8} {:>8}",
+        "{:<34} {:>5} {:>8} | {:>8} {:>7} {:>8} {:>8} {:>7} {:>8} {:>8} | {:>9} {:>8} {:>8}",
         "task",
         "cands",
         "sets",
         "seconds",
+        "exec s",
         "peak MB",
         "expanded",
         "LPs",
@@ -105,6 +118,8 @@ fn main() {
         "exh. MB",
         "exh.cost"
     );
+    // Seconds of planning and of the execution model in them, over every task.
+    let mut total = (0.0, 0.0);
     for p in common::project_files("plans", Some("toml")) {
         let task = Task::load(&p).unwrap();
         let sets = set_count(task.candidates.len(), task.finger_count);
@@ -119,16 +134,20 @@ fn main() {
                 .map_or("?".into(), |k| format!("{:.1}", k / 1024.0))
         };
         let (es, em, ec) = match theirs.as_slice() {
-            [s, m, _, _, c, _] => (s.clone(), mb(m), c.clone()),
+            [s, m, _, _, c, _, _] => (s.clone(), mb(m), c.clone()),
             _ => ("skipped".into(), "".into(), "".into()),
         };
-        if let [s, m, e, l, c, lat] = ours.as_slice() {
+        if let [s, m, e, l, c, lat, x] = ours.as_slice() {
+            let secs = |v: &str| v.parse::<f64>().unwrap_or(0.0);
+            total.0 += secs(s);
+            total.1 += secs(x);
             println!(
-                "{:<34} {:>5} {:>8} | {:>8} {:>8} {:>8} {:>7} {:>8} {:>8} | {:>9} {:>8} {:>8}",
+                "{:<34} {:>5} {:>8} | {:>8} {:>7} {:>8} {:>8} {:>7} {:>8} {:>8} | {:>9} {:>8} {:>8}",
                 p.file_stem().unwrap().to_string_lossy(),
                 task.candidates.len(),
                 sets,
                 s,
+                x,
                 mb(m),
                 e,
                 l,
@@ -141,6 +160,12 @@ fn main() {
         }
     }
     println!(
-        "(lattice: the finger-free lattice optimum, a lower bound of the cost; exh.: the exhaustive reference planner; skipped above {EXHAUSTIVE_MAX_SETS} finger sets; cost '-' = no plan within {EXHAUSTIVE_MAX_EXPANSIONS} states / {EXHAUSTIVE_MAX_SECONDS} s)"
+        "total {:.2} s planning, of which {:.2} s ({:.0}%) the execution model on the plans written",
+        total.0,
+        total.1,
+        100.0 * total.1 / total.0.max(1e-9)
+    );
+    println!(
+        "(exec s: the execution model's part of seconds; lattice: the finger-free lattice optimum, a lower bound of the cost; exh.: the exhaustive reference planner; skipped above {EXHAUSTIVE_MAX_SETS} finger sets; cost '-' = no plan within {EXHAUSTIVE_MAX_EXPANSIONS} states / {EXHAUSTIVE_MAX_SECONDS} s)"
     );
 }
