@@ -369,3 +369,73 @@ fn the_active_set_solve_agrees_on_the_lever_rule() {
     }
     assert!(d.z < 0.0);
 }
+
+/// A task's `[execution]` stiffnesses reach the plan (`analysis.stiffness`) and its records, which
+/// then differ from those of the default stiffnesses; `verify` re-runs the model with the plan's,
+/// `verify --task` names a stiffness the task does not have; bad stiffnesses are refused naming
+/// the field.
+#[test]
+fn task_stiffnesses_reach_the_plan_and_its_records() {
+    use graspless::io::{TaskSpec, parse, read_text};
+    use graspless::planner::{Task, plan};
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("plans");
+    let path = dir.join("tumble.toml");
+    let base: TaskSpec = parse(&path, &read_text(&path).unwrap()).unwrap();
+    let soft = Stiffness {
+        position_normal: 2e4,
+        force_tangential: 1e3,
+        ..Stiffness::default()
+    };
+    let mut spec = base.clone();
+    spec.execution = soft;
+    let task = Task::from_spec(&spec, &dir).unwrap();
+    let (p, _) = plan(&task, &mut |_| {}).unwrap();
+    let (q, _) = plan(&Task::from_spec(&base, &dir).unwrap(), &mut |_| {}).unwrap();
+    assert_eq!(p.analysis.stiffness, soft);
+    let verdicts = |p: &graspless::plan::Plan| -> Vec<Option<bool>> {
+        p.steps
+            .iter()
+            .map(|s| s.execution.as_ref().unwrap().executes)
+            .collect()
+    };
+    // The same motions and modes; softer fingers let the tumble's first steps go.
+    assert_eq!(p.steps.len(), q.steps.len());
+    assert_ne!(verdicts(&p), verdicts(&q));
+    assert!(graspless::verify::verify_plan(&p).is_empty());
+    assert!(graspless::verify::verify_with_task(&p, &task).is_empty());
+    let other = graspless::verify::verify_with_task(&p, &Task::from_spec(&base, &dir).unwrap());
+    assert!(
+        other
+            .iter()
+            .any(|m| m.contains("analysis.stiffness.position_normal is 20000 N/m")),
+        "{other:?}"
+    );
+    for (bad, field) in [
+        (
+            Stiffness {
+                table_normal: 0.0,
+                ..Stiffness::default()
+            },
+            "execution.table_normal",
+        ),
+        (
+            Stiffness {
+                force_tangential: f64::NAN,
+                ..Stiffness::default()
+            },
+            "execution.force_tangential",
+        ),
+        (
+            Stiffness {
+                table_normal: 1e13,
+                ..Stiffness::default()
+            },
+            "ill-conditioned",
+        ),
+    ] {
+        let mut spec = base.clone();
+        spec.execution = bad;
+        let e = Task::from_spec(&spec, &dir).unwrap_err().to_string();
+        assert!(e.contains(field), "{e}");
+    }
+}

@@ -60,7 +60,7 @@ pub(crate) fn run(args: &ExecuteArgs) -> Result<Outcome> {
         );
         return Ok(Outcome::Negative);
     }
-    let stiffness = Stiffness::default();
+    let stiffness = plan.analysis.stiffness;
     let limits = Limits::default();
     let checks = execute(&plan, &stiffness, &limits).map_err(|e| e.in_file(&args.plan))?;
     let executes = checks.iter().all(|c| c.executes == Some(true));

@@ -151,10 +151,10 @@ pub fn execute(
     Ok(out)
 }
 
-/// Execute `plan` with the default [`Stiffness`] and [`Limits`] and store each step's record in
-/// its `execution` field.
+/// Execute `plan` with its stiffnesses (`analysis.stiffness`) and the default [`Limits`] and store
+/// each step's record in its `execution` field.
 pub fn record_execution(plan: &mut Plan) -> Result<()> {
-    let records = execute(plan, &Stiffness::default(), &Limits::default())?;
+    let records = execute(plan, &plan.analysis.stiffness, &Limits::default())?;
     for (step, record) in plan.steps.iter_mut().zip(records) {
         step.execution = Some(record);
     }

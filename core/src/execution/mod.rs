@@ -5,8 +5,8 @@
 //!
 //! Status: the model of an instant, the state carried along a plan ([`execute`]) and the per-step
 //! check ([`check`]) are built, and the planner and `run` store each step's check in the plan
-//! ([`record_execution`], the step's `execution` record, with the default stiffnesses and limits);
-//! they do not yet use it to choose plans.
+//! ([`record_execution`], the step's `execution` record, with the plan's stiffnesses and the
+//! default limits); they do not yet use it to choose plans.
 
 pub mod active_set;
 pub mod along;

@@ -1,4 +1,6 @@
-//! Contact stiffnesses of the execution model and their checks.
+//! Contact stiffnesses of the execution model and their checks. Task and script files set them in
+//! an `[execution]` section (any subset of the fields, N/m); the plan records them in
+//! `analysis.stiffness` when one differs from its default.
 
 use super::instant::Role;
 use crate::error::{Error, Result};
@@ -8,7 +10,8 @@ use crate::error::{Error, Result};
 /// and across their normal, force fingers with 1e5 N/m across it (a force-controlled fingertip
 /// still holds its point sideways, as the physics replay's do; with 1e3 N/m the model loses most
 /// slides whose fingers press from above).
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields, default)]
 pub struct Stiffness {
     /// Normal stiffness of each table contact (N/m).
     pub table_normal: f64,
@@ -39,6 +42,11 @@ impl Default for Stiffness {
 pub const MAX_STIFFNESS_RATIO: f64 = 1e6;
 
 impl Stiffness {
+    /// Whether every stiffness is its default (the plan file then omits them).
+    pub fn is_default(&self) -> bool {
+        *self == Stiffness::default()
+    }
+
     /// The stiffnesses with their names, in field order.
     pub fn named(&self) -> [(&'static str, f64); 5] {
         [

@@ -246,4 +246,7 @@ pub struct ScriptSpec {
     /// The primitives, in order.
     #[serde(default)]
     pub motion: Vec<MotionSpec>,
+    /// The execution model's contact stiffnesses (N/m), any subset; the rest default.
+    #[serde(default)]
+    pub execution: crate::execution::Stiffness,
 }

@@ -180,4 +180,7 @@ pub struct TaskSpec {
     /// Search settings.
     #[serde(default)]
     pub planner: PlannerSection,
+    /// The execution model's contact stiffnesses (N/m), any subset; the rest default.
+    #[serde(default)]
+    pub execution: crate::execution::Stiffness,
 }

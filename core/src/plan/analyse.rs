@@ -57,12 +57,15 @@ pub fn analyse(script: &Script, expansion: &Expansion) -> Result<Plan> {
         &script.name,
         status,
         &script.object,
-        AnalysisRecord::new(
-            &script.params,
-            script.min_stability,
-            script.mode_switch_cost,
-            script.relocation_cost,
-        ),
+        AnalysisRecord {
+            stiffness: script.stiffness,
+            ..AnalysisRecord::new(
+                &script.params,
+                script.min_stability,
+                script.mode_switch_cost,
+                script.relocation_cost,
+            )
+        },
         Totals {
             cost,
             expanded: 0,

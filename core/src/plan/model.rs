@@ -4,6 +4,7 @@ use serde::{Deserialize, Serialize};
 
 use super::execution_record::ExecutionRecord;
 use super::motion_record::MotionRecord;
+use crate::execution::Stiffness;
 use crate::geometry::RigidObject;
 use crate::io::SceneSpec;
 use crate::modes::{Mode, ModeChoice};
@@ -128,10 +129,15 @@ pub struct AnalysisRecord {
     /// Per-primitive weights of the motion cost (written only when one differs from 1).
     #[serde(default, skip_serializing_if = "CostWeights::is_default")]
     pub cost_weights: CostWeights,
+    /// The execution model's contact stiffnesses (N/m; written only when one differs from its
+    /// default).
+    #[serde(default, skip_serializing_if = "Stiffness::is_default")]
+    pub stiffness: Stiffness,
 }
 
 impl AnalysisRecord {
-    /// From the contact parameters and the costs (cost weights all 1; set the field for others).
+    /// From the contact parameters and the costs (cost weights all 1 and the default stiffnesses;
+    /// set the fields for others).
     pub fn new(
         p: &ContactParams,
         min_stability: f64,
@@ -148,6 +154,7 @@ impl AnalysisRecord {
             mode_switch_cost,
             relocation_cost,
             cost_weights: CostWeights::default(),
+            stiffness: Stiffness::default(),
         }
     }
 }

@@ -6,6 +6,7 @@ use nalgebra::Vector3;
 
 use super::motion_record::{MotionParams, MotionRecord, motion_records};
 use crate::error::{Error, Result};
+use crate::execution::Stiffness;
 use crate::geometry::RigidObject;
 use crate::io::{MotionSpec, ScriptSpec, VertexRef, load_object, parse, read_text};
 use crate::states::{ContactParams, EdgeRef, FingerPlacement, Instant, Motion, Placement, Stance};
@@ -32,6 +33,8 @@ pub struct Script {
     pub mode_switch_cost: f64,
     /// Cost per relocation.
     pub relocation_cost: f64,
+    /// The execution model's contact stiffnesses (N/m; the file's `[execution]` section).
+    pub stiffness: Stiffness,
     /// Start placement.
     pub start: Placement,
     /// Initial fingers.
@@ -330,6 +333,10 @@ impl Script {
             min_stability: nonneg("analysis.min_stability", a.min_stability)?,
             mode_switch_cost: nonneg("analysis.mode_switch_cost", a.mode_switch_cost)?,
             relocation_cost: nonneg("analysis.relocation_cost", a.relocation_cost)?,
+            stiffness: {
+                spec.execution.validate("execution.")?;
+                spec.execution
+            },
             start,
             fingers,
             motions,

@@ -55,6 +55,7 @@ pub fn plan_of(
         &task.object,
         AnalysisRecord {
             cost_weights: task.weights,
+            stiffness: task.stiffness,
             ..AnalysisRecord::new(
                 &task.params,
                 task.min_stability,

@@ -3,6 +3,7 @@
 use std::path::Path;
 
 use crate::error::{Error, Result};
+use crate::execution::Stiffness;
 use crate::geometry::RigidObject;
 use crate::io::{TaskPlacement, TaskSpec, load_object, parse, read_text};
 use crate::placement::{PlacementLimits, Placer};
@@ -85,6 +86,8 @@ pub struct Task {
     pub relocation_cost: f64,
     /// Per-primitive weights of the motion cost.
     pub weights: CostWeights,
+    /// The execution model's contact stiffnesses (N/m; the file's `[execution]` section).
+    pub stiffness: Stiffness,
     /// Expansion limit.
     pub max_expansions: usize,
     /// Limit on (motion, finger set) pairs decided by the placement module.
@@ -344,6 +347,10 @@ impl Task {
             mode_switch_cost: nonneg("planner.mode_switch_cost", p.mode_switch_cost)?,
             relocation_cost: nonneg("planner.relocation_cost", p.relocation_cost)?,
             weights: p.cost_weights.validated("planner.cost_weights")?,
+            stiffness: {
+                spec.execution.validate("execution.")?;
+                spec.execution
+            },
             max_expansions: limit("planner.max_expansions", p.max_expansions, MAX_EXPANSIONS)?,
             max_set_checks: limit("planner.max_set_checks", p.max_set_checks, MAX_SET_CHECKS)?,
             time_limit: in_range(

@@ -2,10 +2,11 @@
 
 use super::Problems;
 use super::compare::close_at;
-use crate::execution::{Limits, Stiffness, execute};
+use crate::execution::{Limits, execute};
 use crate::plan::{ExecutionRecord, PLAN_FORMAT, Plan};
 
-/// Re-run the execution model (default stiffnesses and limits, as the planner and `run` do) and
+/// Re-run the execution model (the plan's stiffnesses, the default limits, as the planner and `run`
+/// do) and
 /// compare each step's stored record: the verdict and every problem exactly, the forces, friction
 /// uses and deviations to the value tolerance of the step's force scale (or of the object's size).
 /// A current-format plan must carry a record on every step; an older one has none to compare.
@@ -16,7 +17,7 @@ pub(super) fn check_execution(plan: &Plan, p: &mut Problems) {
         }
         return;
     }
-    let model = match execute(plan, &Stiffness::default(), &Limits::default()) {
+    let model = match execute(plan, &plan.analysis.stiffness, &Limits::default()) {
         Ok(m) => m,
         Err(e) => {
             p.plan(format!("the execution model cannot be run: {e}"));

@@ -79,6 +79,7 @@ pub fn check_structure(plan: &Plan) -> Result<RigidObject> {
         ));
     }
     crate::validate::cone_edges("analysis.cone_edges", plan.analysis.cone_edges)?;
+    plan.analysis.stiffness.validate("analysis.stiffness.")?;
     let m = plan.analysis.max_normal_force;
     if !(m > 0.0 && m.is_finite()) {
         return Err(Error::invalid(

@@ -86,9 +86,22 @@ pub fn task_problems(plan: &Plan, task: &Task) -> Vec<Problem> {
             task.weights.pivot,
         ),
     ];
+    let stiffness = a
+        .stiffness
+        .named()
+        .into_iter()
+        .zip(task.stiffness.named())
+        .map(|((name, got), (_, want))| (name, got, want));
     for (name, got, want) in settings {
         if !close(got, want) {
             p.plan(format!("analysis.{name} is {got}, the task says {want}"));
+        }
+    }
+    for (name, got, want) in stiffness {
+        if !close_at(got, want, 0.0) {
+            p.plan(format!(
+                "analysis.stiffness.{name} is {got} N/m, the task says {want}"
+            ));
         }
     }
     if plan
