@@ -575,14 +575,35 @@ fn execution_records_are_checked_against_the_model() {
     let p = edited(&|v| v["steps"][0]["execution"]["executes"] = json!(true));
     assert_eq!(
         p,
-        ["step 0: execution record: executes is yes, the model says NO"]
+        ["step 0: execution record: executes is true, the model says false"]
     );
     let p = edited(&|v| {
         let f = &mut v["steps"][1]["execution"]["forces"][0]["normal"];
         *f = json!(f.as_f64().unwrap() * 1.1 + 0.01);
     });
     assert!(
-        p.len() == 1 && p[0].starts_with("step 1: execution record: table contact 0 carries"),
+        p.len() == 1
+            && p[0].starts_with("step 1: execution record: forces[0].normal (table contact 0) is"),
+        "{p:?}"
+    );
+    // A wrong record early makes the later ones differ (the model carries its state): the first
+    // is named, the rest counted.
+    let text = std::fs::read_to_string(plans_dir().join("tumble.plan.json")).unwrap();
+    let mut v: Value = serde_json::from_str(&text).unwrap();
+    for s in v["steps"].as_array_mut().unwrap().iter_mut().skip(1) {
+        let f = &mut s["execution"]["forces"][1]["normal"];
+        *f = json!(f.as_f64().unwrap() + 0.5);
+    }
+    let p = problems(&v);
+    assert!(
+        p.len() == 2
+            && p[0].starts_with("step 1: execution record")
+            && p[1].contains("the execution records of 3 later steps differ"),
+        "{p:?}"
+    );
+    let p = edited(&|v| v["steps"][1]["execution"]["warnings"] = json!(["made up"]));
+    assert!(
+        p.len() == 1 && p[0].contains("warnings [\"made up\"]"),
         "{p:?}"
     );
     let p = edited(&|v| {
@@ -613,7 +634,7 @@ fn execution_records_are_checked_against_the_model() {
     );
     let p = edited(&|v| v["steps"][1]["execution"]["forces"][2]["friction_use"] = json!(-0.5));
     assert!(
-        p.len() == 1 && p[0].contains("steps[1].execution.forces[2]"),
+        p.len() == 1 && p[0].contains("steps[1].execution.forces[2].friction_use"),
         "{p:?}"
     );
 }

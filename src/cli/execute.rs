@@ -17,7 +17,7 @@ pub(crate) struct ExecuteArgs {
     /// Plan file (JSON).
     plan: PathBuf,
     /// Print the checks as JSON (one object: the plan's name, the stiffnesses, the limits, one
-    /// record per step).
+    /// record per step; for a plan that does not verify: `verified: false` and its problems).
     #[arg(long)]
     json: bool,
 }
@@ -30,6 +30,16 @@ struct Report<'a> {
     limits: &'a Limits,
     executes: bool,
     steps: Vec<StepOut<'a>>,
+}
+
+/// What `--json` prints for a plan that does not verify (so it is not executed).
+#[derive(serde::Serialize)]
+struct Unverified<'a> {
+    plan: &'a str,
+    verified: bool,
+    executes: bool,
+    /// `verify`'s problems, one line each.
+    problems: &'a [String],
 }
 
 /// One step of the report: its index and its execution record.
@@ -58,6 +68,19 @@ pub(crate) fn run(args: &ExecuteArgs) -> Result<Outcome> {
             problems.len(),
             if problems.len() == 1 { "" } else { "s" }
         );
+        if args.json {
+            let report = Unverified {
+                plan: &plan.task,
+                verified: false,
+                executes: false,
+                problems: &problems,
+            };
+            writeln!(
+                terminal::stdout(),
+                "{}",
+                graspless::io::to_json(&report, false)?
+            )?;
+        }
         return Ok(Outcome::Negative);
     }
     let stiffness = plan.analysis.stiffness;

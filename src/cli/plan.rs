@@ -12,7 +12,7 @@ use super::terminal::{self, say};
 use graspless::io::{refuse_overwrite, require_extension, write_atomic};
 use graspless::plan::PlanStatus;
 use graspless::planner::{StopReason, Task, plan, to_dot};
-use graspless::verify::{load_plan, plan_problems, task_problems};
+use graspless::verify::{load_plan, task_verification, verification};
 
 #[derive(Debug, Args)]
 pub(crate) struct PlanArgs {
@@ -50,8 +50,9 @@ pub(crate) struct VerifyArgs {
     /// properties) and the task name.
     #[arg(long, value_name = "TASK")]
     task: Option<PathBuf>,
-    /// Print the verdict as JSON on stdout: `{format, plan, verified, steps, problems: [{field,
-    /// message}]}`; the problems are not repeated on stderr.
+    /// Print the verdict as JSON on stdout: `{format, plan, verified, steps, not_executing,
+    /// problems: [{field, message}]}` (`not_executing`: the steps that do not execute in the
+    /// execution model as verify re-runs it, or null); the problems are not repeated on stderr.
     #[arg(long)]
     json: bool,
 }
@@ -63,8 +64,9 @@ struct VerifyRecord {
     plan: String,
     verified: bool,
     steps: usize,
-    /// Steps whose execution record says they do not execute in the model (or have no modes).
-    not_executing: Vec<usize>,
+    /// Steps that do not execute in the execution model, re-run by `verify` (or have no admissible
+    /// modes); `null` when the plan could not be run in it.
+    not_executing: Option<Vec<usize>>,
     problems: Vec<graspless::verify::Problem>,
 }
 
@@ -290,20 +292,12 @@ fn plan_one(task_path: &std::path::Path, args: &PlanArgs) -> Result<Outcome> {
 
 pub(crate) fn verify(args: &VerifyArgs) -> Result<Outcome> {
     let plan = load_plan(&args.plan)?;
-    let problems = match &args.task {
-        Some(t) => task_problems(&plan, &Task::load(t)?),
-        None => plan_problems(&plan),
+    let v = match &args.task {
+        Some(t) => task_verification(&plan, &Task::load(t)?),
+        None => verification(&plan),
     };
-    let not_executing: Vec<usize> = plan
-        .steps
-        .iter()
-        .filter(|s| {
-            s.execution
-                .as_ref()
-                .is_some_and(|x| x.executes != Some(true))
-        })
-        .map(|s| s.index)
-        .collect();
+    let not_executing = v.not_executing();
+    let problems = v.problems;
     if args.json {
         let record = VerifyRecord {
             format: "graspless-verify/1",
@@ -328,7 +322,7 @@ pub(crate) fn verify(args: &VerifyArgs) -> Result<Outcome> {
             terminal::shown(args.plan.display()),
             plan.steps.len()
         )?;
-        if !not_executing.is_empty() {
+        if let Some(not_executing) = not_executing.filter(|n| !n.is_empty()) {
             writeln!(
                 terminal::stdout(),
                 "{}: not executable in the execution model: step{} {} ({} of {}; `graspless execute` says why)",

@@ -205,9 +205,11 @@ fn write_summary(out: &mut dyn Write, plan: &Plan) -> std::io::Result<()> {
             "  execution model: {executing} of {} steps execute{}",
             records.len(),
             if executing == records.len() {
-                String::new()
+                ""
+            } else if plan.status == PlanStatus::Found {
+                "; `graspless execute PLAN` says why the others do not"
             } else {
-                "; `graspless execute PLAN` says why the others do not".to_string()
+                "; each step's `execution.problems` in the plan file say why the others do not"
             }
         )?;
     }

@@ -59,6 +59,18 @@ pub fn execute(
             previous_pose = Some(pose);
             continue;
         };
+        // The step's modes are its fingers' (its scene's): a file that says otherwise is refused.
+        let n = scene.fingers.len();
+        if modes.len() != n || forces.len() != n {
+            return Err(Error::invalid(
+                format!("steps[{}].scene.fingers", step.index),
+                format!(
+                    "{n} fingers, but {} modes and {} commanded forces",
+                    modes.len(),
+                    forces.len()
+                ),
+            ));
+        }
         let to_object = |v: &Vector3<f64>| pose.rotation.inverse_transform_vector(v);
         let to_world = |v: &Vector3<f64>| pose.rotation.transform_vector(v);
         let mut contacts = Vec::with_capacity(scene.environment.len() + scene.fingers.len());

@@ -66,7 +66,7 @@ pub fn check_step(
             && commanded > limits.force_fraction * f.max_normal_force
         {
             check.warnings.push(format!(
-                "finger {i}: force command {commanded:.3} N is {:.0}% of its limit (at most {:.0}%)",
+                "finger {i}: force command {commanded:.3} N is {:.1}% of its limit (at most {:.0}%)",
                 100.0 * commanded / f.max_normal_force,
                 100.0 * limits.force_fraction
             ));

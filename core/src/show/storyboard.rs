@@ -120,7 +120,7 @@ fn header(svg: &mut String, view: &View, width: f64) {
         view.mode_switches,
         view.min_stability
     );
-    let items = [
+    let mut items = vec![
         (POSITION, "position finger"),
         (FORCE, "force finger, arrow = commanded force"),
         (NONE, "no admissible modes"),
@@ -128,6 +128,9 @@ fn header(svg: &mut String, view: &View, width: f64) {
         (SLIDING, "sliding support"),
         (MOTION, "motion / turning edge"),
     ];
+    if view.steps.iter().any(|s| s.executes == Some(false)) {
+        items.push((NOT_EXECUTING, "bar: not executable in the execution model"));
+    }
     // Legend entries left to right, wrapping onto a second line on a narrow board.
     let (mut x, mut y) = (MARGIN, 58.0);
     for (c, label) in items {
@@ -887,7 +890,7 @@ fn caption(svg: &mut String, view: &View, steps: &[ViewStep], x: f64, y: f64) {
         .collect();
     if !not_executing.is_empty() {
         let text = format!(
-            "does not execute in the execution model at step{} {}",
+            "not executable in the model: step{} {}",
             if not_executing.len() == 1 { "" } else { "s" },
             list(&not_executing)
         );

@@ -6,40 +6,65 @@ use crate::execution::{Limits, execute};
 use crate::plan::{ExecutionRecord, PLAN_FORMAT, Plan};
 
 /// Re-run the execution model (the plan's stiffnesses, the default limits, as the planner and `run`
-/// do) and
-/// compare each step's stored record: the verdict and every problem exactly, the forces, friction
-/// uses and deviations to the value tolerance of the step's force scale (or of the object's size).
-/// A current-format plan must carry a record on every step; an older one has none to compare.
-pub(super) fn check_execution(plan: &Plan, p: &mut Problems) {
-    if plan.steps.iter().all(|s| s.execution.is_none()) {
-        if plan.format == PLAN_FORMAT && !plan.steps.is_empty() {
-            p.plan("no step has an execution record (`graspless execute` computes them)");
-        }
-        return;
-    }
+/// do) and compare each step's stored record: the verdict, every problem and every warning exactly,
+/// the forces, friction uses and deviations to the value tolerance of the step's force scale (or of
+/// the object's size). A current-format plan must carry a record on every step; an older one has
+/// none to compare. Since the model carries its state from step to step, one wrong record makes
+/// the later ones differ too: the first difference is reported, and how many later steps differ.
+/// Returns the model's records (`None` when it cannot be run).
+pub(super) fn check_execution(plan: &Plan, p: &mut Problems) -> Option<Vec<ExecutionRecord>> {
     let model = match execute(plan, &plan.analysis.stiffness, &Limits::default()) {
         Ok(m) => m,
         Err(e) => {
             p.plan(format!("the execution model cannot be run: {e}"));
-            return;
+            return None;
         }
     };
+    if plan.steps.iter().all(|s| s.execution.is_none()) {
+        if plan.format == PLAN_FORMAT && !plan.steps.is_empty() {
+            p.plan("no step has an execution record (`graspless plan` and `run` write them)");
+        }
+        return Some(model);
+    }
     let size = plan
         .object
         .vertices
         .iter()
         .map(|v| v.iter().map(|c| c * c).sum::<f64>().sqrt())
         .fold(0.0, f64::max);
+    let mut first: Option<usize> = None;
+    let mut later = 0;
     for (s, model) in plan.steps.iter().zip(&model) {
-        let Some(stored) = &s.execution else {
-            p.step(s.index, "has no execution record");
-            continue;
+        let why = match &s.execution {
+            None => Some("has no execution record".to_string()),
+            Some(stored) => {
+                let force_scale = s.scene.to_scene().map_or(1.0, |x| x.force_scale());
+                difference(stored, model, force_scale, size)
+                    .map(|w| format!("execution record: {w}"))
+            }
         };
-        let force_scale = s.scene.to_scene().map_or(1.0, |x| x.force_scale());
-        if let Some(why) = difference(stored, model, force_scale, size) {
-            p.step(s.index, format!("execution record: {why}"));
+        match (why, first) {
+            (Some(why), None) => {
+                p.step(s.index, why);
+                first = Some(s.index);
+            }
+            (Some(_), Some(_)) => later += 1,
+            (None, _) => {}
         }
     }
+    if let (Some(i), true) = (first, later > 0) {
+        p.plan(format!(
+            "the execution records of {later} later step{} differ from the model too (it carries \
+             its state on from step {i})",
+            if later == 1 { "" } else { "s" }
+        ));
+    }
+    Some(model)
+}
+
+/// A value of a record in words: a number, or `none`.
+fn value(v: Option<f64>) -> String {
+    v.map_or("none".to_string(), |x| format!("{x}"))
 }
 
 /// How `stored` differs from the model's `model`, if it does.
@@ -49,7 +74,11 @@ fn difference(
     force_scale: f64,
     size: f64,
 ) -> Option<String> {
-    let verdict = |r: &ExecutionRecord| ExecutionRecord::verdict(Some(r));
+    let verdict = |r: &ExecutionRecord| match r.executes {
+        Some(true) => "true",
+        Some(false) => "false",
+        None => "null (no admissible modes)",
+    };
     if stored.executes != model.executes {
         return Some(format!(
             "executes is {}, the model says {}",
@@ -57,11 +86,13 @@ fn difference(
             verdict(model)
         ));
     }
-    if stored.problems != model.problems {
-        return Some(format!(
-            "problems {:?}, the model finds {:?}",
-            stored.problems, model.problems
-        ));
+    for (name, a, b) in [
+        ("problems", &stored.problems, &model.problems),
+        ("warnings", &stored.warnings, &model.warnings),
+    ] {
+        if a != b {
+            return Some(format!("{name} {a:?}, the model finds {b:?}"));
+        }
     }
     if stored.forces.len() != model.forces.len() {
         return Some(format!(
@@ -70,22 +101,28 @@ fn difference(
             model.forces.len()
         ));
     }
-    for (a, b) in stored.forces.iter().zip(&model.forces) {
-        let same = a.kind == b.kind
-            && a.index == b.index
-            && close_at(a.normal, b.normal, force_scale)
-            && close_at(a.tangential, b.tangential, force_scale)
-            && close_at(a.friction_use, b.friction_use, 1.0);
-        if !same {
+    for (k, (a, b)) in stored.forces.iter().zip(&model.forces).enumerate() {
+        if (a.kind, a.index) != (b.kind, b.index) {
             return Some(format!(
-                "{} contact {} carries {} N normal and {} N tangential, the model {} N and {} N",
+                "forces[{k}] is {} contact {}, the model's is {} contact {}",
                 a.kind.name(),
                 a.index,
-                a.normal,
-                a.tangential,
-                b.normal,
-                b.tangential
+                b.kind.name(),
+                b.index
             ));
+        }
+        for (field, x, y, scale) in [
+            ("normal", a.normal, b.normal, force_scale),
+            ("tangential", a.tangential, b.tangential, force_scale),
+            ("friction_use", a.friction_use, b.friction_use, 1.0),
+        ] {
+            if !close_at(x, y, scale) {
+                return Some(format!(
+                    "forces[{k}].{field} ({} contact {}) is {x}, the model gives {y}",
+                    a.kind.name(),
+                    a.index
+                ));
+            }
         }
     }
     for (name, a, b, scale) in [
@@ -103,7 +140,11 @@ fn difference(
             (a, b) => a == b,
         };
         if !same {
-            return Some(format!("{name} is {a:?}, the model gives {b:?}"));
+            return Some(format!(
+                "{name} is {}, the model gives {}",
+                value(a),
+                value(b)
+            ));
         }
     }
     None

@@ -25,9 +25,9 @@ mod task;
 
 pub use regression::{Verdict, check_against, compare_plans, reaches_goal};
 pub use structure::{check_structure, load_plan, plan_object};
-pub use task::{task_problems, verify_with_task};
+pub use task::{task_problems, task_verification, verify_with_task};
 
-use crate::plan::{Plan, PlanStatus};
+use crate::plan::{ExecutionRecord, Plan, PlanStatus};
 
 /// One problem of a plan as a record: the part it concerns (`plan`, `summary`, `steps[3]`) and the
 /// message; displayed as the line `verify` prints (`step 3: ...`, `plan: ...`).
@@ -80,15 +80,48 @@ pub fn verify_plan(plan: &Plan) -> Vec<String> {
     plan_problems(plan).iter().map(Problem::to_string).collect()
 }
 
-/// Every problem found in `plan` as records (empty when it verifies). A plan whose structure is
-/// broken (see [`check_structure`]) gets that one problem and no further checks.
+/// Every problem found in `plan` as records (empty when it verifies): [`verification`]'s.
 pub fn plan_problems(plan: &Plan) -> Vec<Problem> {
+    verification(plan).problems
+}
+
+/// What `verify` finds in a plan.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Verification {
+    /// Every problem (empty when the plan verifies).
+    pub problems: Vec<Problem>,
+    /// The execution model's records of the steps, re-run on the plan (`None` when the plan's
+    /// structure or steps did not allow it).
+    pub execution: Option<Vec<ExecutionRecord>>,
+}
+
+impl Verification {
+    /// The steps that do not execute in the re-run model (or have no admissible modes).
+    pub fn not_executing(&self) -> Option<Vec<usize>> {
+        self.execution.as_ref().map(|records| {
+            records
+                .iter()
+                .enumerate()
+                .filter(|(_, r)| r.executes != Some(true))
+                .map(|(i, _)| i)
+                .collect()
+        })
+    }
+}
+
+/// Every problem found in `plan`, and the execution model re-run on it. A plan whose structure is
+/// broken (see [`check_structure`]) gets that one problem and no further checks.
+pub fn verification(plan: &Plan) -> Verification {
     let mut p = Problems(Vec::new());
+    let broken = |p: Problems| Verification {
+        problems: p.0,
+        execution: None,
+    };
     let object = match check_structure(plan) {
         Ok(o) => o,
         Err(e) => {
             p.plan(e);
-            return p.0;
+            return broken(p);
         }
     };
     if plan.status == PlanStatus::NoPlan {
@@ -102,7 +135,7 @@ pub fn plan_problems(plan: &Plan) -> Vec<Problem> {
     }
     if plan.steps.is_empty() {
         p.plan("the plan has no steps");
-        return p.0;
+        return broken(p);
     }
     let sequence_ok = motions::check_sequence(plan, &mut p);
     let motion_cost = if sequence_ok {
@@ -112,6 +145,9 @@ pub fn plan_problems(plan: &Plan) -> Vec<Problem> {
     };
     let (switches, relocations, min_z) = steps::check_steps(plan, &object, &mut p);
     summary::check_summary(plan, &mut p, motion_cost, switches, relocations, min_z);
-    execution::check_execution(plan, &mut p);
-    p.0
+    let execution = execution::check_execution(plan, &mut p);
+    Verification {
+        problems: p.0,
+        execution,
+    }
 }

@@ -204,20 +204,28 @@ fn check_execution(
             ContactKind::Table => env,
             ContactKind::Finger => fingers,
         };
-        let problem = if f.index >= count {
-            format!("contact {} does not exist (the step has {count})", f.index)
-        } else if let Some(v) = [f.normal, f.tangential, f.friction_use]
-            .into_iter()
-            .find(|v| v.is_nan() || *v < 0.0)
-        {
-            format!("{v} is negative")
-        } else {
-            continue;
-        };
-        return Err(Error::invalid(
-            field(&format!("execution.forces[{k}]")),
-            problem,
-        ));
+        if f.index >= count {
+            return Err(Error::invalid(
+                field(&format!("execution.forces[{k}].index")),
+                format!(
+                    "{} contact {} does not exist (the step has {count})",
+                    f.kind.name(),
+                    f.index
+                ),
+            ));
+        }
+        for (name, v) in [
+            ("normal", f.normal),
+            ("tangential", f.tangential),
+            ("friction_use", f.friction_use),
+        ] {
+            if v.is_nan() || v < 0.0 {
+                return Err(Error::invalid(
+                    field(&format!("execution.forces[{k}].{name}")),
+                    format!("{v} is negative"),
+                ));
+            }
+        }
     }
     for (name, v) in [
         ("stick_use", x.stick_use),

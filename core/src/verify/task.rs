@@ -3,7 +3,7 @@
 use nalgebra::Vector3;
 
 use super::compare::*;
-use super::{Problem, Problems, plan_problems};
+use super::{Problem, Problems, Verification, verification};
 use crate::plan::{Plan, Step};
 use crate::planner::{Task, wrap};
 use crate::states::face_rest_yaw;
@@ -17,12 +17,25 @@ pub fn verify_with_task(plan: &Plan, task: &Task) -> Vec<String> {
         .collect()
 }
 
-/// [`plan_problems`] plus the task's start and goal: the first step rests on the start face at the
-/// start position and yaw, the last on the goal face within the goal's tolerances.
+/// [`plan_problems`] plus the task's: [`task_verification`]'s problems.
 pub fn task_problems(plan: &Plan, task: &Task) -> Vec<Problem> {
-    let mut p = Problems(plan_problems(plan));
+    task_verification(plan, task).problems
+}
+
+/// [`verification`] plus the task's start and goal: the first step rests on the start face at the
+/// start position and yaw, the last on the goal face within the goal's tolerances; the plan's
+/// object and settings are the task's.
+pub fn task_verification(plan: &Plan, task: &Task) -> Verification {
+    let mut v = verification(plan);
+    let mut p = Problems(std::mem::take(&mut v.problems));
+    check_task(plan, task, &mut p);
+    v.problems = p.0;
+    v
+}
+
+fn check_task(plan: &Plan, task: &Task, p: &mut Problems) {
     let (Some(first), Some(last)) = (plan.steps.first(), plan.steps.last()) else {
-        return p.0;
+        return;
     };
     let object = &task.object;
     let o = &plan.object;
@@ -160,5 +173,4 @@ pub fn task_problems(plan: &Plan, task: &Task) -> Vec<Problem> {
             }
         }
     }
-    p.0
 }
