@@ -400,3 +400,34 @@ fn a_long_pivot_walk_plans_with_a_close_bound() {
     // Each pivot of 30 degrees about a rim vertex moves the centre 2 r sin 15 deg = 25.9 mm.
     assert!(pivots >= 18, "{pivots} pivots for 0.47 m");
 }
+
+/// A walk whose fixed 30-degree pivots never end within the tolerance (the 1 x 1 x 2 cuboid, 0.8 m,
+/// grid 2: "expansion limit reached" at 0.052 m from the goal before) lands with a shorter pivot
+/// that puts the centre of mass on the goal: found, verified, and within its stated bound.
+#[test]
+fn a_walk_lands_on_the_goal_with_a_shorter_pivot() {
+    let t = task("pivot_walk", |s| {
+        s.fingers.candidates = None;
+        s.fingers.grid = Some(2);
+        s.environment.friction = 0.3;
+        s.goal.position = [0.8, 0.0];
+        s.goal.yaw_deg = None;
+    });
+    let (p, r) = plan(&t, &mut |_| {}).unwrap();
+    assert_eq!(p.status, PlanStatus::Found, "{:?}", p.summary.no_plan);
+    assert!(graspless::verify::verify_with_task(&p, &t).is_empty());
+    let angles: Vec<f64> = p
+        .steps
+        .iter()
+        .filter(|s| s.motion.instant == 0)
+        .filter_map(|s| match s.motion.params {
+            graspless::plan::MotionParams::Pivot { angle_deg, .. } => Some(angle_deg.abs()),
+            _ => None,
+        })
+        .collect();
+    assert!(
+        angles.iter().any(|a| *a < 30.0 - 1e-6),
+        "a shorter landing pivot: {angles:?}"
+    );
+    assert!(r.lower_bound.unwrap() <= p.summary.cost.unwrap() + 1e-9);
+}

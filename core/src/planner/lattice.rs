@@ -323,6 +323,9 @@ impl<'a> Lattice<'a> {
                             0.0,
                         ));
                     }
+                    if let Some(m) = self.landing_pivot(s, &from, e, about) {
+                        motions.push((m, 0.0));
+                    }
                 }
             }
         }
@@ -353,6 +356,48 @@ impl<'a> Lattice<'a> {
             self.keep_walking_pivots(&mut out);
         }
         out
+    }
+
+    /// The pivot about vertex `about` (tilting on edge `e`) that lands the centre of mass on the
+    /// goal position, if one of at most `pivot_angle` does: a pivot is a turn about the vertex's
+    /// vertical, so it lands when the goal lies on the circle the centre of mass sweeps about the
+    /// vertex, within the position tolerance. Like the straight slide to the goal, a direct
+    /// connection of the lattice; at most `pivot_angle`, so the heuristic's cost per radian of a
+    /// pivot stays a lower bound.
+    fn landing_pivot(
+        &self,
+        s: &ObjectState,
+        from: &Placement,
+        e: usize,
+        about: usize,
+    ) -> Option<Motion> {
+        let task = self.task;
+        let goal = &task.goal;
+        if s.face != goal.face {
+            return None;
+        }
+        let v = from.pose * nalgebra::Point3::from(task.object.hull.vertices[about]);
+        let (c, g) = (
+            [s.pos[0] - v.x, s.pos[1] - v.y],
+            [goal.position[0] - v.x, goal.position[1] - v.y],
+        );
+        let (r, d) = (c[0].hypot(c[1]), g[0].hypot(g[1]));
+        let at_goal = (s.pos[0] - goal.position[0]).hypot(s.pos[1] - goal.position[1]);
+        if r < 1e-12 || (d - r).abs() > 0.999 * goal.tolerance || at_goal <= goal.tolerance {
+            return None;
+        }
+        let angle = (c[0] * g[1] - c[1] * g[0]).atan2(c[0] * g[0] + c[1] * g[1]);
+        if angle.abs() < 1e-9 || angle.abs() > task.pivot_angle - 1e-9 {
+            return None;
+        }
+        Some(Motion::Pivot {
+            edge: EdgeRef::Index(e),
+            about,
+            angle,
+            tilt: task.pivot_tilt,
+            substeps: task.substeps,
+            lower: true,
+        })
     }
 
     /// Whether the skeleton walks by pivots: pivots are allowed and slides are not (with slides,
