@@ -311,17 +311,7 @@ impl<'a> Lattice<'a> {
                 }
                 for &about in &obj.hull.edges[e].vertices {
                     for angle in [task.pivot_angle, -task.pivot_angle] {
-                        motions.push((
-                            Motion::Pivot {
-                                edge: EdgeRef::Index(e),
-                                about,
-                                angle,
-                                tilt: task.pivot_tilt,
-                                substeps: task.substeps,
-                                lower: true,
-                            },
-                            0.0,
-                        ));
+                        motions.push((self.pivot(e, about, angle), 0.0));
                     }
                     if let Some(m) = self.landing_pivot(s, &from, e, about) {
                         motions.push((m, 0.0));
@@ -390,14 +380,20 @@ impl<'a> Lattice<'a> {
         if angle.abs() < 1e-9 || angle.abs() > task.pivot_angle - 1e-9 {
             return None;
         }
-        Some(Motion::Pivot {
+        Some(self.pivot(e, about, angle))
+    }
+
+    /// The lattice's pivot macro on edge `e` about vertex `about` by `angle` (rad): tilt up by
+    /// `pivot_tilt`, turn, tilt down.
+    fn pivot(&self, e: usize, about: usize, angle: f64) -> Motion {
+        Motion::Pivot {
             edge: EdgeRef::Index(e),
             about,
             angle,
-            tilt: task.pivot_tilt,
-            substeps: task.substeps,
+            tilt: self.task.pivot_tilt,
+            substeps: self.task.substeps,
             lower: true,
-        })
+        }
     }
 
     /// Whether the skeleton walks by pivots: pivots are allowed and slides are not (with slides,
