@@ -401,9 +401,10 @@ fn a_long_pivot_walk_plans_with_a_close_bound() {
     assert!(pivots >= 18, "{pivots} pivots for 0.47 m");
 }
 
-/// A walk whose fixed 30-degree pivots never end within the tolerance (the 1 x 1 x 2 cuboid, 0.8 m,
-/// grid 2: "expansion limit reached" at 0.052 m from the goal before) lands with a shorter pivot
-/// that puts the centre of mass on the goal: found, verified, and within its stated bound.
+/// A walk whose fixed 30-degree pivots end no nearer than 0.052 m to the goal (the 1 x 1 x 2
+/// cuboid, 0.8 m, grid 2: a fresh user's task of this kind ran out of expansions before landing
+/// pivots) lands with a shorter pivot that puts the centre of mass on the goal: found, verified,
+/// and within its stated bound.
 #[test]
 fn a_walk_lands_on_the_goal_with_a_shorter_pivot() {
     let t = task("pivot_walk", |s| {
