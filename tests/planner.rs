@@ -165,8 +165,8 @@ fn plans_do_not_depend_on_the_thread_count() {
         let one = Search::new(&t).with_threads(1).run(&mut |_| {}).unwrap();
         let four = Search::new(&t).with_threads(4).run(&mut |_| {}).unwrap();
         let (mut a, mut b) = (
-            build_plan(&t, &one, 0.0).unwrap(),
-            build_plan(&t, &four, 0.0).unwrap(),
+            build_plan(&t, &one).unwrap(),
+            build_plan(&t, &four).unwrap(),
         );
         assert_eq!(one.stats, four.stats);
         a.summary.seconds = 0.0;

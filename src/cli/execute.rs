@@ -5,9 +5,9 @@ use std::path::PathBuf;
 
 use anyhow::Result;
 use clap::Args;
-use graspless::execution::{Limits, Stiffness, execute};
+use graspless::execution::{Limits, Stiffness};
 use graspless::plan::{ContactKind, ExecutionRecord};
-use graspless::verify::{load_plan, verify_plan};
+use graspless::verify::{load_plan, verification};
 
 use super::Outcome;
 use super::terminal::{self, say};
@@ -53,7 +53,10 @@ struct StepOut<'a> {
 pub(crate) fn run(args: &ExecuteArgs) -> Result<Outcome> {
     let plan = load_plan(&args.plan)?;
     // Only a plan that verifies is executed: the model takes its poses, modes and forces as given.
-    let problems = verify_plan(&plan);
+    // `verify` runs the model on it (the plan's stiffnesses, the default limits): its records are
+    // the report.
+    let v = verification(&plan);
+    let problems: Vec<String> = v.problems.iter().map(ToString::to_string).collect();
     if !problems.is_empty() {
         for p in &problems {
             say!(
@@ -85,7 +88,12 @@ pub(crate) fn run(args: &ExecuteArgs) -> Result<Outcome> {
     }
     let stiffness = plan.analysis.stiffness;
     let limits = Limits::default();
-    let checks = execute(&plan, &stiffness, &limits).map_err(|e| e.in_file(&args.plan))?;
+    let Some(checks) = v.execution else {
+        anyhow::bail!(
+            "{}: the execution model could not be run",
+            args.plan.display()
+        );
+    };
     let executes = checks.iter().all(|c| c.executes == Some(true));
     let mut out = terminal::stdout();
     if args.json {

@@ -70,10 +70,9 @@ pub fn analyse(script: &Script, expansion: &Expansion) -> Result<Plan> {
             cost,
             expanded: 0,
             lp_solves,
-            seconds: 0.0,
         },
     );
     crate::execution::record_execution(&mut plan)?;
-    plan.summary.seconds = crate::numeric::round_at(clock.elapsed().as_secs_f64(), -3);
+    plan.took(clock);
     Ok(plan)
 }

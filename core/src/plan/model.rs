@@ -282,6 +282,13 @@ pub struct Plan {
     pub summary: Summary,
 }
 
+impl Plan {
+    /// Record the wall time since `clock` (to the millisecond) as the plan's `summary.seconds`.
+    pub fn took(&mut self, clock: std::time::Instant) {
+        self.summary.seconds = crate::numeric::round_at(clock.elapsed().as_secs_f64(), -3);
+    }
+}
+
 impl PoseRecord {
     /// The pose as an isometry: object frame to world.
     pub fn isometry(&self) -> nalgebra::Isometry3<f64> {
@@ -355,8 +362,6 @@ pub struct Totals {
     pub expanded: usize,
     /// LPs solved.
     pub lp_solves: usize,
-    /// Wall-clock seconds.
-    pub seconds: f64,
 }
 
 /// The steps of a plan as they are recorded: numbered in order, each with its mode switches against
@@ -401,7 +406,7 @@ impl StepList {
     }
 
     /// The plan of these steps; the summary's counts are taken from the steps, the cost and the
-    /// work done from `totals`.
+    /// work done from `totals`; its `seconds` are set with [`Plan::took`] once the plan is done.
     pub fn into_plan(
         self,
         task: &str,
@@ -414,7 +419,6 @@ impl StepList {
             cost,
             expanded,
             lp_solves,
-            seconds,
         } = totals;
         let steps = self.steps;
         let min_stability = steps
@@ -439,7 +443,7 @@ impl StepList {
                 min_stability,
                 expanded,
                 lp_solves,
-                seconds: (seconds * 1e3).round() / 1e3,
+                seconds: 0.0,
                 cost_lower_bound: None,
                 no_plan: None,
             },

@@ -21,7 +21,6 @@ pub fn plan_of(
     path: Option<&PlannedPath>,
     expanded: usize,
     lp_solves: usize,
-    seconds: f64,
 ) -> crate::error::Result<Plan> {
     let mut steps = StepList::new();
     let mut before: Vec<FingerPlacement> = Vec::new();
@@ -67,7 +66,6 @@ pub fn plan_of(
             cost,
             expanded,
             lp_solves,
-            seconds,
         },
     );
     crate::execution::record_execution(&mut plan)?;
@@ -75,13 +73,12 @@ pub fn plan_of(
 }
 
 /// The plan of a search result, with its cost lower bound.
-pub fn build_plan(task: &Task, result: &SearchResult, seconds: f64) -> crate::error::Result<Plan> {
+pub fn build_plan(task: &Task, result: &SearchResult) -> crate::error::Result<Plan> {
     let mut plan = plan_of(
         task,
         result.found.as_ref().map(|f| &f.path),
         result.stats.expanded,
         result.stats.lp_solves,
-        seconds,
     )?;
     if result.found.is_some() {
         plan.summary.cost_lower_bound = result.lower_bound.map(crate::numeric::tidy);

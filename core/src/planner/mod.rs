@@ -41,8 +41,8 @@ pub fn plan(
 ) -> crate::error::Result<(crate::plan::Plan, SearchResult)> {
     let clock = std::time::Instant::now();
     let result = Search::new(task).run(progress)?;
-    let mut plan = build_plan(task, &result, 0.0)?;
+    let mut plan = build_plan(task, &result)?;
     // The time includes writing the plan and its execution records.
-    plan.summary.seconds = crate::numeric::round_at(clock.elapsed().as_secs_f64(), -3);
+    plan.took(clock);
     Ok((plan, result))
 }
