@@ -8,6 +8,8 @@ use graspless::execution::{
 use nalgebra::{Vector3, Vector6};
 use proptest::prelude::*;
 
+mod common;
+
 const G: f64 = 9.8;
 
 fn table(x: f64, y: f64, z: f64, mu: f64) -> ElasticContact {
@@ -438,4 +440,102 @@ fn task_stiffnesses_reach_the_plan_and_its_records() {
         let e = Task::from_spec(&spec, &dir).unwrap_err().to_string();
         assert!(e.contains(field), "{e}");
     }
+}
+
+/// With `executable_modes` (the default) a step gets another mode vector than the assignment's only
+/// where the assigned one does not execute, and only one that executes with the friction margin;
+/// with it off the plan keeps the assignment. Checked on tasks (two whose assignments have such
+/// steps) and a script: the first step where the two plans differ does not execute without the
+/// choice (the same history up to it) and every differing step executes with the margin with it;
+/// the motions are the same, the choice leaves fewer steps that do not execute, the cost counts the
+/// switches written, and both plans verify.
+#[test]
+fn modes_are_rechosen_only_where_the_assigned_do_not_execute() {
+    use graspless::execution::CHOICE_USE;
+    use graspless::plan::{ExecutionRecord, Plan, Script, analyse};
+    let margin = |r: &ExecutionRecord| {
+        r.executes == Some(true) && r.stick_use.is_none_or(|u| u <= CHOICE_USE)
+    };
+    let compare = |name: &str, off: &Plan, on: &Plan| -> usize {
+        assert!(!off.analysis.executable_modes && on.analysis.executable_modes);
+        assert_eq!(off.steps.len(), on.steps.len(), "{name}");
+        let mut differing = 0;
+        for (a, b) in off.steps.iter().zip(&on.steps) {
+            assert_eq!(a.pose, b.pose, "{name} step {}", a.index);
+            let (ra, rb) = (a.execution.as_ref().unwrap(), b.execution.as_ref().unwrap());
+            if a.modes == b.modes {
+                if differing == 0 {
+                    assert_eq!(ra, rb, "{name} step {}: same history, same record", a.index);
+                }
+                continue;
+            }
+            if differing == 0 {
+                assert_eq!(
+                    ra.executes,
+                    Some(false),
+                    "{name} step {}: re-chosen",
+                    a.index
+                );
+            }
+            assert!(
+                margin(rb),
+                "{name} step {}: re-chosen without a margin",
+                a.index
+            );
+            differing += 1;
+        }
+        let failing = |p: &Plan| {
+            p.steps
+                .iter()
+                .filter(|s| s.execution.as_ref().unwrap().executes == Some(false))
+                .count()
+        };
+        if differing > 0 {
+            assert!(failing(on) < failing(off), "{name}");
+        }
+        for p in [off, on] {
+            let problems = graspless::verify::verify_plan(p);
+            assert!(problems.is_empty(), "{name}: {problems:?}");
+        }
+        differing
+    };
+    let mut changed = 0;
+    for name in [
+        "regrasp_plate_turn_push",
+        "urdf_cylinder_lay_down",
+        "flat_box_slide_tumble",
+        "tumble",
+    ] {
+        let on = common::plans_task(name, |_| {});
+        let off = graspless::planner::Task {
+            executable_modes: false,
+            ..on.clone()
+        };
+        let (p_on, _) = graspless::planner::plan(&on, &mut |_| {}).unwrap();
+        let (p_off, _) = graspless::planner::plan(&off, &mut |_| {}).unwrap();
+        let d = compare(name, &p_off, &p_on);
+        if d > 0 {
+            // The search's path is the same; only the switches of the vectors written differ.
+            let extra = on.mode_switch_cost
+                * (p_on.summary.mode_switches as f64 - p_off.summary.mode_switches as f64);
+            let (a, b) = (p_off.summary.cost.unwrap(), p_on.summary.cost.unwrap());
+            assert!(
+                (b - a - extra).abs() <= 1e-9 * a.max(1.0),
+                "{name}: {a} {b}"
+            );
+        }
+        changed += usize::from(d > 0);
+    }
+    let path =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/scripts/walk_pivot.toml");
+    let (on, _) = Script::load(&path).unwrap();
+    let mut off = on.clone();
+    off.executable_modes = false;
+    let expansion = on.expand(None).unwrap();
+    compare(
+        "walk_pivot",
+        &analyse(&off, &expansion).unwrap(),
+        &analyse(&on, &expansion).unwrap(),
+    );
+    assert_eq!(changed, 2, "tasks whose modes the choice changed");
 }

@@ -120,8 +120,14 @@ fn cost_within_the_stated_bound_of_the_exhaustive_optimum() {
             .map(|m| m.motion_cost + m.extra_cost)
             .sum();
         assert!((motion + t.mode_switch_cost * path.switches as f64 - path.cost).abs() < 1e-9);
+        // The plan written: the path's cost plus the switches its execution choice adds
+        // (`executable_modes`), never below the optimum.
+        let written = p.summary.cost.unwrap();
+        assert!(written >= opt - 1e-9, "{}: {written} below {opt}", t.name);
         assert!(
-            (best.cost - p.summary.cost.unwrap()).abs() < 1e-6 || path.switches > 0,
+            (best.cost - written).abs() < 1e-6
+                || path.switches > 0
+                || p.summary.mode_switches != path.switches,
             "{}",
             t.name
         );
@@ -250,6 +256,18 @@ fn plans_in_other_units_of_mass_and_force() {
                 s.environment.gravity *= q;
                 s.fingers.max_normal_force *= f;
                 s.planner.min_stability *= f;
+                // Stiffnesses in N/m scale with the forces, so the execution model's
+                // displacements, and so its verdicts and the modes it chooses, stay the same.
+                let e = &mut s.execution;
+                for k in [
+                    &mut e.table_normal,
+                    &mut e.table_tangential,
+                    &mut e.position_normal,
+                    &mut e.position_tangential,
+                    &mut e.force_tangential,
+                ] {
+                    *k *= f;
+                }
             });
             let (got, _) = plan(&t, &mut |_| {}).unwrap();
             let what = format!("{name}, mass x{k:e}, gravity x{q:e}");
@@ -390,7 +408,8 @@ fn a_long_pivot_walk_plans_with_a_close_bound() {
     let (p, r) = plan(&t, &mut |_| {}).unwrap();
     assert_eq!(p.status, PlanStatus::Found, "{:?}", p.summary.no_plan);
     assert!(graspless::verify::verify_with_task(&p, &t).is_empty());
-    let (cost, lb) = (p.summary.cost.unwrap(), r.lower_bound.unwrap());
+    // The search's cost (the plan written adds the switches of its execution choice).
+    let (cost, lb) = (r.found.as_ref().unwrap().path.cost, r.lower_bound.unwrap());
     assert!(lb <= cost + 1e-9 && cost <= 1.15 * lb, "[{lb}, {cost}]");
     let pivots = p
         .steps

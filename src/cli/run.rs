@@ -206,8 +206,12 @@ fn write_summary(out: &mut dyn Write, plan: &Plan) -> std::io::Result<()> {
             records.len(),
             if executing == records.len() {
                 ""
+            } else if plan.status == PlanStatus::Found && plan.analysis.executable_modes {
+                "; re-choosing their modes does not mend the others (`graspless execute PLAN` says \
+                 why)"
             } else if plan.status == PlanStatus::Found {
-                "; `graspless execute PLAN` says why the others do not"
+                "; modes not chosen to execute (`executable_modes = false`); `graspless execute \
+                 PLAN` says why the others do not"
             } else {
                 "; each step's `execution.problems` in the plan file say why the others do not"
             }

@@ -19,7 +19,7 @@ use super::instant::{ElasticContact, InstantOutcome, Load, Role, solve_instant};
 use super::stiffness::Stiffness;
 use crate::error::{Error, Result};
 use crate::modes::Mode;
-use crate::plan::{ExecutionRecord, Plan};
+use crate::plan::{ExecutionRecord, Plan, Step};
 
 /// What the model carries from a step to the next.
 #[derive(Debug, Clone, Default)]
@@ -32,32 +32,60 @@ struct Carried {
     fingers: HashMap<usize, (Vector3<f64>, Vector3<f64>, f64)>,
 }
 
-/// Execute `plan` in the model: one [`ExecutionRecord`] per step, in order. Steps without
-/// admissible modes are reported as such and carry nothing.
-pub fn execute(
-    plan: &Plan,
-    stiffness: &Stiffness,
-    limits: &Limits,
-) -> Result<Vec<ExecutionRecord>> {
-    let radius = plan
-        .object
-        .vertices
-        .iter()
-        .map(|v| Vector3::from(*v).norm())
-        .fold(0.0, f64::max)
-        .max(f64::MIN_POSITIVE);
-    let key = |p: &Vector3<f64>| p.map(|c| (c / radius * 1e9).round() as i64).into();
-    let mut carried = Carried::default();
-    let mut previous_pose: Option<Isometry3<f64>> = None;
-    let mut out = Vec::with_capacity(plan.steps.len());
-    for step in &plan.steps {
+/// The model stepping along a plan: the elastic state of the steps so far. Cloning it tries a
+/// step without committing to it (how the planner picks, among a step's admissible mode vectors,
+/// one that executes).
+#[derive(Debug, Clone)]
+pub struct Executor<'a> {
+    stiffness: &'a Stiffness,
+    limits: &'a Limits,
+    /// The object's radius (m): the scale of contact keys and of the deviation limit.
+    radius: f64,
+    carried: Carried,
+    previous_pose: Option<Isometry3<f64>>,
+}
+
+impl<'a> Executor<'a> {
+    /// A model at the start of a plan of an object with these vertices (object frame, m).
+    pub fn new(
+        vertices: &[[f64; 3]],
+        stiffness: &'a Stiffness,
+        limits: &'a Limits,
+    ) -> Executor<'a> {
+        let radius = vertices
+            .iter()
+            .map(|v| Vector3::from(*v).norm())
+            .fold(0.0, f64::max)
+            .max(f64::MIN_POSITIVE);
+        Executor {
+            stiffness,
+            limits,
+            radius,
+            carried: Carried::default(),
+            previous_pose: None,
+        }
+    }
+
+    fn key(&self, p: &Vector3<f64>) -> [i64; 3] {
+        p.map(|c| (c / self.radius * 1e9).round() as i64).into()
+    }
+
+    /// Execute the next step: its record, with the elastic state carried on to the next step.
+    /// Steps without admissible modes are reported as such and carry nothing.
+    pub fn step(&mut self, step: &Step) -> Result<ExecutionRecord> {
         let pose = step.pose.isometry();
+        let (record, next) = self.solve(step, &pose)?;
+        self.carried = next;
+        self.previous_pose = Some(pose);
+        Ok(record)
+    }
+
+    fn solve(&self, step: &Step, pose: &Isometry3<f64>) -> Result<(ExecutionRecord, Carried)> {
+        let radius = self.radius;
+        let carried = &self.carried;
         let scene = step.scene.to_scene()?;
         let (Some(modes), Some(forces)) = (&step.modes, &step.commanded_normal_forces) else {
-            out.push(ExecutionRecord::no_modes());
-            carried = Carried::default();
-            previous_pose = Some(pose);
-            continue;
+            return Ok((ExecutionRecord::no_modes(), Carried::default()));
         };
         // The step's modes are its fingers' (its scene's): a file that says otherwise is refused.
         let n = scene.fingers.len();
@@ -78,10 +106,10 @@ pub fn execute(
             let c = &e.contact;
             let sliding = e.is_sliding().then(|| e.tangential_velocity.normalize());
             let (mut stretch, mut previous_normal) = (Vector3::zeros(), None);
-            if let Some(&(s, n, slid)) = carried.table.get(&key(&c.point)) {
+            if let Some(&(s, n, slid)) = carried.table.get(&self.key(&c.point)) {
                 stretch = to_object(&s);
                 previous_normal = Some(n);
-                if let (false, Some(before)) = (slid, previous_pose) {
+                if let (false, Some(before)) = (slid, self.previous_pose) {
                     // The planned motion of the material point against the table since then.
                     let p = c.point.into();
                     stretch += to_object(&(pose.transform_point(&p) - before.transform_point(&p)));
@@ -128,14 +156,11 @@ pub fn execute(
         let phi = to_object(&carried.deviation.fixed_rows::<3>(3).into());
         let previous = Vector6::new(d.x, d.y, d.z, phi.x, phi.y, phi.z);
         let task = format!("execution model of step {}", step.index);
-        let outcome = match solve_instant(&contacts, &load, &previous, stiffness, &task) {
+        let outcome = match solve_instant(&contacts, &load, &previous, self.stiffness, &task) {
             Ok(outcome) => outcome,
             // A model the solver cannot answer is this step's finding, not the end of the run.
             Err(Error::Solver { status, .. }) => {
-                out.push(ExecutionRecord::unsolved(&status));
-                carried = Carried::default();
-                previous_pose = Some(pose);
-                continue;
+                return Ok((ExecutionRecord::unsolved(&status), Carried::default()));
             }
             Err(e) => return Err(e),
         };
@@ -148,27 +173,24 @@ pub fn execute(
                 let stretch = to_world(&f.stretch);
                 if k < env {
                     let slid = matches!(c.role, Role::Table { sliding: Some(_) });
-                    next.table.insert(key(&c.point), (stretch, f.normal, slid));
+                    next.table
+                        .insert(self.key(&c.point), (stretch, f.normal, slid));
                 } else {
                     next.fingers.insert(k - env, (c.point, stretch, f.normal));
                 }
             }
         }
-        out.push(check_step(
-            step, &scene, &contacts, &outcome, radius, limits,
-        ));
-        carried = next;
-        previous_pose = Some(pose);
+        let record = check_step(step, &scene, &contacts, &outcome, radius, self.limits);
+        Ok((record, next))
     }
-    Ok(out)
 }
 
-/// Execute `plan` with its stiffnesses (`analysis.stiffness`) and the default [`Limits`] and store
-/// each step's record in its `execution` field.
-pub fn record_execution(plan: &mut Plan) -> Result<()> {
-    let records = execute(plan, &plan.analysis.stiffness, &Limits::default())?;
-    for (step, record) in plan.steps.iter_mut().zip(records) {
-        step.execution = Some(record);
-    }
-    Ok(())
+/// Execute `plan` in the model: one [`ExecutionRecord`] per step, in order.
+pub fn execute(
+    plan: &Plan,
+    stiffness: &Stiffness,
+    limits: &Limits,
+) -> Result<Vec<ExecutionRecord>> {
+    let mut model = Executor::new(&plan.object.vertices, stiffness, limits);
+    plan.steps.iter().map(|s| model.step(s)).collect()
 }

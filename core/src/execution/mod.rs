@@ -3,19 +3,23 @@
 //! the history of the motion choose one split (see [`instant`] for the model). This module solves
 //! that split per instant and carries the elastic state along a plan.
 //!
-//! Status: the model of an instant, the state carried along a plan ([`execute`]) and the per-step
-//! check ([`check`]) are built, and the planner and `run` store each step's check in the plan
-//! ([`record_execution`], the step's `execution` record, with the plan's stiffnesses and the
-//! default limits); they do not yet use it to choose plans.
+//! Status: the model of an instant, the state carried along a plan ([`Executor`], [`execute`]) and
+//! the per-step check ([`check`]) are built. The planner and `run` write each step's check in the
+//! plan (the step's `execution` record, with the plan's stiffnesses and the default limits) and,
+//! unless the task or script turns `executable_modes` off, choose per step an admissible mode
+//! vector that executes where the stability-optimal one does not ([`choose`]). They do not yet
+//! change the motions, the finger set or the force commands for it.
 
 pub mod active_set;
 pub mod along;
 pub mod check;
+pub mod choose;
 pub mod instant;
 pub mod stiffness;
 
-pub use along::{execute, record_execution};
+pub use along::{Executor, execute};
 pub use check::Limits;
+pub use choose::{CHOICE_USE, StepOptions, choose_modes};
 
 pub use instant::{ContactForce, ElasticContact, InstantOutcome, Load, Role, Split, solve_instant};
 pub use stiffness::Stiffness;

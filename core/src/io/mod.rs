@@ -25,3 +25,13 @@ pub use task_file::{PlannerSection, TaskFingers, TaskPlacement, TaskSpec};
 pub(crate) use text::escape_markup;
 pub use text::{dot_string, to_json, visible, xml_text};
 pub use xml_shape::{MAX_URDF_BYTES, MAX_XML_DEPTH, MAX_XML_ELEMENTS};
+
+/// `true`: the default of the files' switches that are on unless turned off.
+pub(crate) fn yes() -> bool {
+    true
+}
+
+/// Whether a switch is `true` (its default: files omit it then).
+pub(crate) fn is_true(b: &bool) -> bool {
+    *b
+}

@@ -137,6 +137,10 @@ pub struct AnalysisSection {
     /// Cost per relocation.
     #[serde(default = "default_relocation_cost")]
     pub relocation_cost: f64,
+    /// Choose, at each step whose stability-optimal mode vector does not execute in the
+    /// execution model, an admissible one that does (on by default).
+    #[serde(default = "crate::io::yes")]
+    pub executable_modes: bool,
 }
 
 impl Default for AnalysisSection {
@@ -147,6 +151,7 @@ impl Default for AnalysisSection {
             pivot_tilt_deg: default_tilt(),
             mode_switch_cost: default_switch_cost(),
             relocation_cost: default_relocation_cost(),
+            executable_modes: true,
         }
     }
 }

@@ -139,6 +139,10 @@ pub struct PlannerSection {
     /// Per-primitive weights of the motion cost (all 1 by default).
     #[serde(default)]
     pub cost_weights: crate::states::CostWeights,
+    /// Choose, at each step whose stability-optimal mode vector does not execute in the
+    /// execution model, an admissible one that does (on by default).
+    #[serde(default = "crate::io::yes")]
+    pub executable_modes: bool,
 }
 
 impl Default for PlannerSection {
@@ -157,6 +161,7 @@ impl Default for PlannerSection {
             max_set_checks: default_max_set_checks(),
             time_limit_s: default_time_limit(),
             cost_weights: Default::default(),
+            executable_modes: true,
         }
     }
 }

@@ -2,12 +2,17 @@
 
 use std::time::Instant as Clock;
 
-use super::model::{AnalysisRecord, Plan, PlanStatus, StepList, Totals, clean_scene};
+use super::model::{
+    AnalysisRecord, Plan, PlanObject, PlanStatus, Step, StepList, Totals, clean_scene,
+};
 use super::script::{Expansion, Script};
 use crate::error::Result;
+use crate::execution::{Limits, StepOptions, choose_modes};
 use crate::geometry::RigidObject;
 use crate::io::SceneSpec;
-use crate::modes::{Analyzer, Determination, DetermineOptions};
+use crate::modes::{
+    Analyzer, Combination, Determination, DetermineOptions, ModeChoice, meets_stability,
+};
 use crate::states::{ContactParams, FingerPlacement, Instant};
 
 /// The scene of one instant and the mode determination on it.
@@ -33,17 +38,52 @@ pub fn analyse(script: &Script, expansion: &Expansion) -> Result<Plan> {
         crate::parallel::map_in_order(items, crate::parallel::available_threads(), |e| {
             analyse_instant(&script.object, &e.fingers, &e.instant, &script.params)
         });
-    let mut steps = StepList::new();
+    let results = results.into_iter().collect::<Result<Vec<_>>>()?;
+    let best_of = |d: &Determination| d.best().and_then(Combination::choice);
+    let assigned: Vec<Option<ModeChoice>> = results.iter().map(|(_, d)| best_of(d)).collect();
+    let mut options = Vec::with_capacity(items.len());
     let mut lp_solves = 0;
     let mut all_ok = true;
-    for (e, r) in items.iter().zip(results) {
-        let (scene, d) = r?;
+    for (k, (e, (scene, d))) in items.iter().zip(&results).enumerate() {
         lp_solves += d.lp_solves;
-        let best = d.best().and_then(crate::modes::Combination::choice);
-        all_ok &= best
-            .as_ref()
-            .is_some_and(|b| crate::modes::meets_stability(b.stability, script.min_stability));
-        steps.push(&e.instant, e.record.clone(), &e.fingers, scene, best);
+        let best = assigned[k].as_ref();
+        let admits = |c: &ModeChoice| meets_stability(c.stability, script.min_stability);
+        all_ok &= best.is_some_and(admits);
+        // Only a step that reaches the required stability is re-chosen, among those that do too.
+        let admissible: Vec<ModeChoice> = match best {
+            Some(b) if admits(b) => d
+                .combinations
+                .iter()
+                .filter_map(Combination::choice)
+                .filter(|c| admits(c))
+                .collect(),
+            _ => Vec::new(),
+        };
+        options.push(StepOptions {
+            step: Step::record(
+                k,
+                &e.instant,
+                e.record.clone(),
+                &e.fingers,
+                scene.clone(),
+                best.cloned(),
+                0,
+            ),
+            assigned: best.cloned(),
+            admissible,
+        });
+    }
+    let object = PlanObject::from(&script.object);
+    let chosen = choose_modes(
+        &options,
+        &object.vertices,
+        &script.stiffness,
+        &Limits::default(),
+        script.executable_modes,
+    )?;
+    let mut steps = StepList::new();
+    for ((e, (scene, _)), chosen) in items.iter().zip(results).zip(chosen) {
+        steps.push(&e.instant, e.record.clone(), &e.fingers, scene, chosen);
     }
     let cost = expansion.motion_cost
         + script.mode_switch_cost * steps.mode_switches() as f64
@@ -59,6 +99,7 @@ pub fn analyse(script: &Script, expansion: &Expansion) -> Result<Plan> {
         &script.object,
         AnalysisRecord {
             stiffness: script.stiffness,
+            executable_modes: script.executable_modes,
             ..AnalysisRecord::new(
                 &script.params,
                 script.min_stability,
@@ -72,7 +113,6 @@ pub fn analyse(script: &Script, expansion: &Expansion) -> Result<Plan> {
             lp_solves,
         },
     );
-    crate::execution::record_execution(&mut plan)?;
     plan.took(clock);
     Ok(plan)
 }

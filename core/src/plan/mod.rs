@@ -12,7 +12,7 @@ pub use execution_record::{ContactKind, ExecutionRecord, MAX_USE, RealisedForce}
 pub use model::{
     AnalysisRecord, ClosestRecord, FingerRecord, NoPlanRecord, OLDER_PLAN_FORMATS, PLAN_FORMAT,
     Plan, PlanObject, PlanStatus, PoseRecord, Step, StepList, StopKind, Summary, SupportRecord,
-    Totals, clean_scene,
+    Totals, clean_scene, mode_switches_between,
 };
 pub use motion_record::{MotionParams, MotionRecord, motion_records};
 pub use script::{ExpandedInstant, Expansion, Script, place_fingers, resolve_face};

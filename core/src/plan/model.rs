@@ -133,6 +133,10 @@ pub struct AnalysisRecord {
     /// default).
     #[serde(default, skip_serializing_if = "Stiffness::is_default")]
     pub stiffness: Stiffness,
+    /// Whether each step's mode vector was chosen, among the admissible ones, to execute in the
+    /// model where the stability-optimal one does not (written only when `false`).
+    #[serde(default = "crate::io::yes", skip_serializing_if = "crate::io::is_true")]
+    pub executable_modes: bool,
 }
 
 impl AnalysisRecord {
@@ -155,6 +159,7 @@ impl AnalysisRecord {
             relocation_cost,
             cost_weights: CostWeights::default(),
             stiffness: Stiffness::default(),
+            executable_modes: true,
         }
     }
 }
@@ -378,26 +383,36 @@ impl StepList {
         StepList::default()
     }
 
-    /// Record an analysed instant with its chosen mode vector (`None`: no admissible mode vector).
+    /// Record an analysed instant with its chosen mode vector (`None`: no admissible mode vector)
+    /// and its execution record.
     pub fn push(
         &mut self,
         instant: &Instant,
         motion: MotionRecord,
         fingers: &[FingerPlacement],
         scene: SceneSpec,
-        best: Option<ModeChoice>,
+        (best, execution): (Option<ModeChoice>, ExecutionRecord),
     ) {
-        let switches = match (&self.previous, &best) {
-            (Some(p), Some(c)) if p.len() == c.modes.len() => {
-                p.iter().zip(&c.modes).filter(|(a, b)| a != b).count()
-            }
-            _ => 0,
-        };
+        let switches = mode_switches_between(
+            self.previous.as_deref(),
+            best.as_ref().map(|c| &c.modes[..]),
+        );
         self.previous = best.as_ref().map(|c| c.modes.clone());
         let index = self.steps.len();
-        self.steps.push(Step::record(
-            index, instant, motion, fingers, scene, best, switches,
-        ));
+        self.steps.push(Step {
+            execution: Some(execution),
+            ..Step::record(index, instant, motion, fingers, scene, best, switches)
+        });
+    }
+
+    /// Steps so far.
+    pub fn len(&self) -> usize {
+        self.steps.len()
+    }
+
+    /// Whether there are none yet.
+    pub fn is_empty(&self) -> bool {
+        self.steps.is_empty()
     }
 
     /// Mode switches so far.
@@ -449,6 +464,15 @@ impl StepList {
             },
             steps,
         }
+    }
+}
+
+/// Fingers whose mode differs between two consecutive steps' vectors (0 when either has none or
+/// they have different fingers).
+pub fn mode_switches_between(previous: Option<&[Mode]>, next: Option<&[Mode]>) -> usize {
+    match (previous, next) {
+        (Some(p), Some(c)) if p.len() == c.len() => p.iter().zip(c).filter(|(a, b)| a != b).count(),
+        _ => 0,
     }
 }
 

@@ -35,6 +35,9 @@ pub struct Script {
     pub relocation_cost: f64,
     /// The execution model's contact stiffnesses (N/m; the file's `[execution]` section).
     pub stiffness: Stiffness,
+    /// Whether steps get, where the stability-optimal mode vector does not execute in the
+    /// execution model, an admissible one that does (`analysis.executable_modes`).
+    pub executable_modes: bool,
     /// Start placement.
     pub start: Placement,
     /// Initial fingers.
@@ -337,6 +340,7 @@ impl Script {
                 spec.execution.validate("execution.")?;
                 spec.execution
             },
+            executable_modes: a.executable_modes,
             start,
             fingers,
             motions,

@@ -26,6 +26,9 @@ pub struct PlannedMotion {
     pub fingers: FingerSet,
     /// The mode vector used at each instant.
     pub choices: Vec<ModeChoice>,
+    /// Every admissible mode vector of the finger set at each instant (the alternatives the
+    /// execution model may choose among).
+    pub admissible: Vec<Vec<ModeChoice>>,
     /// Motion cost.
     pub motion_cost: f64,
     /// Other cost (relocation).
@@ -177,12 +180,15 @@ pub fn assign(segments: &[Segment], switch_cost: f64) -> Option<PlannedPath> {
                 instants: m.instants.to_vec(),
                 fingers: seg.sets[s].clone(),
                 choices: Vec::new(),
+                admissible: Vec::new(),
                 motion_cost: m.motion_cost,
                 extra_cost: m.extra_cost,
             });
         }
         if let Some(pm) = motions.last_mut() {
             pm.choices.push(choice.clone());
+            pm.admissible
+                .push(m.choices[s][pm.admissible.len()].to_vec());
         }
     }
     Some(PlannedPath {

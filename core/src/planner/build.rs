@@ -4,27 +4,42 @@ use petgraph::dot::{Config, Dot};
 use petgraph::graph::{DiGraph, NodeIndex};
 use petgraph::visit::EdgeRef;
 
-use super::assign::PlannedPath;
+use super::assign::{PlannedMotion, PlannedPath};
 use super::search::SearchResult;
 use super::task::Task;
+use crate::execution::{Limits, StepOptions, choose_modes};
 use crate::io::SceneSpec;
+use crate::modes::Mode;
 use crate::plan::{
-    AnalysisRecord, MotionParams, NoPlanRecord, Plan, PlanStatus, StepList, Totals, clean_scene,
-    motion_records,
+    AnalysisRecord, MotionParams, NoPlanRecord, Plan, PlanObject, PlanStatus, Step, StepList,
+    Totals, clean_scene, mode_switches_between, motion_records,
 };
 use crate::states::FingerPlacement;
 
 /// The plan of a planned path, with each step's execution record (`no_plan` with no steps when
-/// there is none).
+/// there is none). With `task.executable_modes`, a step whose assigned mode vector does not
+/// execute in the model gets an admissible one that does, where there is one (see
+/// [`ModeChooser`]); the cost counts the switches of the vectors written.
 pub fn plan_of(
     task: &Task,
     path: Option<&PlannedPath>,
     expanded: usize,
     lp_solves: usize,
 ) -> crate::error::Result<Plan> {
-    let mut steps = StepList::new();
+    let motions: &[PlannedMotion] = path.map_or(&[], |p| &p.motions);
+    // The assigned vectors in plan order: what the choice keeps where they execute.
+    let assigned: Vec<&[Mode]> = motions
+        .iter()
+        .flat_map(|m| m.choices.iter().map(|c| &c.modes[..]))
+        .collect();
+    let assigned_switches: usize = assigned
+        .windows(2)
+        .map(|w| mode_switches_between(Some(w[0]), Some(w[1])))
+        .sum();
+    let mut options = Vec::with_capacity(assigned.len());
+    let mut placed = Vec::with_capacity(assigned.len());
     let mut before: Vec<FingerPlacement> = Vec::new();
-    for (index, m) in path.iter().flat_map(|p| &p.motions).enumerate() {
+    for (index, m) in motions.iter().enumerate() {
         let fingers: Vec<FingerPlacement> = m
             .fingers
             .indices()
@@ -33,28 +48,62 @@ pub fn plan_of(
         let params = MotionParams::of(&m.motion, &task.object, &m.from, &before, &fingers)?;
         let records = motion_records(index, &params, &m.instants);
         before = fingers.clone();
-        for ((inst, choice), record) in m.instants.iter().zip(&m.choices).zip(records) {
-            let scene = inst.scene(&task.object, &fingers, &task.params)?;
-            steps.push(
-                inst,
-                record,
+        for (((inst, choice), admissible), record) in m
+            .instants
+            .iter()
+            .zip(&m.choices)
+            .zip(&m.admissible)
+            .zip(records)
+        {
+            let scene = clean_scene(SceneSpec::from(&inst.scene(
+                &task.object,
                 &fingers,
-                clean_scene(SceneSpec::from(&scene)),
-                Some(choice.clone()),
-            );
+                &task.params,
+            )?));
+            options.push(StepOptions {
+                step: Step::record(
+                    options.len(),
+                    inst,
+                    record.clone(),
+                    &fingers,
+                    scene.clone(),
+                    Some(choice.clone()),
+                    0,
+                ),
+                assigned: Some(choice.clone()),
+                admissible: admissible.clone(),
+            });
+            placed.push((inst, record, fingers.clone(), scene));
         }
     }
+    let object = PlanObject::from(&task.object);
+    let chosen = choose_modes(
+        &options,
+        &object.vertices,
+        &task.stiffness,
+        &Limits::default(),
+        task.executable_modes,
+    )?;
+    let mut steps = StepList::new();
+    for ((inst, record, fingers, scene), chosen) in placed.into_iter().zip(chosen) {
+        steps.push(inst, record, &fingers, scene, chosen);
+    }
     let (status, cost) = match path {
-        Some(p) => (PlanStatus::Found, p.cost),
+        Some(p) => (
+            PlanStatus::Found,
+            p.cost
+                + task.mode_switch_cost * (steps.mode_switches() as f64 - assigned_switches as f64),
+        ),
         None => (PlanStatus::NoPlan, 0.0),
     };
-    let mut plan = steps.into_plan(
+    Ok(steps.into_plan(
         &task.name,
         status,
         &task.object,
         AnalysisRecord {
             cost_weights: task.weights,
             stiffness: task.stiffness,
+            executable_modes: task.executable_modes,
             ..AnalysisRecord::new(
                 &task.params,
                 task.min_stability,
@@ -67,9 +116,7 @@ pub fn plan_of(
             expanded,
             lp_solves,
         },
-    );
-    crate::execution::record_execution(&mut plan)?;
-    Ok(plan)
+    ))
 }
 
 /// The plan of a search result, with its cost lower bound.

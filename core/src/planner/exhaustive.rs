@@ -249,6 +249,7 @@ pub fn plan_exhaustive(
                             instants: e.instants.clone(),
                             fingers: set.clone(),
                             choices,
+                            admissible: layers.clone(),
                             motion_cost: e.motion_cost,
                             extra_cost: e.extra_cost,
                         }),

@@ -88,6 +88,9 @@ pub struct Task {
     pub weights: CostWeights,
     /// The execution model's contact stiffnesses (N/m; the file's `[execution]` section).
     pub stiffness: Stiffness,
+    /// Whether steps get, where the stability-optimal mode vector does not execute in the
+    /// execution model, an admissible one that does (`planner.executable_modes`).
+    pub executable_modes: bool,
     /// Expansion limit.
     pub max_expansions: usize,
     /// Limit on (motion, finger set) pairs decided by the placement module.
@@ -351,6 +354,7 @@ impl Task {
                 spec.execution.validate("execution.")?;
                 spec.execution
             },
+            executable_modes: p.executable_modes,
             max_expansions: limit("planner.max_expansions", p.max_expansions, MAX_EXPANSIONS)?,
             max_set_checks: limit("planner.max_set_checks", p.max_set_checks, MAX_SET_CHECKS)?,
             time_limit: in_range(
