@@ -502,8 +502,8 @@ fn modes_are_rechosen_only_where_the_assigned_do_not_execute() {
     let mut changed = 0;
     for name in [
         "regrasp_plate_turn_push",
+        "rock12_four_faces",
         "urdf_cylinder_lay_down",
-        "flat_box_slide_tumble",
         "tumble",
     ] {
         let on = common::plans_task(name, |_| {});
@@ -538,4 +538,36 @@ fn modes_are_rechosen_only_where_the_assigned_do_not_execute() {
         &analyse(&on, &expansion).unwrap(),
     );
     assert_eq!(changed, 2, "tasks whose modes the choice changed");
+}
+
+/// A tumble's first instant stands on its face: the model takes every hull vertex on the table as a
+/// contact where the support sticks, so the face's other vertices carry load there (they are past
+/// the scene's table contacts in the record), the step executes, and once the object has tilted
+/// no other vertex touches. Without them the first instant of `cylinder12_lay_down_move` was "not
+/// held" although the physics replay follows it.
+#[test]
+fn a_tumble_starts_on_its_face() {
+    use graspless::execution::{Limits, execute};
+    use graspless::plan::{ContactKind, Plan};
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("plans/cylinder12_lay_down_move.plan.json");
+    let plan: Plan = serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+    let records = execute(&plan, &Stiffness::default(), &Limits::default()).unwrap();
+    let extra_load = |k: usize| -> f64 {
+        let env = plan.steps[k].scene.environment.len();
+        records[k]
+            .forces
+            .iter()
+            .filter(|f| f.kind == ContactKind::Table && f.index >= env)
+            .map(|f| f.normal)
+            .sum()
+    };
+    assert_eq!(plan.steps[0].motion.angle_deg, 0.0);
+    assert_eq!(records[0].executes, Some(true), "{:?}", records[0].problems);
+    assert!(extra_load(0) > 0.0);
+    assert!(plan.steps[1].motion.angle_deg > 0.0);
+    assert_eq!(extra_load(1), 0.0);
+    let env = plan.steps[1].scene.environment.len();
+    let fingers = plan.steps[1].scene.fingers.len();
+    assert_eq!(records[1].forces.len(), env + fingers);
 }

@@ -588,7 +588,7 @@ fn viewer_draws_the_object_and_follows_the_step_fragment() {
 fn viewer_marks_steps_that_do_not_execute() {
     let Some(chrome) = chromium() else { return };
     for (name, step, marked) in [
-        ("cube_three_tumbles", 14, true),
+        ("cylinder24_end_over_end", 5, true),
         ("tumble_then_slide", 0, false),
     ] {
         let plan = Path::new(env!("CARGO_MANIFEST_DIR"))

@@ -1,5 +1,9 @@
 //! A plan executed in the model: the elastic state carried from step to step.
 //!
+//! Contacts of a step: its scene's (table contacts, then fingers) and, where the scene's table
+//! contacts all stick, every other hull vertex on the table (a tumble's first instant still stands
+//! on its face).
+//!
 //! Each step's scene gives its contacts (object frame); a table contact is the same contact at the
 //! next step when it is at the same object point, a finger when it has the same index and point
 //! (a relocation starts a finger afresh). Carried to the next step: the deviation from the planned
@@ -21,6 +25,9 @@ use crate::error::{Error, Result};
 use crate::modes::Mode;
 use crate::plan::{ExecutionRecord, Plan, Step};
 
+/// Distance from the table (relative to the object's radius) within which a hull vertex touches it.
+const TOUCH: f64 = 1e-7;
+
 /// What the model carries from a step to the next.
 #[derive(Debug, Clone, Default)]
 struct Carried {
@@ -37,6 +44,8 @@ struct Carried {
 /// one that executes).
 #[derive(Debug, Clone)]
 pub struct Executor<'a> {
+    /// The object's hull vertices (object frame, m).
+    vertices: &'a [[f64; 3]],
     stiffness: &'a Stiffness,
     limits: &'a Limits,
     /// The object's radius (m): the scale of contact keys and of the deviation limit.
@@ -48,7 +57,7 @@ pub struct Executor<'a> {
 impl<'a> Executor<'a> {
     /// A model at the start of a plan of an object with these vertices (object frame, m).
     pub fn new(
-        vertices: &[[f64; 3]],
+        vertices: &'a [[f64; 3]],
         stiffness: &'a Stiffness,
         limits: &'a Limits,
     ) -> Executor<'a> {
@@ -58,6 +67,7 @@ impl<'a> Executor<'a> {
             .fold(0.0, f64::max)
             .max(f64::MIN_POSITIVE);
         Executor {
+            vertices,
             stiffness,
             limits,
             radius,
@@ -102,27 +112,30 @@ impl<'a> Executor<'a> {
         let to_object = |v: &Vector3<f64>| pose.rotation.inverse_transform_vector(v);
         let to_world = |v: &Vector3<f64>| pose.rotation.transform_vector(v);
         let mut contacts = Vec::with_capacity(scene.environment.len() + scene.fingers.len());
-        for e in &scene.environment {
-            let c = &e.contact;
-            let sliding = e.is_sliding().then(|| e.tangential_velocity.normalize());
+        let table_contact = |point: Vector3<f64>, normal: Vector3<f64>, friction, sliding| {
             let (mut stretch, mut previous_normal) = (Vector3::zeros(), None);
-            if let Some(&(s, n, slid)) = carried.table.get(&self.key(&c.point)) {
+            if let Some(&(s, n, slid)) = carried.table.get(&self.key(&point)) {
                 stretch = to_object(&s);
                 previous_normal = Some(n);
                 if let (false, Some(before)) = (slid, self.previous_pose) {
                     // The planned motion of the material point against the table since then.
-                    let p = c.point.into();
+                    let p = point.into();
                     stretch += to_object(&(pose.transform_point(&p) - before.transform_point(&p)));
                 }
             }
-            contacts.push(ElasticContact {
+            ElasticContact {
                 role: Role::Table { sliding },
-                point: c.point,
-                normal: c.normal,
-                friction: c.friction,
-                carried: stretch - c.normal * c.normal.dot(&stretch),
+                point,
+                normal,
+                friction,
+                carried: stretch - normal * normal.dot(&stretch),
                 previous_normal,
-            });
+            }
+        };
+        for e in &scene.environment {
+            let c = &e.contact;
+            let sliding = e.is_sliding().then(|| e.tangential_velocity.normalize());
+            contacts.push(table_contact(c.point, c.normal, c.friction, sliding));
         }
         for (i, f) in scene.fingers.iter().enumerate() {
             let c = &f.contact;
@@ -144,6 +157,25 @@ impl<'a> Executor<'a> {
                 carried: stretch - c.normal * c.normal.dot(&stretch),
                 previous_normal,
             });
+        }
+        // Hull vertices on the table besides the plan's support (a tumble's first instant still
+        // stands on its face): unilateral sticking contacts, after the fingers; only where the
+        // support sticks (a sliding support lists the vertices it slides on, and the planned
+        // velocity of another one is not in the scene).
+        let sticks = scene.environment.iter().all(|e| !e.is_sliding());
+        if let (Some(first), true) = (scene.environment.first(), sticks) {
+            let up = to_object(&Vector3::z());
+            for v in self.vertices {
+                let p = Vector3::from(*v);
+                let on_table = pose.transform_point(&p.into()).z.abs() <= TOUCH * radius;
+                let listed = scene
+                    .environment
+                    .iter()
+                    .any(|e| (e.contact.point - p).norm() <= TOUCH * radius);
+                if on_table && !listed {
+                    contacts.push(table_contact(p, up, first.contact.friction, None));
+                }
+            }
         }
         let known = scene.known_wrench();
         let load = Load {
@@ -171,10 +203,9 @@ impl<'a> Executor<'a> {
             let env = scene.environment.len();
             for (k, (c, f)) in contacts.iter().zip(&split.contacts).enumerate() {
                 let stretch = to_world(&f.stretch);
-                if k < env {
-                    let slid = matches!(c.role, Role::Table { sliding: Some(_) });
+                if let Role::Table { sliding } = c.role {
                     next.table
-                        .insert(self.key(&c.point), (stretch, f.normal, slid));
+                        .insert(self.key(&c.point), (stretch, f.normal, sliding.is_some()));
                 } else {
                     next.fingers.insert(k - env, (c.point, stretch, f.normal));
                 }

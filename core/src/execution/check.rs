@@ -41,8 +41,8 @@ impl Default for Limits {
     }
 }
 
-/// Check `step` from the model's `outcome` for its `contacts` (table contacts first, then the
-/// fingers, as in `scene`); `radius` is the object's (m).
+/// Check `step` from the model's `outcome` for its `contacts` (the scene's table contacts, then its
+/// fingers, then any other hull vertices on the table); `radius` is the object's (m).
 pub fn check_step(
     step: &Step,
     scene: &Scene,
@@ -85,11 +85,15 @@ pub fn check_step(
     check.deviation_deg = Some(split.rotation.norm().to_degrees());
     let weight = scene.force_scale();
     let noise = 1e-9 * weight;
+    let fingers = scene.fingers.len();
     for (k, (c, f)) in contacts.iter().zip(&split.contacts).enumerate() {
+        // The scene's table contacts, its fingers, then the other hull vertices on the table.
         let (kind, index) = if k < env {
             (ContactKind::Table, k)
-        } else {
+        } else if k < env + fingers {
             (ContactKind::Finger, k - env)
+        } else {
+            (ContactKind::Table, k - fingers)
         };
         let name = format!("{} contact {index}", kind.name());
         // Forces below 1e-9 of the force scale are the solver's noise.
@@ -123,7 +127,7 @@ pub fn check_step(
                 ));
             }
         }
-        if k >= env {
+        if kind == ContactKind::Finger {
             let limit = scene.fingers[index].max_normal_force;
             if c.role == Role::Position && f.normal > limit * (1.0 + 1e-9) {
                 check.problems.push(format!(
@@ -133,7 +137,12 @@ pub fn check_step(
             }
         }
     }
-    let on_table: f64 = split.contacts[..env].iter().map(|f| f.normal).sum();
+    let on_table: f64 = contacts
+        .iter()
+        .zip(&split.contacts)
+        .filter(|(c, _)| matches!(c.role, Role::Table { .. }))
+        .map(|(_, f)| f.normal)
+        .sum();
     if env > 0 && step.support.kind != SupportKind::Face && on_table <= 1e-9 * weight {
         check
             .problems

@@ -31,7 +31,8 @@ impl ContactKind {
 pub struct RealisedForce {
     /// `table` or `finger`.
     pub kind: ContactKind,
-    /// Index among the step's table contacts or fingers (the order of its scene).
+    /// Index among the step's table contacts or fingers (the order of its scene; table contacts
+    /// past the scene's are the other hull vertices touching the table, in vertex order).
     pub index: usize,
     /// Normal force (N).
     pub normal: f64,

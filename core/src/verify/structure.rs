@@ -174,34 +174,35 @@ pub fn check_structure(plan: &Plan) -> Result<RigidObject> {
                     format!("`{}` plans have no execution records", plan.format),
                 ));
             }
-            check_execution(s, x, &field)?;
+            check_execution(s, x, plan.object.vertices.len(), &field)?;
         }
     }
     Ok(object)
 }
 
-/// A step's execution record: one force per contact of its scene at most, each index in range and
-/// its numbers non-negative.
+/// A step's execution record: one force per contact at most (its scene's, and the object's other
+/// `vertices` on the table), each index in range and its numbers non-negative.
 fn check_execution(
     s: &crate::plan::Step,
     x: &crate::plan::ExecutionRecord,
+    vertices: usize,
     field: &dyn Fn(&str) -> String,
 ) -> Result<()> {
     use crate::plan::ContactKind;
     let (env, fingers) = (s.scene.environment.len(), s.scene.fingers.len());
-    if x.forces.len() > env + fingers {
+    if x.forces.len() > env + vertices + fingers {
         return Err(Error::invalid(
             field("execution.forces"),
             format!(
                 "has {} entries for {} contacts",
                 x.forces.len(),
-                env + fingers
+                env + vertices + fingers
             ),
         ));
     }
     for (k, f) in x.forces.iter().enumerate() {
         let count = match f.kind {
-            ContactKind::Table => env,
+            ContactKind::Table => env + vertices,
             ContactKind::Finger => fingers,
         };
         if f.index >= count {
