@@ -526,18 +526,20 @@ fn modes_are_rechosen_only_where_the_assigned_do_not_execute() {
         }
         changed += usize::from(d > 0);
     }
-    let path =
-        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/scripts/walk_pivot.toml");
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("examples/scripts/plate_turn_push.toml");
     let (on, _) = Script::load(&path).unwrap();
     let mut off = on.clone();
     off.executable_modes = false;
     let expansion = on.expand(None).unwrap();
-    compare(
-        "walk_pivot",
+    // The script's mode engine pruned the vector that executes: the choice completes it.
+    let d = compare(
+        "plate_turn_push",
         &analyse(&off, &expansion).unwrap(),
         &analyse(&on, &expansion).unwrap(),
     );
     assert_eq!(changed, 2, "tasks whose modes the choice changed");
+    assert_eq!(d, 1, "script steps the choice changed");
 }
 
 /// A tumble's first instant stands on its face: the model takes every hull vertex on the table as a
@@ -570,4 +572,87 @@ fn a_tumble_starts_on_its_face() {
     let env = plan.steps[1].scene.environment.len();
     let fingers = plan.steps[1].scene.fingers.len();
     assert_eq!(records[1].forces.len(), env + fingers);
+}
+
+/// A task's `[execution_limits]` reach the plan (`analysis.execution_limits`) and its records: a
+/// slip limit of 1 nm fails steps that the default 2 mm lets execute, `verify` re-runs the model
+/// with the plan's limits, `verify --task` names limits (and an `executable_modes`) the task does
+/// not have, and a limit out of range is refused naming the field.
+#[test]
+fn task_limits_reach_the_plan_and_its_records() {
+    use graspless::execution::Limits;
+    let strict = Limits {
+        slip: 1e-9,
+        ..Limits::default()
+    };
+    let base = common::plans_task("tumble", |_| {});
+    let tight = common::plans_task("tumble", |s| s.execution_limits = strict);
+    let (p, _) = graspless::planner::plan(&tight, &mut |_| {}).unwrap();
+    let (q, _) = graspless::planner::plan(&base, &mut |_| {}).unwrap();
+    assert_eq!(p.analysis.execution_limits, strict);
+    let executing = |p: &graspless::plan::Plan| {
+        p.steps
+            .iter()
+            .filter(|s| s.execution.as_ref().unwrap().executes == Some(true))
+            .count()
+    };
+    assert!(
+        executing(&p) < executing(&q),
+        "{} {}",
+        executing(&p),
+        executing(&q)
+    );
+    assert!(graspless::verify::verify_plan(&p).is_empty());
+    assert!(graspless::verify::verify_with_task(&p, &tight).is_empty());
+    let other = graspless::verify::verify_with_task(&p, &base);
+    assert!(
+        other
+            .iter()
+            .any(|m| m.contains("analysis.execution_limits")),
+        "{other:?}"
+    );
+    let off = graspless::planner::Task {
+        executable_modes: false,
+        ..base.clone()
+    };
+    let other = graspless::verify::verify_with_task(&q, &off);
+    assert!(
+        other
+            .iter()
+            .any(|m| m.contains("analysis.executable_modes is true")),
+        "{other:?}"
+    );
+    use graspless::io::{TaskSpec, parse, read_text};
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("plans");
+    let path = dir.join("tumble.toml");
+    let mut spec: TaskSpec = parse(&path, &read_text(&path).unwrap()).unwrap();
+    for (bad, field) in [
+        (
+            Limits {
+                slip: 0.0,
+                ..Limits::default()
+            },
+            "execution_limits.slip",
+        ),
+        (
+            Limits {
+                angle_deg: 200.0,
+                ..Limits::default()
+            },
+            "execution_limits.angle_deg",
+        ),
+        (
+            Limits {
+                stick_use: f64::NAN,
+                ..Limits::default()
+            },
+            "execution_limits.stick_use",
+        ),
+    ] {
+        spec.execution_limits = bad;
+        let e = graspless::planner::Task::from_spec(&spec, &dir)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains(field), "{e}");
+    }
 }

@@ -1,5 +1,15 @@
 //! Output hygiene for floating-point numbers.
 
+/// A number for a message: plain between 1e-4 and 1e7, in scientific notation otherwise (`1e30`,
+/// not thirty-one digits).
+pub fn readable(v: f64) -> String {
+    if v == 0.0 || !v.is_finite() || (1e-4..1e7).contains(&v.abs()) {
+        format!("{v}")
+    } else {
+        format!("{v:e}")
+    }
+}
+
 /// Round to 9 decimals (well below every solver and geometry tolerance) and turn `-0` into `0`, so that
 /// reports are stable across runs and free of solver noise such as `9.999999998`.
 pub fn tidy(v: f64) -> f64 {

@@ -87,7 +87,7 @@ pub(crate) fn run(args: &ExecuteArgs) -> Result<Outcome> {
         return Ok(Outcome::Negative);
     }
     let stiffness = plan.analysis.stiffness;
-    let limits = Limits::default();
+    let limits = plan.analysis.execution_limits;
     let Some(checks) = v.execution else {
         anyhow::bail!(
             "{}: the execution model could not be run",

@@ -198,6 +198,28 @@ fn write_summary(out: &mut dyn Write, plan: &Plan) -> std::io::Result<()> {
         .iter()
         .filter_map(|s| s.execution.as_ref())
         .collect();
+    let rechosen: Vec<String> = plan
+        .steps
+        .iter()
+        .filter(|s| s.modes_rechosen)
+        .map(|s| s.index.to_string())
+        .collect();
+    if !rechosen.is_empty() {
+        writeln!(
+            out,
+            "  modes re-chosen to execute at step{} {} (the assignment's do not execute there)",
+            if rechosen.len() == 1 { "" } else { "s" },
+            if rechosen.len() <= 8 {
+                rechosen.join(", ")
+            } else {
+                format!(
+                    "{}, ... ({} steps)",
+                    rechosen[..8].join(", "),
+                    rechosen.len()
+                )
+            }
+        )?;
+    }
     if !records.is_empty() {
         let executing = records.iter().filter(|x| x.executes == Some(true)).count();
         writeln!(

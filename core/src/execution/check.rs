@@ -1,8 +1,9 @@
 //! The execution check of a step: what the model's split says about executing it.
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use super::instant::{ElasticContact, InstantOutcome, Role};
+use crate::error::{Error, Result};
 use crate::mechanics::Scene;
 use crate::plan::{ContactKind, ExecutionRecord, MAX_USE, RealisedForce, Step};
 use crate::states::SupportKind;
@@ -11,8 +12,10 @@ use crate::states::SupportKind;
 /// 2 mm in the step (as the physics replay's fingers may); the object stays within 2% of its size
 /// and 3 degrees of the planned pose; the conditioning of what holds it stays above 1e-9 (else a
 /// free axis). Warned of, without failing the step: friction use above 90% on a contact planned to
-/// stick, force commands above 95% of the limit.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+/// stick, force commands above 95% of the limit. A task or script sets any of them in its
+/// `[execution_limits]` section.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
 pub struct Limits {
     /// Friction use `|T| / (mu N)` of a contact planned to stick above which it is warned of.
     pub stick_use: f64,
@@ -38,6 +41,48 @@ impl Default for Limits {
             angle_deg: 3.0,
             conditioning: 1e-9,
         }
+    }
+}
+
+impl Limits {
+    /// Whether every limit is its default (the plan file then omits them).
+    pub fn is_default(&self) -> bool {
+        *self == Limits::default()
+    }
+
+    /// The limits by name (as in the file) with the range each must be in (exclusive low,
+    /// inclusive high) and its unit.
+    fn named(&self) -> [(&'static str, f64, f64, f64, &'static str); 6] {
+        [
+            ("stick_use", self.stick_use, 0.0, 1.0, "of the friction"),
+            ("slip", self.slip, 0.0, 1.0, "m"),
+            (
+                "force_fraction",
+                self.force_fraction,
+                0.0,
+                1.0,
+                "of the limit",
+            ),
+            ("deviation", self.deviation, 0.0, 1.0, "of the radius"),
+            ("angle_deg", self.angle_deg, 0.0, 180.0, "deg"),
+            ("conditioning", self.conditioning, 0.0, 1.0, ""),
+        ]
+    }
+
+    /// Errors (naming the field, under `prefix`) when a limit is outside its range.
+    pub fn validate(&self, prefix: &str) -> Result<()> {
+        for (name, v, lo, hi, unit) in self.named() {
+            if !(v > lo && v <= hi) {
+                return Err(Error::invalid(
+                    format!("{prefix}{name}"),
+                    format!(
+                        "{} is outside ({lo}, {hi}] {unit}",
+                        crate::numeric::readable(v)
+                    ),
+                ));
+            }
+        }
+        Ok(())
     }
 }
 

@@ -2,11 +2,11 @@
 //! (carried along the steps chosen so far) says executes with a friction margin.
 //!
 //! The stability-optimal assignment of the planner or of a script comes first: a step keeps its
-//! assigned vector when that executes *with a friction margin* (every contact planned to stick
-//! uses at most [`CHOICE_USE`] of its friction). Otherwise the step's other admissible vectors are
-//! tried, the fewest mode switches against the previous step's chosen vector and the next step's
+//! assigned vector when that executes. Otherwise the step's other admissible vectors (each with
+//! its own stability-optimal force commands) are tried, the fewest mode switches against the previous step's chosen vector and the next step's
 //! assigned one first, then the largest stability (ties in the order given), and the first that
-//! executes with the margin is the candidate. Since the model carries its state, a vector that
+//! executes *with a friction margin* (every contact planned to stick uses at most [`CHOICE_USE`]
+//! of its friction) is the candidate. Since the model carries its state, a vector that
 //! helps one step can hurt the next ones: the candidate replaces the assigned vector only if, run
 //! to the end of the step's motion with the later steps' assigned vectors, it leaves fewer steps
 //! that do not execute, or as many and fewer without the margin. When no candidate wins, the step
@@ -33,27 +33,46 @@ pub const CHOICE_USE: f64 = 0.75;
 const LOOK_AHEAD: usize = 1;
 
 /// One step of a plan being written, for the choice of its modes.
-#[derive(Debug, Clone)]
-pub struct StepOptions {
+pub struct StepOptions<'a> {
     /// The step with its assigned vector (`modes: None` when it has no admissible one).
     pub step: Step,
     /// The assigned vector.
     pub assigned: Option<ModeChoice>,
     /// Every admissible vector of the step.
-    pub admissible: Vec<ModeChoice>,
+    pub admissible: Admissible<'a>,
+}
+
+/// A step's admissible vectors: known, or found when the step needs another vector than its
+/// assigned one (a script's determination prunes the vectors that cannot beat the best).
+pub enum Admissible<'a> {
+    /// Every admissible vector.
+    Known(Vec<ModeChoice>),
+    /// Computes every admissible vector.
+    Lazy(Box<dyn Fn() -> Result<Vec<ModeChoice>> + 'a>),
+}
+
+/// What the choice gives a step.
+#[derive(Debug, Clone)]
+pub struct Chosen {
+    /// The vector (`None`: the step has no admissible one).
+    pub choice: Option<ModeChoice>,
+    /// The step's execution record with it.
+    pub execution: ExecutionRecord,
+    /// Whether it is another vector than the assigned one.
+    pub rechosen: bool,
 }
 
 /// The vector chosen for each step of `steps` (in order) and each step's execution record with
 /// it. With `enabled: false` every step keeps its assigned vector and only gets its record.
 pub fn choose_modes(
-    steps: &[StepOptions],
+    steps: &[StepOptions<'_>],
     vertices: &[[f64; 3]],
     stiffness: &Stiffness,
     limits: &Limits,
     enabled: bool,
-) -> Result<Vec<(Option<ModeChoice>, ExecutionRecord)>> {
+) -> Result<Vec<Chosen>> {
     let mut model = Executor::new(vertices, stiffness, limits);
-    let mut out: Vec<(Option<ModeChoice>, ExecutionRecord)> = Vec::with_capacity(steps.len());
+    let mut out: Vec<Chosen> = Vec::with_capacity(steps.len());
     for (k, s) in steps.iter().enumerate() {
         let mut trial = model.clone();
         let record = trial.step(&s.step)?;
@@ -63,7 +82,7 @@ pub fn choose_modes(
         } else {
             let previous = out
                 .last()
-                .and_then(|(c, _)| c.as_ref())
+                .and_then(|c| c.choice.as_ref())
                 .map(|c| &c.modes[..]);
             let next = steps
                 .get(k + 1)
@@ -88,11 +107,19 @@ pub fn choose_modes(
         match better {
             Some((c, r, m)) => {
                 model = m;
-                out.push((Some(c), r));
+                out.push(Chosen {
+                    choice: Some(c),
+                    execution: r,
+                    rechosen: true,
+                });
             }
             None => {
                 model = trial;
-                out.push((s.assigned.clone(), record));
+                out.push(Chosen {
+                    choice: s.assigned.clone(),
+                    execution: record,
+                    rechosen: false,
+                });
             }
         }
     }
@@ -104,7 +131,7 @@ pub fn choose_modes(
 /// after it.
 fn candidate<'a>(
     model: &Executor<'a>,
-    s: &StepOptions,
+    s: &StepOptions<'_>,
     previous: Option<&[crate::modes::Mode]>,
     next: Option<&[crate::modes::Mode]>,
 ) -> Result<Option<(ModeChoice, ExecutionRecord, Executor<'a>)>> {
@@ -112,8 +139,15 @@ fn candidate<'a>(
         mode_switches_between(previous, Some(&c.modes))
             + mode_switches_between(Some(&c.modes), next)
     };
-    let mut others: Vec<&ModeChoice> = s
-        .admissible
+    let found;
+    let admissible = match &s.admissible {
+        Admissible::Known(all) => all,
+        Admissible::Lazy(find) => {
+            found = find()?;
+            &found
+        }
+    };
+    let mut others: Vec<&ModeChoice> = admissible
         .iter()
         .filter(|c| s.assigned.as_ref().is_none_or(|a| a.modes != c.modes))
         .collect();
@@ -134,7 +168,7 @@ fn candidate<'a>(
 
 /// How many of a step and the steps after it do not execute (after `model`, which has run the
 /// step), the later ones with their assigned vectors.
-fn score(first: &ExecutionRecord, mut model: Executor, rest: &[StepOptions]) -> Result<usize> {
+fn score(first: &ExecutionRecord, mut model: Executor, rest: &[StepOptions<'_>]) -> Result<usize> {
     let fails = |r: &ExecutionRecord| usize::from(r.executes == Some(false));
     let mut n = fails(first);
     for s in rest {

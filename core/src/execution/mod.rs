@@ -19,7 +19,7 @@ pub mod stiffness;
 
 pub use along::{Executor, execute};
 pub use check::Limits;
-pub use choose::{CHOICE_USE, StepOptions, choose_modes};
+pub use choose::{Admissible, CHOICE_USE, Chosen, StepOptions, choose_modes};
 
 pub use instant::{ContactForce, ElasticContact, InstantOutcome, Load, Role, Split, solve_instant};
 pub use stiffness::Stiffness;

@@ -4,6 +4,7 @@
 
 use super::instant::Role;
 use crate::error::{Error, Result};
+use crate::numeric::readable;
 
 /// Contact stiffnesses (N/m) of the compliant model, per contact point. Defaults: a stiff table
 /// (1e6 N/m normal and tangential, a hard surface), position fingers as servos of 1e5 N/m along
@@ -81,7 +82,7 @@ impl Stiffness {
             if !(k.is_finite() && k > 0.0) {
                 return Err(Error::invalid(
                     field(name),
-                    format!("{k} is not a positive finite stiffness (N/m)"),
+                    format!("{} is not a positive finite stiffness (N/m)", readable(k)),
                 ));
             }
         }
@@ -95,14 +96,22 @@ impl Stiffness {
                     )
                 });
         if hi.1 > MAX_STIFFNESS_RATIO * lo.1 {
+            // Name the one the user set: the one that is not its default, if only one of the two.
+            let default = Stiffness::default().named();
+            let set = |name: &str, k: f64| default.iter().any(|d| d.0 == name && d.1 != k);
+            let (named, other, above) = if set(lo.0, lo.1) && !set(hi.0, hi.1) {
+                (lo, hi, "less than 1/")
+            } else {
+                (hi, lo, "more than ")
+            };
             return Err(Error::invalid(
-                field(hi.0),
+                field(named.0),
                 format!(
-                    "{} N/m is more than {MAX_STIFFNESS_RATIO:e} times {} ({} N/m): the elastic \
+                    "{} N/m is {above}{MAX_STIFFNESS_RATIO:e} times {} ({} N/m): the elastic \
                      problem would be ill-conditioned",
-                    hi.1,
-                    field(lo.0),
-                    lo.1
+                    readable(named.1),
+                    field(other.0),
+                    readable(other.1)
                 ),
             ));
         }

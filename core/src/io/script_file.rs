@@ -254,4 +254,7 @@ pub struct ScriptSpec {
     /// The execution model's contact stiffnesses (N/m), any subset; the rest default.
     #[serde(default)]
     pub execution: crate::execution::Stiffness,
+    /// What a step must keep to count as executing, any subset; the rest default.
+    #[serde(default)]
+    pub execution_limits: crate::execution::Limits,
 }

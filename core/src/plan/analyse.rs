@@ -7,7 +7,7 @@ use super::model::{
 };
 use super::script::{Expansion, Script};
 use crate::error::Result;
-use crate::execution::{Limits, StepOptions, choose_modes};
+use crate::execution::{Admissible, StepOptions, choose_modes};
 use crate::geometry::RigidObject;
 use crate::io::SceneSpec;
 use crate::modes::{
@@ -49,15 +49,20 @@ pub fn analyse(script: &Script, expansion: &Expansion) -> Result<Plan> {
         let best = assigned[k].as_ref();
         let admits = |c: &ModeChoice| meets_stability(c.stability, script.min_stability);
         all_ok &= best.is_some_and(admits);
-        // Only a step that reaches the required stability is re-chosen, among those that do too.
-        let admissible: Vec<ModeChoice> = match best {
-            Some(b) if admits(b) => d
-                .combinations
-                .iter()
-                .filter_map(Combination::choice)
-                .filter(|c| admits(c))
-                .collect(),
-            _ => Vec::new(),
+        // Only a step that reaches the required stability is re-chosen, among those that do too
+        // (the determination prunes vectors that cannot beat the best: completed when needed).
+        let admissible = match best {
+            Some(b) if admits(b) => Admissible::Lazy(Box::new(move || {
+                let analyzer = Analyzer::new(scene.to_scene()?);
+                let all = analyzer.complete(d.clone(), &DetermineOptions::default())?;
+                Ok(all
+                    .combinations
+                    .iter()
+                    .filter_map(Combination::choice)
+                    .filter(|c| meets_stability(c.stability, script.min_stability))
+                    .collect())
+            })),
+            _ => Admissible::Known(Vec::new()),
         };
         options.push(StepOptions {
             step: Step::record(
@@ -78,9 +83,10 @@ pub fn analyse(script: &Script, expansion: &Expansion) -> Result<Plan> {
         &options,
         &object.vertices,
         &script.stiffness,
-        &Limits::default(),
+        &script.limits,
         script.executable_modes,
     )?;
+    drop(options);
     let mut steps = StepList::new();
     for ((e, (scene, _)), chosen) in items.iter().zip(results).zip(chosen) {
         steps.push(&e.instant, e.record.clone(), &e.fingers, scene, chosen);
@@ -99,6 +105,7 @@ pub fn analyse(script: &Script, expansion: &Expansion) -> Result<Plan> {
         &script.object,
         AnalysisRecord {
             stiffness: script.stiffness,
+            execution_limits: script.limits,
             executable_modes: script.executable_modes,
             ..AnalysisRecord::new(
                 &script.params,

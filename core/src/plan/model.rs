@@ -4,7 +4,7 @@ use serde::{Deserialize, Serialize};
 
 use super::execution_record::ExecutionRecord;
 use super::motion_record::MotionRecord;
-use crate::execution::Stiffness;
+use crate::execution::{Limits, Stiffness};
 use crate::geometry::RigidObject;
 use crate::io::SceneSpec;
 use crate::modes::{Mode, ModeChoice};
@@ -133,6 +133,10 @@ pub struct AnalysisRecord {
     /// default).
     #[serde(default, skip_serializing_if = "Stiffness::is_default")]
     pub stiffness: Stiffness,
+    /// What a step must keep to count as executing (written only when one differs from its
+    /// default).
+    #[serde(default, skip_serializing_if = "Limits::is_default")]
+    pub execution_limits: Limits,
     /// Whether each step's mode vector was chosen, among the admissible ones, to execute in the
     /// model where the stability-optimal one does not (written only when `false`).
     #[serde(default = "crate::io::yes", skip_serializing_if = "crate::io::is_true")]
@@ -159,6 +163,7 @@ impl AnalysisRecord {
             relocation_cost,
             cost_weights: CostWeights::default(),
             stiffness: Stiffness::default(),
+            execution_limits: Limits::default(),
             executable_modes: true,
         }
     }
@@ -194,6 +199,10 @@ pub struct Step {
     /// recomputes it); absent in `graspless-plan/2` files.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub execution: Option<ExecutionRecord>,
+    /// Whether the planner or `run` chose this vector instead of the stability-optimal assignment's
+    /// because that one does not execute in the execution model (written only when `true`).
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub modes_rechosen: bool,
 }
 
 /// The two kinds of "no plan".
@@ -354,6 +363,7 @@ impl Step {
             mode_switches,
             scene,
             execution: None,
+            modes_rechosen: false,
         }
     }
 }
@@ -383,16 +393,17 @@ impl StepList {
         StepList::default()
     }
 
-    /// Record an analysed instant with its chosen mode vector (`None`: no admissible mode vector)
-    /// and its execution record.
+    /// Record an analysed instant with its chosen mode vector (`None`: no admissible mode vector),
+    /// its execution record and whether the vector was re-chosen to execute.
     pub fn push(
         &mut self,
         instant: &Instant,
         motion: MotionRecord,
         fingers: &[FingerPlacement],
         scene: SceneSpec,
-        (best, execution): (Option<ModeChoice>, ExecutionRecord),
+        chosen: crate::execution::Chosen,
     ) {
+        let best = chosen.choice;
         let switches = mode_switches_between(
             self.previous.as_deref(),
             best.as_ref().map(|c| &c.modes[..]),
@@ -400,7 +411,8 @@ impl StepList {
         self.previous = best.as_ref().map(|c| c.modes.clone());
         let index = self.steps.len();
         self.steps.push(Step {
-            execution: Some(execution),
+            execution: Some(chosen.execution),
+            modes_rechosen: chosen.rechosen,
             ..Step::record(index, instant, motion, fingers, scene, best, switches)
         });
     }

@@ -35,6 +35,8 @@ pub struct Script {
     pub relocation_cost: f64,
     /// The execution model's contact stiffnesses (N/m; the file's `[execution]` section).
     pub stiffness: Stiffness,
+    /// What a step must keep to count as executing (the file's `[execution_limits]`).
+    pub limits: crate::execution::Limits,
     /// Whether steps get, where the stability-optimal mode vector does not execute in the
     /// execution model, an admissible one that does (`analysis.executable_modes`).
     pub executable_modes: bool,
@@ -339,6 +341,10 @@ impl Script {
             stiffness: {
                 spec.execution.validate("execution.")?;
                 spec.execution
+            },
+            limits: {
+                spec.execution_limits.validate("execution_limits.")?;
+                spec.execution_limits
             },
             executable_modes: a.executable_modes,
             start,

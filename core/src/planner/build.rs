@@ -7,7 +7,7 @@ use petgraph::visit::EdgeRef;
 use super::assign::{PlannedMotion, PlannedPath};
 use super::search::SearchResult;
 use super::task::Task;
-use crate::execution::{Limits, StepOptions, choose_modes};
+use crate::execution::{Admissible, StepOptions, choose_modes};
 use crate::io::SceneSpec;
 use crate::modes::Mode;
 use crate::plan::{
@@ -71,7 +71,7 @@ pub fn plan_of(
                     0,
                 ),
                 assigned: Some(choice.clone()),
-                admissible: admissible.clone(),
+                admissible: Admissible::Known(admissible.clone()),
             });
             placed.push((inst, record, fingers.clone(), scene));
         }
@@ -81,7 +81,7 @@ pub fn plan_of(
         &options,
         &object.vertices,
         &task.stiffness,
-        &Limits::default(),
+        &task.limits,
         task.executable_modes,
     )?;
     let mut steps = StepList::new();
@@ -103,6 +103,7 @@ pub fn plan_of(
         AnalysisRecord {
             cost_weights: task.weights,
             stiffness: task.stiffness,
+            execution_limits: task.limits,
             executable_modes: task.executable_modes,
             ..AnalysisRecord::new(
                 &task.params,

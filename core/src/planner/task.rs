@@ -88,6 +88,8 @@ pub struct Task {
     pub weights: CostWeights,
     /// The execution model's contact stiffnesses (N/m; the file's `[execution]` section).
     pub stiffness: Stiffness,
+    /// What a step must keep to count as executing (the file's `[execution_limits]`).
+    pub limits: crate::execution::Limits,
     /// Whether steps get, where the stability-optimal mode vector does not execute in the
     /// execution model, an admissible one that does (`planner.executable_modes`).
     pub executable_modes: bool,
@@ -353,6 +355,10 @@ impl Task {
             stiffness: {
                 spec.execution.validate("execution.")?;
                 spec.execution
+            },
+            limits: {
+                spec.execution_limits.validate("execution_limits.")?;
+                spec.execution_limits
             },
             executable_modes: p.executable_modes,
             max_expansions: limit("planner.max_expansions", p.max_expansions, MAX_EXPANSIONS)?,

@@ -2,7 +2,7 @@
 
 use super::Problems;
 use super::compare::close_at;
-use crate::execution::{Limits, execute};
+use crate::execution::execute;
 use crate::plan::{ExecutionRecord, PLAN_FORMAT, Plan};
 
 /// Re-run the execution model (the plan's stiffnesses, the default limits, as the planner and `run`
@@ -13,7 +13,11 @@ use crate::plan::{ExecutionRecord, PLAN_FORMAT, Plan};
 /// the later ones differ too: the first difference is reported, and how many later steps differ.
 /// Returns the model's records (`None` when it cannot be run).
 pub(super) fn check_execution(plan: &Plan, p: &mut Problems) -> Option<Vec<ExecutionRecord>> {
-    let model = match execute(plan, &plan.analysis.stiffness, &Limits::default()) {
+    let model = match execute(
+        plan,
+        &plan.analysis.stiffness,
+        &plan.analysis.execution_limits,
+    ) {
         Ok(m) => m,
         Err(e) => {
             p.plan(format!("the execution model cannot be run: {e}"));

@@ -117,6 +117,18 @@ fn check_task(plan: &Plan, task: &Task, p: &mut Problems) {
             ));
         }
     }
+    if a.executable_modes != task.executable_modes {
+        p.plan(format!(
+            "analysis.executable_modes is {}, the task says {}",
+            a.executable_modes, task.executable_modes
+        ));
+    }
+    if a.execution_limits != task.limits {
+        p.plan(format!(
+            "analysis.execution_limits are {:?}, the task's are {:?}",
+            a.execution_limits, task.limits
+        ));
+    }
     if plan
         .steps
         .iter()
