@@ -608,7 +608,7 @@ fn task_limits_reach_the_plan_and_its_records() {
     assert!(
         other
             .iter()
-            .any(|m| m.contains("analysis.execution_limits")),
+            .any(|m| m.contains("analysis.execution_limits.slip is 1e-9, the task says 0.002")),
         "{other:?}"
     );
     let off = graspless::planner::Task {

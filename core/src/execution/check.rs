@@ -52,7 +52,7 @@ impl Limits {
 
     /// The limits by name (as in the file) with the range each must be in (exclusive low,
     /// inclusive high) and its unit.
-    fn named(&self) -> [(&'static str, f64, f64, f64, &'static str); 6] {
+    pub(crate) fn named(&self) -> [(&'static str, f64, f64, f64, &'static str); 6] {
         [
             ("stick_use", self.stick_use, 0.0, 1.0, "of the friction"),
             ("slip", self.slip, 0.0, 1.0, "m"),

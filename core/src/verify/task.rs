@@ -4,6 +4,7 @@ use nalgebra::Vector3;
 
 use super::compare::*;
 use super::{Problem, Problems, Verification, verification};
+use crate::numeric::readable;
 use crate::plan::{Plan, Step};
 use crate::planner::{Task, wrap};
 use crate::states::face_rest_yaw;
@@ -123,11 +124,19 @@ fn check_task(plan: &Plan, task: &Task, p: &mut Problems) {
             a.executable_modes, task.executable_modes
         ));
     }
-    if a.execution_limits != task.limits {
-        p.plan(format!(
-            "analysis.execution_limits are {:?}, the task's are {:?}",
-            a.execution_limits, task.limits
-        ));
+    for ((name, got, ..), (_, want, ..)) in a
+        .execution_limits
+        .named()
+        .into_iter()
+        .zip(task.limits.named())
+    {
+        if got != want {
+            p.plan(format!(
+                "analysis.execution_limits.{name} is {}, the task says {}",
+                readable(got),
+                readable(want)
+            ));
+        }
     }
     if plan
         .steps
