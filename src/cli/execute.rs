@@ -53,7 +53,7 @@ struct StepOut<'a> {
 pub(crate) fn run(args: &ExecuteArgs) -> Result<Outcome> {
     let plan = load_plan(&args.plan)?;
     // Only a plan that verifies is executed: the model takes its poses, modes and forces as given.
-    // `verify` runs the model on it (the plan's stiffnesses, the default limits): its records are
+    // `verify` runs the model on it (the plan's stiffnesses and limits): its records are
     // the report.
     let v = verification(&plan);
     let problems: Vec<String> = v.problems.iter().map(ToString::to_string).collect();

@@ -5,7 +5,7 @@
 //!
 //! Status: the model of an instant, the state carried along a plan ([`Executor`], [`execute`]) and
 //! the per-step check ([`check`]) are built. The planner and `run` write each step's check in the
-//! plan (the step's `execution` record, with the plan's stiffnesses and the default limits) and,
+//! plan (the step's `execution` record, with the plan's stiffnesses and limits) and,
 //! unless the task or script turns `executable_modes` off, choose per step an admissible mode
 //! vector that executes where the stability-optimal one does not ([`choose`]). They do not yet
 //! change the motions, the finger set or the force commands for it.

@@ -5,7 +5,7 @@ use super::compare::close_at;
 use crate::execution::execute;
 use crate::plan::{ExecutionRecord, PLAN_FORMAT, Plan};
 
-/// Re-run the execution model (the plan's stiffnesses, the default limits, as the planner and `run`
+/// Re-run the execution model (the plan's stiffnesses and limits, as the planner and `run`
 /// do) and compare each step's stored record: the verdict, every problem and every warning exactly,
 /// the forces, friction uses and deviations to the value tolerance of the step's force scale (or of
 /// the object's size). A current-format plan must carry a record on every step; an older one has
