@@ -69,8 +69,9 @@ impl Limits {
         ]
     }
 
-    /// Errors (naming the field, under `prefix`) when a limit is outside its range.
-    pub fn validate(&self, prefix: &str) -> Result<()> {
+    /// Errors (naming the field, under `prefix`) when a limit is outside its range; the limits
+    /// otherwise.
+    pub fn validated(self, prefix: &str) -> Result<Limits> {
         for (name, v, lo, hi, unit) in self.named() {
             if !(v > lo && v <= hi) {
                 return Err(Error::invalid(
@@ -82,7 +83,7 @@ impl Limits {
                 ));
             }
         }
-        Ok(())
+        Ok(self)
     }
 }
 

@@ -22,8 +22,9 @@ use super::along::Executor;
 use super::check::Limits;
 use super::stiffness::Stiffness;
 use crate::error::Result;
+use crate::geometry::RigidObject;
 use crate::modes::ModeChoice;
-use crate::plan::{ExecutionRecord, Step, mode_switches_between};
+use crate::plan::{ExecutionRecord, PlanObject, Step, mode_switches_between};
 
 /// Largest friction use of a contact planned to stick at which a step counts as executing with a
 /// margin, for the choice of its modes.
@@ -62,16 +63,18 @@ pub struct Chosen {
     pub rechosen: bool,
 }
 
-/// The vector chosen for each step of `steps` (in order) and each step's execution record with
-/// it. With `enabled: false` every step keeps its assigned vector and only gets its record.
+/// The vector chosen for each step of `steps` (in order, of a plan of `object`) and each step's
+/// execution record with it. With `enabled: false` every step keeps its assigned vector and only gets its record.
 pub fn choose_modes(
     steps: &[StepOptions<'_>],
-    vertices: &[[f64; 3]],
+    object: &RigidObject,
     stiffness: &Stiffness,
     limits: &Limits,
     enabled: bool,
 ) -> Result<Vec<Chosen>> {
-    let mut model = Executor::new(vertices, stiffness, limits);
+    // The plan file's vertices: the model that `verify` re-runs on the file sees the same ones.
+    let vertices = PlanObject::from(object).vertices;
+    let mut model = Executor::new(&vertices, stiffness, limits);
     let mut out: Vec<Chosen> = Vec::with_capacity(steps.len());
     for (k, s) in steps.iter().enumerate() {
         let mut trial = model.clone();
@@ -158,7 +161,9 @@ fn candidate<'a>(
     });
     for c in others {
         let mut trial = model.clone();
-        let record = trial.step(&with_choice(&s.step, c))?;
+        let mut step = s.step.clone();
+        step.set_choice(Some(c.clone()));
+        let record = trial.step(&step)?;
         if with_margin(&record) {
             return Ok(Some((c.clone(), record, trial)));
         }
@@ -175,16 +180,6 @@ fn score(first: &ExecutionRecord, mut model: Executor, rest: &[StepOptions<'_>])
         n += fails(&model.step(&s.step)?);
     }
     Ok(n)
-}
-
-/// `step` with another mode vector.
-fn with_choice(step: &Step, c: &ModeChoice) -> Step {
-    Step {
-        modes: Some(c.modes.clone()),
-        commanded_normal_forces: Some(c.forces.clone()),
-        stability: Some(c.stability),
-        ..step.clone()
-    }
 }
 
 /// Whether a step executes with the friction margin ([`CHOICE_USE`]).

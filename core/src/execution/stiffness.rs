@@ -75,8 +75,8 @@ impl Stiffness {
     }
 
     /// Errors (naming the field, under `prefix`) when a stiffness is not a positive finite number
-    /// or two are more than [`MAX_STIFFNESS_RATIO`] apart.
-    pub fn validate(&self, prefix: &str) -> Result<()> {
+    /// or two are more than [`MAX_STIFFNESS_RATIO`] apart; the stiffnesses otherwise.
+    pub fn validated(self, prefix: &str) -> Result<Stiffness> {
         let field = |name: &str| format!("{prefix}{name}");
         for (name, k) in self.named() {
             if !(k.is_finite() && k > 0.0) {
@@ -115,6 +115,6 @@ impl Stiffness {
                 ),
             ));
         }
-        Ok(())
+        Ok(self)
     }
 }

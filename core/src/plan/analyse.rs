@@ -2,9 +2,7 @@
 
 use std::time::Instant as Clock;
 
-use super::model::{
-    AnalysisRecord, Plan, PlanObject, PlanStatus, Step, StepList, Totals, clean_scene,
-};
+use super::model::{AnalysisRecord, Plan, PlanStatus, Step, StepList, Totals, clean_scene};
 use super::script::{Expansion, Script};
 use crate::error::Result;
 use crate::execution::{Admissible, StepOptions, choose_modes};
@@ -78,18 +76,16 @@ pub fn analyse(script: &Script, expansion: &Expansion) -> Result<Plan> {
             admissible,
         });
     }
-    let object = PlanObject::from(&script.object);
     let chosen = choose_modes(
         &options,
-        &object.vertices,
+        &script.object,
         &script.stiffness,
         &script.limits,
         script.executable_modes,
     )?;
-    drop(options);
     let mut steps = StepList::new();
-    for ((e, (scene, _)), chosen) in items.iter().zip(results).zip(chosen) {
-        steps.push(&e.instant, e.record.clone(), &e.fingers, scene, chosen);
+    for (o, chosen) in options.into_iter().zip(chosen) {
+        steps.push(o.step, chosen);
     }
     let cost = expansion.motion_cost
         + script.mode_switch_cost * steps.mode_switches() as f64

@@ -336,11 +336,7 @@ impl Step {
         best: Option<ModeChoice>,
         mode_switches: usize,
     ) -> Step {
-        let (modes, forces, stability) = match best {
-            Some(c) => (Some(c.modes), Some(c.forces), Some(c.stability)),
-            None => (None, None, None),
-        };
-        Step {
+        let mut step = Step {
             index,
             primitive: instant.primitive,
             motion,
@@ -357,14 +353,25 @@ impl Step {
                     world: clean3(&crate::states::to_world(&instant.pose, &f.point)),
                 })
                 .collect(),
-            modes,
-            commanded_normal_forces: forces,
-            stability,
+            modes: None,
+            commanded_normal_forces: None,
+            stability: None,
             mode_switches,
             scene,
             execution: None,
             modes_rechosen: false,
-        }
+        };
+        step.set_choice(best);
+        step
+    }
+
+    /// Set the step's mode vector, its commanded forces and its stability (`None`: no admissible
+    /// vector).
+    pub fn set_choice(&mut self, choice: Option<ModeChoice>) {
+        (self.modes, self.commanded_normal_forces, self.stability) = match choice {
+            Some(c) => (Some(c.modes), Some(c.forces), Some(c.stability)),
+            None => (None, None, None),
+        };
     }
 }
 
@@ -393,38 +400,17 @@ impl StepList {
         StepList::default()
     }
 
-    /// Record an analysed instant with its chosen mode vector (`None`: no admissible mode vector),
-    /// its execution record and whether the vector was re-chosen to execute.
-    pub fn push(
-        &mut self,
-        instant: &Instant,
-        motion: MotionRecord,
-        fingers: &[FingerPlacement],
-        scene: SceneSpec,
-        chosen: crate::execution::Chosen,
-    ) {
-        let best = chosen.choice;
-        let switches = mode_switches_between(
-            self.previous.as_deref(),
-            best.as_ref().map(|c| &c.modes[..]),
-        );
-        self.previous = best.as_ref().map(|c| c.modes.clone());
-        let index = self.steps.len();
-        self.steps.push(Step {
-            execution: Some(chosen.execution),
-            modes_rechosen: chosen.rechosen,
-            ..Step::record(index, instant, motion, fingers, scene, best, switches)
-        });
-    }
-
-    /// Steps so far.
-    pub fn len(&self) -> usize {
-        self.steps.len()
-    }
-
-    /// Whether there are none yet.
-    pub fn is_empty(&self) -> bool {
-        self.steps.is_empty()
+    /// Record an analysed instant's step with its chosen mode vector (`None`: no admissible mode
+    /// vector), its execution record and whether the vector was re-chosen to execute; the step is
+    /// numbered and its mode switches counted here.
+    pub fn push(&mut self, mut step: Step, chosen: crate::execution::Chosen) {
+        step.set_choice(chosen.choice);
+        step.index = self.steps.len();
+        step.mode_switches = mode_switches_between(self.previous.as_deref(), step.modes.as_deref());
+        step.execution = Some(chosen.execution);
+        step.modes_rechosen = chosen.rechosen;
+        self.previous = step.modes.clone();
+        self.steps.push(step);
     }
 
     /// Mode switches so far.

@@ -338,14 +338,8 @@ impl Script {
             min_stability: nonneg("analysis.min_stability", a.min_stability)?,
             mode_switch_cost: nonneg("analysis.mode_switch_cost", a.mode_switch_cost)?,
             relocation_cost: nonneg("analysis.relocation_cost", a.relocation_cost)?,
-            stiffness: {
-                spec.execution.validate("execution.")?;
-                spec.execution
-            },
-            limits: {
-                spec.execution_limits.validate("execution_limits.")?;
-                spec.execution_limits
-            },
+            stiffness: spec.execution.validated("execution.")?,
+            limits: spec.execution_limits.validated("execution_limits.")?,
             executable_modes: a.executable_modes,
             start,
             fingers,

@@ -9,17 +9,16 @@ use super::search::SearchResult;
 use super::task::Task;
 use crate::execution::{Admissible, StepOptions, choose_modes};
 use crate::io::SceneSpec;
-use crate::modes::Mode;
 use crate::plan::{
-    AnalysisRecord, MotionParams, NoPlanRecord, Plan, PlanObject, PlanStatus, Step, StepList,
-    Totals, clean_scene, mode_switches_between, motion_records,
+    AnalysisRecord, MotionParams, NoPlanRecord, Plan, PlanStatus, Step, StepList, Totals,
+    clean_scene, mode_switches_between, motion_records,
 };
 use crate::states::FingerPlacement;
 
 /// The plan of a planned path, with each step's execution record (`no_plan` with no steps when
 /// there is none). With `task.executable_modes`, a step whose assigned mode vector does not
 /// execute in the model gets an admissible one that does, where there is one (see
-/// [`ModeChooser`]); the cost counts the switches of the vectors written.
+/// [`choose_modes`]); the cost counts the switches of the vectors written.
 pub fn plan_of(
     task: &Task,
     path: Option<&PlannedPath>,
@@ -27,17 +26,7 @@ pub fn plan_of(
     lp_solves: usize,
 ) -> crate::error::Result<Plan> {
     let motions: &[PlannedMotion] = path.map_or(&[], |p| &p.motions);
-    // The assigned vectors in plan order: what the choice keeps where they execute.
-    let assigned: Vec<&[Mode]> = motions
-        .iter()
-        .flat_map(|m| m.choices.iter().map(|c| &c.modes[..]))
-        .collect();
-    let assigned_switches: usize = assigned
-        .windows(2)
-        .map(|w| mode_switches_between(Some(w[0]), Some(w[1])))
-        .sum();
-    let mut options = Vec::with_capacity(assigned.len());
-    let mut placed = Vec::with_capacity(assigned.len());
+    let mut options = Vec::new();
     let mut before: Vec<FingerPlacement> = Vec::new();
     for (index, m) in motions.iter().enumerate() {
         let fingers: Vec<FingerPlacement> = m
@@ -64,29 +53,32 @@ pub fn plan_of(
                 step: Step::record(
                     options.len(),
                     inst,
-                    record.clone(),
+                    record,
                     &fingers,
-                    scene.clone(),
+                    scene,
                     Some(choice.clone()),
                     0,
                 ),
                 assigned: Some(choice.clone()),
                 admissible: Admissible::Known(admissible.clone()),
             });
-            placed.push((inst, record, fingers.clone(), scene));
         }
     }
-    let object = PlanObject::from(&task.object);
+    // The switches of the assignment, which the path's cost counts.
+    let assigned_switches: usize = options
+        .windows(2)
+        .map(|w| mode_switches_between(w[0].step.modes.as_deref(), w[1].step.modes.as_deref()))
+        .sum();
     let chosen = choose_modes(
         &options,
-        &object.vertices,
+        &task.object,
         &task.stiffness,
         &task.limits,
         task.executable_modes,
     )?;
     let mut steps = StepList::new();
-    for ((inst, record, fingers, scene), chosen) in placed.into_iter().zip(chosen) {
-        steps.push(inst, record, &fingers, scene, chosen);
+    for (o, chosen) in options.into_iter().zip(chosen) {
+        steps.push(o.step, chosen);
     }
     let (status, cost) = match path {
         Some(p) => (

@@ -352,14 +352,8 @@ impl Task {
             mode_switch_cost: nonneg("planner.mode_switch_cost", p.mode_switch_cost)?,
             relocation_cost: nonneg("planner.relocation_cost", p.relocation_cost)?,
             weights: p.cost_weights.validated("planner.cost_weights")?,
-            stiffness: {
-                spec.execution.validate("execution.")?;
-                spec.execution
-            },
-            limits: {
-                spec.execution_limits.validate("execution_limits.")?;
-                spec.execution_limits
-            },
+            stiffness: spec.execution.validated("execution.")?,
+            limits: spec.execution_limits.validated("execution_limits.")?,
             executable_modes: p.executable_modes,
             max_expansions: limit("planner.max_expansions", p.max_expansions, MAX_EXPANSIONS)?,
             max_set_checks: limit("planner.max_set_checks", p.max_set_checks, MAX_SET_CHECKS)?,

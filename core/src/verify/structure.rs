@@ -79,10 +79,10 @@ pub fn check_structure(plan: &Plan) -> Result<RigidObject> {
         ));
     }
     crate::validate::cone_edges("analysis.cone_edges", plan.analysis.cone_edges)?;
-    plan.analysis.stiffness.validate("analysis.stiffness.")?;
+    plan.analysis.stiffness.validated("analysis.stiffness.")?;
     plan.analysis
         .execution_limits
-        .validate("analysis.execution_limits.")?;
+        .validated("analysis.execution_limits.")?;
     let m = plan.analysis.max_normal_force;
     if !(m > 0.0 && m.is_finite()) {
         return Err(Error::invalid(
