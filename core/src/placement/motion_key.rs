@@ -38,6 +38,8 @@ impl MotionKey {
             for v in &i.velocities {
                 k.extend((inv * v).iter().map(|c| q(*c)));
             }
+            k.push(i.swept.len() as i64);
+            k.extend(i.swept.iter().map(|&f| f as i64));
         }
         MotionKey(k)
     }

@@ -36,6 +36,16 @@ pub enum MotionParams {
         /// Sub-steps (the motion has `substeps + 1` instants).
         substeps: usize,
     },
+    /// Roll over consecutive edges, a tumble about each in turn, analysed at `substeps + 1` angles
+    /// of the whole roll.
+    Roll {
+        /// Each edge's endpoints (hull vertices), in order.
+        edges: Vec<[usize; 2]>,
+        /// Rolling angle of the whole roll (deg).
+        total_deg: f64,
+        /// Sub-steps (the motion has `substeps + 1` instants).
+        substeps: usize,
+    },
     /// Pivot about one endpoint of a support edge, tilting up first when resting and lowering after
     /// when `lower`.
     Pivot {
@@ -130,6 +140,17 @@ impl MotionParams {
                     substeps: *substeps,
                 }
             }
+            Motion::Roll { edges, substeps } => {
+                let total: f64 = edges
+                    .iter()
+                    .map(|&e| object.hull.edges[e].rolling_angle)
+                    .sum();
+                MotionParams::Roll {
+                    edges: edges.iter().map(|&e| object.hull.edges[e].vertices).collect(),
+                    total_deg: clean(total.to_degrees()),
+                    substeps: *substeps,
+                }
+            }
             Motion::Pivot {
                 about,
                 angle,
@@ -184,6 +205,15 @@ impl MotionParams {
                 edge: edge(e)?,
                 substeps: *substeps,
             },
+            MotionParams::Roll {
+                edges, substeps, ..
+            } => Motion::Roll {
+                edges: edges
+                    .iter()
+                    .map(|e| object.hull.edge_with_vertices(e[0], e[1]))
+                    .collect::<Option<Vec<usize>>>()?,
+                substeps: *substeps,
+            },
             MotionParams::Pivot {
                 edge: e,
                 about,
@@ -213,6 +243,7 @@ impl MotionParams {
             MotionParams::Slide { .. } => "slide",
             MotionParams::Rotate { .. } => "rotate",
             MotionParams::Tumble { .. } => "tumble",
+            MotionParams::Roll { .. } => "roll",
             MotionParams::Pivot { .. } => "pivot",
             MotionParams::Lower { .. } => "lower",
             MotionParams::Relocate { .. } => "relocate",
@@ -234,6 +265,9 @@ impl MotionParams {
             MotionParams::Tumble {
                 edge, total_deg, ..
             } => format!("edge {}-{}, {total_deg:.1} deg", edge[0], edge[1]),
+            MotionParams::Roll {
+                edges, total_deg, ..
+            } => format!("{} edges, {total_deg:.1} deg", edges.len()),
             MotionParams::Pivot {
                 edge,
                 about,

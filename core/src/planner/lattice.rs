@@ -28,6 +28,9 @@ pub struct ObjectState {
 /// cost to go.
 pub const WALK_PIVOTS: usize = 4;
 
+/// Fewest consecutive fine tumbles the lattice joins into one roll (see `Lattice::route_roll`).
+pub const ROLL_MIN_TUMBLES: usize = 2;
+
 /// The quantised key of an [`ObjectState`].
 pub type StateKey = (usize, i64, i64, i64);
 
@@ -78,6 +81,8 @@ pub struct Lattice<'a> {
     /// direct motions aim along; finger-independent, so every planner searches the same graph).
     routes_to_goal: Vec<f64>,
     heuristic: Heuristic,
+    /// The hull edges of each face.
+    face_edges: Vec<Vec<usize>>,
 }
 
 impl<'a> Lattice<'a> {
@@ -85,7 +90,14 @@ impl<'a> Lattice<'a> {
     pub fn new(task: &'a Task) -> Lattice<'a> {
         let faces = FaceGraph::of(&task.object);
         let heuristic = Lattice::heuristic_over(task, &faces);
+        let mut face_edges = vec![Vec::new(); task.object.hull.faces.len()];
+        for (i, e) in task.object.hull.edges.iter().enumerate() {
+            for &f in &e.faces {
+                face_edges[f].push(i);
+            }
+        }
         Lattice {
+            face_edges,
             task,
             // The geometric graph's routes (only used when tumbles are allowed).
             routes_to_goal: heuristic.face_angles().to_vec(),
@@ -285,27 +297,24 @@ impl<'a> Lattice<'a> {
                 ));
             }
         }
-        for m in self.direct_motions(s) {
+        for m in self.direct_motions(s).into_iter().chain(self.route_roll(s)) {
             if !motions.iter().any(|(x, _)| *x == m) {
                 motions.push((m, 0.0));
             }
         }
-        let face_edges: Vec<usize> = (0..obj.hull.edges.len())
-            .filter(|&e| obj.hull.edges[e].faces.contains(&s.face))
-            .collect();
+        let face_edges = &self.face_edges[s.face];
         if task.primitives.tumble {
-            for &e in &face_edges {
-                motions.push((
-                    Motion::Tumble {
-                        edge: EdgeRef::Index(e),
-                        substeps: task.substeps,
-                    },
-                    0.0,
-                ));
+            for &e in face_edges {
+                // On a ring of fine facets, a roll of one sampling step replaces the facet's tumble.
+                let m = self.ring_roll(s.face, e).unwrap_or(Motion::Tumble {
+                    edge: EdgeRef::Index(e),
+                    substeps: task.substeps,
+                });
+                motions.push((m, 0.0));
             }
         }
         if task.primitives.pivot && (!skeleton || self.walks()) {
-            for &e in &face_edges {
+            for &e in face_edges {
                 if obj.hull.edges[e].rolling_angle <= task.pivot_tilt {
                     continue;
                 }
@@ -491,6 +500,92 @@ impl<'a> Lattice<'a> {
             }
         }
         out
+    }
+
+    /// The roll along the cheapest tumble route from `s`'s face to the goal face, as far as the
+    /// route keeps to one ring of fine facets: at least [`ROLL_MIN_TUMBLES`] consecutive tumbles
+    /// about parallel edges, each by at most half the sampling step (a quarter turn divided by
+    /// `tumble_substeps`), as on a finely tessellated cylinder's side. One motion analysed at that
+    /// step instead of each facet's tumble at its own sub-steps; the same composition of lattice
+    /// tumbles, so the heuristic stays consistent. `None` where the route starts otherwise.
+    fn route_roll(&self, s: &ObjectState) -> Option<Motion> {
+        let task = self.task;
+        if !task.primitives.tumble || s.face == task.goal.face {
+            return None;
+        }
+        let hull = &task.object.hull;
+        let route = self.faces.route(s.face, &self.routes_to_goal);
+        let axis = self.edge_direction(*route.first()?);
+        let ring: Vec<usize> = route
+            .iter()
+            .copied()
+            .take_while(|&e| self.on_fine_ring(e, &axis))
+            .collect();
+        if ring.len() < ROLL_MIN_TUMBLES {
+            return None;
+        }
+        let total: f64 = ring.iter().map(|&e| hull.edges[e].rolling_angle).sum();
+        Some(self.roll(ring, total))
+    }
+
+    /// The angle (rad) between a roll's analysed instants: a quarter turn divided by the task's
+    /// `tumble_substeps`, the spacing of a right-angled tumble's sub-steps.
+    fn roll_step(&self) -> f64 {
+        std::f64::consts::FRAC_PI_2 / self.task.substeps as f64
+    }
+
+    /// Unit direction of hull edge `e` (object frame).
+    fn edge_direction(&self, e: usize) -> nalgebra::Vector3<f64> {
+        let hull = &self.task.object.hull;
+        let v = hull.edges[e].vertices;
+        (hull.vertices[v[1]] - hull.vertices[v[0]]).normalize()
+    }
+
+    /// Whether hull edge `e` belongs to a fine ring about `axis`: parallel to it and rolling by
+    /// at most half a [`Lattice::roll_step`] (so that a step's roll crosses two facets or more).
+    fn on_fine_ring(&self, e: usize, axis: &nalgebra::Vector3<f64>) -> bool {
+        self.task.object.hull.edges[e].rolling_angle <= 0.5 * self.roll_step()
+            && self.edge_direction(e).cross(axis).norm() < 1e-6
+    }
+
+    /// The lattice's roll out of `face` over fine edge `first` and on along its ring (each next
+    /// edge the one of the face reached that is parallel and fine), as long as the rolled angle
+    /// stays within a [`Lattice::roll_step`] and the ring goes on: the roll that replaces the facet's tumble, one
+    /// step of a lattice that rolls a round side the way it tumbles a polygon. `None` when
+    /// `first` is not on a fine ring.
+    fn ring_roll(&self, face: usize, first: usize) -> Option<Motion> {
+        let hull = &self.task.object.hull;
+        let axis = self.edge_direction(first);
+        if !self.on_fine_ring(first, &axis) {
+            return None;
+        }
+        let (mut edges, mut total, mut at, mut e) = (Vec::new(), 0.0, face, first);
+        loop {
+            edges.push(e);
+            total += hull.edges[e].rolling_angle;
+            let f = hull.edges[e].faces;
+            at = if f[0] == at { f[1] } else { f[0] };
+            if at == face {
+                break;
+            }
+            match self.face_edges[at]
+                .iter()
+                .find(|&&x| x != e && self.on_fine_ring(x, &axis))
+            {
+                Some(&x) if total + hull.edges[x].rolling_angle <= self.roll_step() + 1e-9 => {
+                    e = x
+                }
+                _ => break,
+            }
+        }
+        (edges.len() >= ROLL_MIN_TUMBLES).then(|| self.roll(edges, total))
+    }
+
+    /// The roll over `edges`, of total angle `total` (rad), analysed every [`Lattice::roll_step`].
+    fn roll(&self, edges: Vec<usize>, total: f64) -> Motion {
+        let substeps = ((total / self.roll_step() - 1e-9).ceil() as usize)
+            .clamp(1, crate::validate::MAX_SUBSTEPS);
+        Motion::Roll { edges, substeps }
     }
 
     /// The placement of a lattice state.

@@ -390,6 +390,10 @@ fn view_step(
         MotionParams::Tumble { edge, .. } | MotionParams::Lower { edge, .. } => {
             step.edge = Some(*edge)
         }
+        // A roll turns about the edge it is tilted on at this instant.
+        MotionParams::Roll { .. } => {
+            step.edge = <[usize; 2]>::try_from(s.support.vertices.as_slice()).ok();
+        }
         MotionParams::Pivot { edge, about, .. } => {
             step.edge = Some(*edge);
             step.about = Some(*about);

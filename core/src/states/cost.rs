@@ -21,7 +21,7 @@ pub struct CostWeights {
     pub slide: f64,
     /// Weight of a rotation's radians.
     pub rotate: f64,
-    /// Weight of a tumble's radians.
+    /// Weight of a tumble's (and a roll's) radians.
     pub tumble: f64,
     /// Weight of a pivot's radians (the turn and both tilts; a lowering too).
     pub pivot: f64,
@@ -49,7 +49,7 @@ impl CostWeights {
         match motion {
             Motion::Slide { .. } => self.slide,
             Motion::Rotate { .. } => self.rotate,
-            Motion::Tumble { .. } => self.tumble,
+            Motion::Tumble { .. } | Motion::Roll { .. } => self.tumble,
             Motion::Pivot { .. } | Motion::Lower { .. } => self.pivot,
             Motion::Relocate { .. } | Motion::Rest => 1.0,
         }

@@ -107,8 +107,12 @@ pub struct Instant {
     pub support: Vec<usize>,
     /// World velocity of each support vertex's material point (m/s, horizontal; zero = sticking).
     pub velocities: Vec<Vector3<f64>>,
-    /// Angle along the motion (rad) for tumbles and tilts, 0 otherwise.
+    /// Angle along the motion (rad) for tumbles, rolls and tilts, 0 otherwise.
     pub angle: f64,
+    /// Faces that lay on the table between the motion's previous instant and this one (a roll
+    /// analyses only some of the faces it rolls over): no finger may sit on them. Empty for every
+    /// other primitive, whose instants include each face they touch the table with.
+    pub swept: Vec<usize>,
 }
 
 /// Height (m) below which a finger point counts as touching or below the table.
@@ -166,6 +170,12 @@ impl Instant {
     /// Check the finger rules: no finger on a face touching the table, none at or below the table.
     pub fn check_fingers(&self, object: &RigidObject, fingers: &[FingerPlacement]) -> Result<()> {
         for (i, f) in fingers.iter().enumerate() {
+            if self.swept.contains(&f.face) {
+                return Err(Error::invalid(
+                    format!("fingers[{i}]"),
+                    format!("sits on face {} which the roll lays on the table", f.face),
+                ));
+            }
             if self.support_kind == SupportKind::Face {
                 let on_support = object.hull.faces[f.face]
                     .support

@@ -2,7 +2,9 @@
 //! instants it is analysed at, the placement it reaches and its cost.
 
 use super::instant::{FingerPlacement, Instant, Primitive};
-use super::primitives::{Placement, Stance, pivot, rotate, slide, tilt_down, tilt_up, tumble};
+use super::primitives::{
+    Placement, Stance, pivot, roll, rotate, slide, tilt_down, tilt_up, tumble,
+};
 use crate::error::{Error, Result};
 use crate::geometry::RigidObject;
 
@@ -63,6 +65,17 @@ pub enum Motion {
         /// Sub-steps.
         substeps: usize,
     },
+    /// Roll over consecutive edges: a tumble about each in turn (the first about an edge of the
+    /// resting face, each next about an edge of the face the previous one reached), the whole
+    /// analysed at `substeps + 1` angles of the total rolling angle (see [`roll`]). The planner
+    /// rolls a finely tessellated round object (a cylinder's side) this way instead of one tumble
+    /// per facet.
+    Roll {
+        /// The hull edges, in order.
+        edges: Vec<usize>,
+        /// Sub-steps of the whole roll.
+        substeps: usize,
+    },
     /// Pivot by `angle` (rad) about the support-edge endpoint `about` (a hull vertex) in a stance
     /// tilted by `tilt` (rad): tilting up first when resting, and lowering back onto the face after
     /// when `lower`.
@@ -112,6 +125,7 @@ impl Motion {
             Motion::Slide { .. } => "slide",
             Motion::Rotate { .. } => "rotate",
             Motion::Tumble { .. } => "tumble",
+            Motion::Roll { .. } => "roll",
             Motion::Pivot { .. } => "pivot",
             Motion::Lower { .. } => "lower",
             Motion::Relocate { .. } => "relocate",
@@ -162,6 +176,18 @@ impl Motion {
                     .map_or(0.0, |i| object.hull.edges[i].rolling_angle);
                 format!("tumble about {} by {:.1} deg", edge(e), roll.to_degrees())
             }
+            Motion::Roll { edges, .. } => {
+                let total: f64 = edges
+                    .iter()
+                    .filter_map(|&e| object.hull.edges.get(e))
+                    .map(|e| e.rolling_angle)
+                    .sum();
+                format!(
+                    "roll over {} edges by {:.1} deg",
+                    edges.len(),
+                    total.to_degrees()
+                )
+            }
             Motion::Pivot {
                 edge: e,
                 about,
@@ -203,6 +229,11 @@ impl Motion {
                     tumble(object, from, e, *substeps)?,
                     object.hull.edges[e].rolling_angle,
                 )
+            }
+            Motion::Roll { edges, substeps } => {
+                let (instants, to) = roll(object, from, edges, *substeps)?;
+                let total = edges.iter().map(|&e| object.hull.edges[e].rolling_angle).sum();
+                done((instants, to), total)
             }
             Motion::Pivot {
                 edge,

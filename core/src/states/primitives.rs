@@ -68,6 +68,7 @@ impl Placement {
             velocities: vec![Vector3::zeros(); support.len()],
             support,
             angle: 0.0,
+            swept: Vec::new(),
         })
     }
 }
@@ -113,6 +114,7 @@ pub fn slide(
         velocities: vec![d; support.len()],
         support,
         angle: 0.0,
+        swept: Vec::new(),
     };
     let mut to = from.clone();
     to.pose.translation.vector += d * distance;
@@ -138,6 +140,7 @@ pub fn rotate(
         velocities,
         support,
         angle: 0.0,
+        swept: Vec::new(),
     };
     let to = Placement {
         pose: rotate_about(&from.pose, &c, &Vector3::z_axis(), angle),
@@ -205,6 +208,7 @@ fn edge_instants(
             support: e.vertices.to_vec(),
             velocities: vec![Vector3::zeros(); 2],
             angle: th,
+            swept: Vec::new(),
         })
         .collect()
 }
@@ -236,6 +240,99 @@ pub fn tumble(
             stance: Stance::Resting { face: to_face },
         },
     ))
+}
+
+/// One tumble of a roll: the pose it starts from, its axis and angle, the faces it leaves and
+/// reaches.
+struct Leg {
+    pose: Isometry3<f64>,
+    pivot_point: Vector3<f64>,
+    axis: Unit<Vector3<f64>>,
+    edge: usize,
+    angle: f64,
+    from: usize,
+}
+
+/// Roll over `edges` in turn: each a tumble from the face the previous one reached (the first from
+/// the resting face), the whole analysed at `substeps + 1` angles `th_k = Phi k / substeps` of the
+/// total rolling angle `Phi` (not at every tumble's own sub-steps: on a finely tessellated
+/// cylinder the tumbles are fractions of a degree). At each analysed angle the object is tilted on
+/// the edge of the tumble under way, its two endpoints sticking; every face laid on the table
+/// between two analysed angles is recorded in the later instant's `swept`, so that no finger can
+/// sit on it.
+pub fn roll(
+    object: &RigidObject,
+    from: &Placement,
+    edges: &[usize],
+    substeps: usize,
+) -> Result<(Vec<Instant>, Placement)> {
+    if edges.is_empty() {
+        return Err(err("a roll needs at least one edge"));
+    }
+    if substeps == 0 {
+        return Err(err("a roll needs at least 1 sub-step"));
+    }
+    let mut legs: Vec<Leg> = Vec::with_capacity(edges.len());
+    let mut at = from.clone();
+    for &edge in edges {
+        let face = at.face("a roll")?;
+        if edge >= object.hull.edges.len() {
+            return Err(err(format!("edge {edge} does not exist")));
+        }
+        let (pivot_point, axis, to_face) = roll_axis(object, &at.pose, edge, face)?;
+        let angle = object.hull.edges[edge].rolling_angle;
+        let mut pose = rotate_about(&at.pose, &pivot_point, &axis, angle);
+        pose.translation.vector.z = object.hull.faces[to_face].height;
+        legs.push(Leg {
+            pose: at.pose,
+            pivot_point,
+            axis,
+            edge,
+            angle,
+            from: face,
+        });
+        at = Placement {
+            pose,
+            stance: Stance::Resting { face: to_face },
+        };
+    }
+    let starts: Vec<f64> = legs
+        .iter()
+        .scan(0.0, |sum, l| {
+            let s = *sum;
+            *sum += l.angle;
+            Some(s)
+        })
+        .collect();
+    let total: f64 = legs.iter().map(|l| l.angle).sum();
+    let last_face = at.face("a roll")?;
+    let mut instants = Vec::with_capacity(substeps + 1);
+    let (mut leg, mut before) = (0usize, 0.0f64);
+    for k in 0..=substeps {
+        let th = total * k as f64 / substeps as f64;
+        while leg + 1 < legs.len() && starts[leg + 1] <= th {
+            leg += 1;
+        }
+        let l = &legs[leg];
+        let local = (th - starts[leg]).clamp(0.0, l.angle);
+        let mut i = edge_instants(object, &l.pose, l.edge, &l.pivot_point, &l.axis, &[local])
+            .remove(0);
+        i.angle = th;
+        if k > 0 {
+            i.swept = legs
+                .iter()
+                .zip(&starts)
+                .filter(|&(_, &s)| s > before && s <= th)
+                .map(|(l, _)| l.from)
+                .collect();
+            if k == substeps {
+                i.swept.push(last_face);
+            }
+        }
+        before = th;
+        instants.push(i);
+    }
+    Ok((instants, at))
 }
 
 /// Tilt up about support edge `edge` by `tilt` (rad) into the pivot stance, analysed at
@@ -340,6 +437,7 @@ pub fn pivot(
         support: e.vertices.to_vec(),
         velocities,
         angle: 0.0,
+        swept: Vec::new(),
     };
     let c0 = Vector3::new(c.x, c.y, 0.0);
     let to = Placement {

@@ -214,14 +214,26 @@ fn check_extent(i: usize, first: &Step, next: &Step, p: &mut Problems) {
     }
 }
 
-/// Recorded parameters that the geometry fixes but the motion does not use: a tumble's total angle
-/// and the edge of a lowered stance.
+/// Recorded parameters that the geometry fixes but the motion does not use: a tumble's or a
+/// roll's total angle and the edge of a lowered stance.
 fn record_mismatch(
     params: &MotionParams,
     motion: &crate::states::Motion,
     object: &RigidObject,
     from: &Placement,
 ) -> Option<String> {
+    if let (MotionParams::Roll { total_deg, .. }, crate::states::Motion::Roll { edges, .. }) =
+        (params, motion)
+    {
+        let total: f64 = edges.iter().map(|&e| object.hull.edges[e].rolling_angle).sum();
+        return ((total_deg.to_radians() - total).abs() > GEOMETRY_TOLERANCE * edges.len() as f64)
+            .then(|| {
+                format!(
+                    "motion.params.total_deg is {total_deg}, the edges' rolling angles sum to {:.6} deg",
+                    total.to_degrees()
+                )
+            });
+    }
     let edge = motion.edge(object, from).ok().flatten()?;
     let e = &object.hull.edges[edge];
     match params {

@@ -139,6 +139,25 @@ pub fn check_structure(plan: &Plan) -> Result<RigidObject> {
                 finite(field("motion.params.center"), center)?;
                 None
             }
+            MotionParams::Roll { edges, .. } => {
+                if edges.is_empty() {
+                    return Err(Error::invalid(
+                        field("motion.params.edges"),
+                        "is empty: a roll needs at least one edge",
+                    ));
+                }
+                if let Some((k, e)) = edges
+                    .iter()
+                    .enumerate()
+                    .find(|(_, e)| object.hull.edge_with_vertices(e[0], e[1]).is_none())
+                {
+                    return Err(Error::invalid(
+                        field(&format!("motion.params.edges[{k}]")),
+                        format!("{}-{} is not an edge of the object", e[0], e[1]),
+                    ));
+                }
+                None
+            }
             _ => None,
         };
         if let Some(e) = edge
