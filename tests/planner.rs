@@ -367,6 +367,7 @@ fn the_cost_to_go_bound_is_consistent_on_every_motion() {
         task("rock12_two_faces", |_| {}),
         task("cylinder16_roll_four_faces", |_| {}),
         task("cube_flip_yaw_far", |_| {}),
+        task("cylinder2000_roll_quarter", |_| {}),
     ];
     for t in &tasks {
         let lattice = Lattice::new(t);
@@ -450,4 +451,110 @@ fn a_walk_lands_on_the_goal_with_a_shorter_pivot() {
         "a shorter landing pivot: {angles:?}"
     );
     assert!(r.lower_bound.unwrap() <= p.summary.cost.unwrap() + 1e-9);
+}
+
+/// A 2,000-sided cylinder rolled a quarter turn: the plan rolls (no facet is tumbled on its own),
+/// every roll is analysed at most a quarter turn / `tumble_substeps` apart, the plan verifies and
+/// reaches the goal, and it costs what its motions roll and slide. Each roll ends where the same
+/// edges tumbled one by one end, and a finger on a facet a roll lays on the table is refused at
+/// the instant after it (the facet lies between two analysed angles).
+#[test]
+fn a_fine_cylinder_rolls_in_steps_not_facet_by_facet() {
+    use graspless::plan::MotionParams;
+    use graspless::states::{EdgeRef, FingerPlacement, Motion};
+    let t = task("cylinder2000_roll_quarter", |_| {});
+    let (p, r) = plan(&t, &mut |_| {}).unwrap();
+    assert_eq!(p.status, PlanStatus::Found, "{:?}", p.summary.no_plan);
+    assert!(graspless::verify::verify_with_task(&p, &t).is_empty());
+    assert!(p.steps.len() < 40, "{} steps", p.steps.len());
+    let step = std::f64::consts::FRAC_PI_2 / t.substeps as f64;
+    let (mut rolled, mut slid) = (0.0, 0.0);
+    for s in p.steps.iter().filter(|s| s.motion.instant == 0) {
+        match &s.motion.params {
+            MotionParams::Roll {
+                edges,
+                total_deg,
+                substeps,
+            } => {
+                assert!(edges.len() >= 2);
+                assert!(total_deg.to_radians() / *substeps as f64 <= step + 1e-9);
+                rolled += total_deg.to_radians();
+            }
+            MotionParams::Slide { distance, .. } => slid += distance,
+            MotionParams::Rest => {}
+            other => panic!("a {} in a fine cylinder's roll", other.name()),
+        }
+    }
+    assert!(
+        rolled >= std::f64::consts::FRAC_PI_2 - 1e-6,
+        "rolled {rolled}"
+    );
+    let cost = r.found.as_ref().unwrap().path.cost;
+    assert!(
+        (cost - rolled - slid).abs() < 1e-6,
+        "{cost} vs {rolled} + {slid}"
+    );
+
+    let obj = &t.object;
+    let from = graspless::states::Placement::resting(obj, t.start.0, t.start.2, t.start.1);
+    let edges: Vec<usize> = match &p.steps[0].motion.params {
+        MotionParams::Roll { edges, .. } => edges
+            .iter()
+            .map(|e| obj.hull.edge_with_vertices(e[0], e[1]).unwrap())
+            .collect(),
+        other => panic!("the plan starts with a {}", other.name()),
+    };
+    let roll = Motion::Roll {
+        edges: edges.clone(),
+        substeps: 1,
+    }
+    .apply(obj, &from)
+    .unwrap();
+    let mut at = from.clone();
+    for &e in &edges {
+        at = Motion::Tumble {
+            edge: EdgeRef::Index(e),
+            substeps: 1,
+        }
+        .apply(obj, &at)
+        .unwrap()
+        .to;
+    }
+    assert!((roll.to.pose.translation.vector - at.pose.translation.vector).norm() < 1e-9);
+    assert!(roll.to.pose.rotation.angle_to(&at.pose.rotation) < 1e-9);
+    assert_eq!(roll.instants.len(), 2);
+    // A facet in the middle of the roll: on the table between its two analysed instants only.
+    let mid = obj.hull.edges[edges[edges.len() / 2]].faces;
+    let face = mid
+        .into_iter()
+        .find(|&f| obj.hull.faces[f].normal.z.abs() < 0.5)
+        .unwrap();
+    let centre = obj.hull.faces[face]
+        .support
+        .iter()
+        .map(|&v| obj.hull.vertices[v])
+        .sum::<nalgebra::Vector3<f64>>()
+        / obj.hull.faces[face].support.len() as f64;
+    let finger = FingerPlacement {
+        point: centre,
+        normal: -obj.hull.faces[face].normal,
+        face,
+    };
+    assert!(
+        roll.instants[0]
+            .check_fingers(obj, std::slice::from_ref(&finger))
+            .is_ok()
+    );
+    assert!(
+        roll.instants[1]
+            .check_fingers(obj, std::slice::from_ref(&finger))
+            .is_err()
+    );
+    let mut unswept = roll.instants[1].clone();
+    unswept.swept.clear();
+    assert!(
+        unswept
+            .check_fingers(obj, std::slice::from_ref(&finger))
+            .is_ok()
+    );
 }

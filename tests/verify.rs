@@ -365,6 +365,29 @@ fn every_tampering_is_rejected_with_its_own_message() {
             },
             "pose differs from what motion 0 gives",
         ),
+        (
+            "cylinder2000_roll_quarter",
+            "a roll's edges in the wrong order",
+            |v| {
+                let n = v["steps"][0]["motion"]["instants"].as_u64().unwrap() as usize;
+                for k in 0..n {
+                    let e = &mut v["steps"][k]["motion"]["params"]["edges"];
+                    e.as_array_mut().unwrap().reverse();
+                }
+            },
+            "is not an edge of the support face",
+        ),
+        (
+            "cylinder2000_roll_quarter",
+            "a roll's total angle",
+            |v| {
+                let n = v["steps"][0]["motion"]["instants"].as_u64().unwrap() as usize;
+                for k in 0..n {
+                    v["steps"][k]["motion"]["params"]["total_deg"] = json!(20.0);
+                }
+            },
+            "the edges' rolling angles sum to",
+        ),
     ];
     let mut messages = std::collections::BTreeSet::new();
     for (name, what, tamper, expected) in &cases {
@@ -541,6 +564,20 @@ fn malformed_plan_files_are_read_errors() {
             "unknown field",
             text.replacen("\"task\":", "\"tusk\": 1, \"task\":", 1),
             "tusk",
+        ),
+        (
+            "substeps",
+            {
+                // Read before any motion is replayed: a trillion sub-steps is not allocated.
+                let text = std::fs::read_to_string(plans_dir().join("tumble.plan.json")).unwrap();
+                let mut v: Value = serde_json::from_str(&text).unwrap();
+                let s = v["steps"].as_array_mut().unwrap().iter_mut();
+                for s in s.filter(|s| s["motion"]["params"]["primitive"] == "tumble") {
+                    s["motion"]["params"]["substeps"] = json!(1_000_000_000_000u64);
+                }
+                serde_json::to_string(&v).unwrap()
+            },
+            "motion.params.substeps: must be 1 to 90",
         ),
     ];
     for (what, body, expected) in cases {

@@ -146,7 +146,10 @@ impl MotionParams {
                     .map(|&e| object.hull.edges[e].rolling_angle)
                     .sum();
                 MotionParams::Roll {
-                    edges: edges.iter().map(|&e| object.hull.edges[e].vertices).collect(),
+                    edges: edges
+                        .iter()
+                        .map(|&e| object.hull.edges[e].vertices)
+                        .collect(),
                     total_deg: clean(total.to_degrees()),
                     substeps: *substeps,
                 }

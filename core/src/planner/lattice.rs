@@ -572,9 +572,7 @@ impl<'a> Lattice<'a> {
                 .iter()
                 .find(|&&x| x != e && self.on_fine_ring(x, &axis))
             {
-                Some(&x) if total + hull.edges[x].rolling_angle <= self.roll_step() + 1e-9 => {
-                    e = x
-                }
+                Some(&x) if total + hull.edges[x].rolling_angle <= self.roll_step() + 1e-9 => e = x,
                 _ => break,
             }
         }

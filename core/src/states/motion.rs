@@ -232,7 +232,10 @@ impl Motion {
             }
             Motion::Roll { edges, substeps } => {
                 let (instants, to) = roll(object, from, edges, *substeps)?;
-                let total = edges.iter().map(|&e| object.hull.edges[e].rolling_angle).sum();
+                let total = edges
+                    .iter()
+                    .map(|&e| object.hull.edges[e].rolling_angle)
+                    .sum();
                 done((instants, to), total)
             }
             Motion::Pivot {

@@ -315,8 +315,8 @@ pub fn roll(
         }
         let l = &legs[leg];
         let local = (th - starts[leg]).clamp(0.0, l.angle);
-        let mut i = edge_instants(object, &l.pose, l.edge, &l.pivot_point, &l.axis, &[local])
-            .remove(0);
+        let mut i =
+            edge_instants(object, &l.pose, l.edge, &l.pivot_point, &l.axis, &[local]).remove(0);
         i.angle = th;
         if k > 0 {
             i.swept = legs

@@ -225,7 +225,10 @@ fn record_mismatch(
     if let (MotionParams::Roll { total_deg, .. }, crate::states::Motion::Roll { edges, .. }) =
         (params, motion)
     {
-        let total: f64 = edges.iter().map(|&e| object.hull.edges[e].rolling_angle).sum();
+        let total: f64 = edges
+            .iter()
+            .map(|&e| object.hull.edges[e].rolling_angle)
+            .sum();
         return ((total_deg.to_radians() - total).abs() > GEOMETRY_TOLERANCE * edges.len() as f64)
             .then(|| {
                 format!(

@@ -124,6 +124,13 @@ pub fn check_structure(plan: &Plan) -> Result<RigidObject> {
                 format!("vertex {v} does not exist (the object has {nv})"),
             ));
         }
+        if let MotionParams::Tumble { substeps, .. }
+        | MotionParams::Roll { substeps, .. }
+        | MotionParams::Pivot { substeps, .. }
+        | MotionParams::Lower { substeps, .. } = &s.motion.params
+        {
+            crate::validate::substeps(&field("motion.params.substeps"), *substeps)?;
+        }
         let edge = match &s.motion.params {
             MotionParams::Tumble { edge, .. } | MotionParams::Lower { edge, .. } => Some(*edge),
             MotionParams::Pivot { edge, about, .. } => {
@@ -144,6 +151,16 @@ pub fn check_structure(plan: &Plan) -> Result<RigidObject> {
                     return Err(Error::invalid(
                         field("motion.params.edges"),
                         "is empty: a roll needs at least one edge",
+                    ));
+                }
+                if edges.len() > object.hull.edges.len() {
+                    return Err(Error::invalid(
+                        field("motion.params.edges"),
+                        format!(
+                            "has {} edges; the object has {}, and a roll crosses each at most once",
+                            edges.len(),
+                            object.hull.edges.len()
+                        ),
                     ));
                 }
                 if let Some((k, e)) = edges
