@@ -26,7 +26,8 @@
 //! first the skeleton (tumbles, direct motions, relocations, and without slides the pivots heading
 //! best to the goal: a subgraph, at most [`SKELETON_EXPANSIONS`]), whose plan, if any, is the one
 //! to beat; then the whole lattice, pruned by that plan's cost and given at most
-//! [`IMPROVE_EXPANSIONS`] to improve it (the stated bound is then the least `f` left open). Each
+//! [`IMPROVE_EXPANSIONS`] to improve it by more than [`IMPROVE_GAP`] of its cost (the stated bound
+//! is then the least `f` left open). Each
 //! phase starts as plain A*; after [`WEIGHTED_AFTER`] expansions of the whole lattice without a
 //! plan its priority becomes `g + WEIGHT h` (weighted A*: with a consistent heuristic a plan then
 //! costs at most [`WEIGHT`] times the optimum, and the stated lower bound is divided by it). A
@@ -59,6 +60,11 @@ pub const SKELETON_EXPANSIONS: usize = 2_000;
 /// Most expansions of the whole-lattice phase spent improving a plan the skeleton found; the
 /// stated lower bound is then the least `f` left open.
 pub const IMPROVE_EXPANSIONS: usize = 2_000;
+
+/// Relative gap at which the whole-lattice phase stops improving a plan: once the least `f` left
+/// open is at least `(1 - IMPROVE_GAP)` times the plan's cost, the plan stands and that `f` is the
+/// stated lower bound.
+pub const IMPROVE_GAP: f64 = 1e-3;
 
 /// Expansions of plain A* before the search turns to weighted A* when it has found no plan.
 pub const WEIGHTED_AFTER: usize = 1_000;
@@ -772,7 +778,11 @@ impl<'a> Search<'a> {
         fr.push(0.0, h0, Item::Node(0));
         let mut expanded = 0usize;
         while let Some(entry) = fr.heap.pop() {
-            if fr.best_cost().is_some_and(|c| entry.f >= c - 1e-12) {
+            // The whole lattice stops improving once no open node can beat the plan by more than
+            // IMPROVE_GAP of its cost (a plateau of equal estimates can hold thousands of nodes).
+            if fr.best_cost().is_some_and(|c| {
+                entry.f >= c - 1e-12 || (lattice_phase && entry.f >= c * (1.0 - IMPROVE_GAP))
+            }) {
                 if lattice_phase {
                     fr.open_bound = Some(entry.g + entry.h);
                 }
