@@ -272,6 +272,12 @@ fn inspect_prints_faces_and_json() {
     let o = run(&["inspect", "/nonexistent/model.stl"]);
     assert_eq!(o.status.code(), Some(2));
     assert_eq!(stderr(&o).lines().count(), 1);
+    // A point cloud without face lines: the message says faces are missing, not vertices.
+    let cloud = temp_file("cloud.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\n");
+    let o = run(&["inspect", cloud.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    let e = stderr(&o);
+    assert!(e.contains("4 vertex lines but no face") && e.lines().count() == 1, "{e}");
 }
 
 #[test]

@@ -132,7 +132,22 @@ fn load_obj(path: &Path, bytes: &[u8]) -> Result<TriangleMesh> {
         );
     }
     if mesh.vertices.is_empty() {
-        return Err(bad(path, "invalid OBJ: no vertices"));
+        // tobj keeps only the vertices that face lines use.
+        let listed = bytes
+            .split(|&b| b == b'\n')
+            .filter(|l| l.trim_ascii_start().starts_with(b"v "))
+            .count();
+        return Err(bad(
+            path,
+            if listed > 0 {
+                format!(
+                    "invalid OBJ: {listed} vertex lines but no face (`f`) lines using them; only \
+                     faces' vertices are read (a point cloud needs faces, e.g. of its convex hull)"
+                )
+            } else {
+                "invalid OBJ: no vertices".to_string()
+            },
+        ));
     }
     Ok(mesh)
 }
