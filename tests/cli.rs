@@ -277,7 +277,10 @@ fn inspect_prints_faces_and_json() {
     let o = run(&["inspect", cloud.to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(2));
     let e = stderr(&o);
-    assert!(e.contains("4 vertex lines but no face") && e.lines().count() == 1, "{e}");
+    assert!(
+        e.contains("4 vertex lines but no face") && e.lines().count() == 1,
+        "{e}"
+    );
 }
 
 #[test]

@@ -72,6 +72,9 @@ pub const WEIGHTED_AFTER: usize = 1_000;
 /// times the optimum (weighted A* with a consistent heuristic).
 pub const WEIGHT: f64 = 3.0;
 
+/// Recent witnesses a motion's check tries before enumerating finger sets.
+pub const RECENT_WITNESSES: usize = 2;
+
 /// Finger sets per segment offered to the assignment.
 pub const ASSIGN_SETS: usize = 24;
 
@@ -235,6 +238,8 @@ pub struct Search<'a> {
     lattice: Lattice<'a>,
     placer: Placer<'a>,
     heuristic: bool,
+    /// The witnesses most recently found, newest first (see [`RECENT_WITNESSES`]).
+    recent: std::collections::VecDeque<FingerSet>,
 }
 
 fn with(constraints: &[MotionId], m: MotionId) -> Vec<MotionId> {
@@ -262,6 +267,7 @@ impl<'a> Search<'a> {
             lattice: Lattice::new(task),
             placer,
             heuristic: true,
+            recent: std::collections::VecDeque::new(),
         }
     }
 
@@ -311,13 +317,48 @@ impl<'a> Search<'a> {
         {
             return Ok(Some((constraints, w.clone())));
         }
+        // The parent's witness and the sets that were witnesses lately first: a motion like
+        // one done before (the same slide in another direction) is usually admitted by the same
+        // fingers, and trying them costs a decision each where the enumeration may take dozens.
+        let tried: Vec<FingerSet> = parent
+            .witness
+            .iter()
+            .chain(self.recent.iter())
+            .cloned()
+            .collect();
+        for w in tried {
+            if self.admits_all(&constraints, &w)? {
+                self.remember(&w);
+                return Ok(Some((constraints, w)));
+            }
+        }
         match self.placer.witness(&constraints)? {
-            Some(w) => Ok(Some((constraints, w))),
+            Some(w) => {
+                self.remember(&w);
+                Ok(Some((constraints, w)))
+            }
             None => {
                 stats.reject(name, Rejection::NoFingerSet);
                 Ok(None)
             }
         }
+    }
+
+    /// Whether `set` is admitted by every motion of `constraints` (newest first).
+    fn admits_all(&mut self, constraints: &[MotionId], set: &FingerSet) -> Result<bool> {
+        for &m in constraints.iter().rev() {
+            if !self.placer.admits(m, set)? {
+                return Ok(false);
+            }
+        }
+        Ok(true)
+    }
+
+    /// Put `w` first among the recent witnesses.
+    fn remember(&mut self, w: &FingerSet) {
+        self.recent.retain(|x| x != w);
+        self.recent.push_front(w.clone());
+        self.recent.truncate(RECENT_WITNESSES);
     }
 
     /// The lower bound stated with the plan found: the motion + relocation cost of the first goal
