@@ -4,9 +4,9 @@
 //! A node is an object state (face, position, yaw) plus the *constraints* of its current segment:
 //! the object-frame motions done since the fingers were placed (or last relocated). Its fingers are
 //! not fixed: any finger set admitted by every constraint will do, and the node carries one such set
-//! (a witness). A motion out of a node is kept when the parent's witness, or else some other set
-//! found by the placement module, is admitted by the motion and all the constraints; a relocation
-//! starts a new segment. Edges are pushed with an optimistic cost and checked only when popped.
+//! (a witness). A motion out of a node is kept when the parent's witness, one of the
+//! [`RECENT_WITNESSES`] sets found last, or else the first set in the placement module's order is
+//! admitted by the motion and all the constraints; a relocation starts a new segment. Edges are pushed with an optimistic cost and checked only when popped.
 //!
 //! The A* cost is motion cost + relocation cost, with the admissible heuristic of the lattice, so
 //! the first goal popped has the least such cost over all plans (a plan's fingers satisfy its
@@ -72,7 +72,9 @@ pub const WEIGHTED_AFTER: usize = 1_000;
 /// times the optimum (weighted A* with a consistent heuristic).
 pub const WEIGHT: f64 = 3.0;
 
-/// Recent witnesses a motion's check tries before enumerating finger sets.
+/// Recent witnesses a motion's check tries (after the parent's) before enumerating finger sets.
+/// Measured over 97 tasks (the regression set and a fresh user's): 2 solve 12% fewer LPs than
+/// none, 4 no fewer than 2; the plans written are the same (the assignment picks the fingers).
 pub const RECENT_WITNESSES: usize = 2;
 
 /// Finger sets per segment offered to the assignment.
