@@ -532,14 +532,21 @@ fn modes_are_rechosen_only_where_the_assigned_do_not_execute() {
     let mut off = on.clone();
     off.executable_modes = false;
     let expansion = on.expand(None).unwrap();
-    // The script's mode engine pruned the vector that executes: the choice completes it.
-    let d = compare(
-        "plate_turn_push",
-        &analyse(&off, &expansion).unwrap(),
-        &analyse(&on, &expansion).unwrap(),
+    // The script's mode engine pruned the vector that executes: the choice completes it, and
+    // the completion's LPs are counted.
+    let (p_off, p_on) = (
+        analyse(&off, &expansion).unwrap(),
+        analyse(&on, &expansion).unwrap(),
     );
+    let d = compare("plate_turn_push", &p_off, &p_on);
     assert_eq!(changed, 2, "tasks whose modes the choice changed");
     assert_eq!(d, 1, "script steps the choice changed");
+    assert!(
+        p_on.summary.lp_solves > p_off.summary.lp_solves,
+        "{} vs {} LPs",
+        p_on.summary.lp_solves,
+        p_off.summary.lp_solves
+    );
 }
 
 /// A tumble's first instant stands on its face: the model takes every hull vertex on the table as a

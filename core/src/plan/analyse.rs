@@ -39,6 +39,9 @@ pub fn analyse(script: &Script, expansion: &Expansion) -> Result<Plan> {
     let results = results.into_iter().collect::<Result<Vec<_>>>()?;
     let best_of = |d: &Determination| d.best().and_then(Combination::choice);
     let assigned: Vec<Option<ModeChoice>> = results.iter().map(|(_, d)| best_of(d)).collect();
+    // LPs the choice of modes spends completing pruned determinations.
+    let completion = std::cell::Cell::new(0usize);
+    let completion = &completion;
     let mut options = Vec::with_capacity(items.len());
     let mut lp_solves = 0;
     let mut all_ok = true;
@@ -53,6 +56,7 @@ pub fn analyse(script: &Script, expansion: &Expansion) -> Result<Plan> {
             Some(b) if admits(b) => Admissible::Lazy(Box::new(move || {
                 let analyzer = Analyzer::new(scene.to_scene()?);
                 let all = analyzer.complete(d.clone(), &DetermineOptions::default())?;
+                completion.set(completion.get() + all.lp_solves - d.lp_solves);
                 Ok(all
                     .combinations
                     .iter()
@@ -83,6 +87,7 @@ pub fn analyse(script: &Script, expansion: &Expansion) -> Result<Plan> {
         &script.limits,
         script.executable_modes,
     )?;
+    lp_solves += completion.get();
     let mut steps = StepList::new();
     for (o, chosen) in options.into_iter().zip(chosen) {
         steps.push(o.step, chosen);
