@@ -204,6 +204,17 @@ def prism(radius, length, sides):
     return verts, tris
 
 
+def cone(radius, height, sides):
+    """A right circular cone as a pyramid over a regular polygon: base at z = 0, apex on +z."""
+    n = sides
+    verts = [(radius * math.cos(2 * math.pi * (k + 0.5) / n),
+              radius * math.sin(2 * math.pi * (k + 0.5) / n), 0.0) for k in range(n)]
+    verts.append((0.0, 0.0, height))
+    tris = [(k, (k + 1) % n, n) for k in range(n)]
+    tris += [(0, k + 1, k) for k in range(1, n - 1)]   # base, seen from below
+    return verts, tris
+
+
 def box(sx, sy, sz):
     verts = [((i - 0.5) * sx, (j - 0.5) * sy, (k - 0.5) * sz)
              for i in (0, 1) for j in (0, 1) for k in (0, 1)]
@@ -402,6 +413,10 @@ def main():
     write_obj("cylinder_2000.obj",
               "A finely tessellated cylinder: a 2000-sided prism, radius 0.05 m, length 0.1 m, axis\n"
               "along z; centred on its centre of mass.", v, t)
+    v, t = cone(0.05, 0.15, 200)
+    write_obj("cone_200.obj",
+              "A finely tessellated cone: a 200-sided pyramid, base radius 0.05 m, height 0.15 m, axis\n"
+              "along z; centred on its centre of mass.", *recentre_pair(v, t))
     with open(os.path.join(HERE, "cylinder.urdf"), "w") as f:
         f.write(cylinder_urdf(0.05, 0.2, 0.5))
     print("wrote cylinder.urdf")

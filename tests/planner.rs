@@ -368,6 +368,7 @@ fn the_cost_to_go_bound_is_consistent_on_every_motion() {
         task("cylinder16_roll_four_faces", |_| {}),
         task("cube_flip_yaw_far", |_| {}),
         task("cylinder2000_roll_quarter", |_| {}),
+        task("cone200_roll", |_| {}),
     ];
     for t in &tasks {
         let lattice = Lattice::new(t);
@@ -557,4 +558,45 @@ fn a_fine_cylinder_rolls_in_steps_not_facet_by_facet() {
             .check_fingers(obj, std::slice::from_ref(&finger))
             .is_ok()
     );
+}
+
+/// A 200-sided cone rolls about its apex: its slant edges are not parallel but all pass through the
+/// apex, and the plan is one roll (no facet tumbled alone) that verifies and reaches the goal face.
+#[test]
+fn a_fine_cone_rolls_about_its_apex() {
+    use graspless::plan::MotionParams;
+    let t = task("cone200_roll", |_| {});
+    let (p, _) = plan(&t, &mut |_| {}).unwrap();
+    assert_eq!(p.status, PlanStatus::Found, "{:?}", p.summary.no_plan);
+    assert!(graspless::verify::verify_with_task(&p, &t).is_empty());
+    let motions: Vec<&MotionParams> = p
+        .steps
+        .iter()
+        .filter(|s| s.motion.instant == 0)
+        .map(|s| &s.motion.params)
+        .collect();
+    assert!(
+        motions
+            .iter()
+            .all(|m| matches!(m, MotionParams::Roll { .. } | MotionParams::Rest)),
+        "{:?}",
+        motions.iter().map(|m| m.name()).collect::<Vec<_>>()
+    );
+    let apex = t
+        .object
+        .hull
+        .vertices
+        .iter()
+        .fold(None::<nalgebra::Vector3<f64>>, |a, v| {
+            Some(a.map_or(*v, |a| if v.z > a.z { *v } else { a }))
+        });
+    for m in motions {
+        if let MotionParams::Roll { edges, .. } = m {
+            assert!(edges.len() >= 3);
+            for e in edges {
+                let ends = [t.object.hull.vertices[e[0]], t.object.hull.vertices[e[1]]];
+                assert!(ends.iter().any(|v| (v - apex.unwrap()).norm() < 1e-9));
+            }
+        }
+    }
 }

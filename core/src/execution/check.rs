@@ -142,8 +142,10 @@ pub fn check_step(
             (ContactKind::Table, k - fingers)
         };
         let name = format!("{} contact {index}", kind.name());
-        // Forces below 1e-9 of the force scale are the solver's noise.
-        let used = if f.tangential.norm() <= noise {
+        // Forces below 1e-9 of the force scale are the solver's noise; a contact without normal
+        // force holds no tangential force beyond the solver's tolerance (1e-6 of the scale).
+        let t = f.tangential.norm();
+        let used = if t <= noise || (f.normal <= noise && t <= 1e3 * noise) {
             0.0
         } else {
             f.friction_use(c.friction).min(MAX_USE)

@@ -503,9 +503,9 @@ impl<'a> Lattice<'a> {
     }
 
     /// The roll along the cheapest tumble route from `s`'s face to the goal face, as far as the
-    /// route keeps to one ring of fine facets: at least [`ROLL_MIN_TUMBLES`] consecutive tumbles
-    /// about parallel edges, each by at most half the sampling step (a quarter turn divided by
-    /// `tumble_substeps`), as on a finely tessellated cylinder's side. One motion analysed at that
+    /// route keeps to one [`Ring`] of fine facets (each tumble by at most half the sampling step,
+    /// a quarter turn divided by `tumble_substeps`), as on a finely tessellated cylinder's or
+    /// cone's side. One motion analysed at that
     /// step instead of each facet's tumble at its own sub-steps; the same composition of lattice
     /// tumbles, so the heuristic stays consistent. `None` where the route starts otherwise.
     fn route_roll(&self, s: &ObjectState) -> Option<Motion> {
@@ -515,17 +515,17 @@ impl<'a> Lattice<'a> {
         }
         let hull = &task.object.hull;
         let route = self.faces.route(s.face, &self.routes_to_goal);
-        let axis = self.edge_direction(*route.first()?);
-        let ring: Vec<usize> = route
+        let ring = Ring::of(self, *route.first()?, *route.get(1)?)?;
+        let edges: Vec<usize> = route
             .iter()
             .copied()
-            .take_while(|&e| self.on_fine_ring(e, &axis))
+            .take_while(|&e| ring.holds(self, e))
             .collect();
-        if ring.len() < ROLL_MIN_TUMBLES {
+        if edges.len() < ring.min_edges() {
             return None;
         }
-        let total: f64 = ring.iter().map(|&e| hull.edges[e].rolling_angle).sum();
-        Some(self.roll(ring, total))
+        let total: f64 = edges.iter().map(|&e| hull.edges[e].rolling_angle).sum();
+        Some(self.roll(edges, total))
     }
 
     /// The angle (rad) between a roll's analysed instants: a quarter turn divided by the task's
@@ -541,42 +541,56 @@ impl<'a> Lattice<'a> {
         (hull.vertices[v[1]] - hull.vertices[v[0]]).normalize()
     }
 
-    /// Whether hull edge `e` belongs to a fine ring about `axis`: parallel to it and rolling by
-    /// at most half a [`Lattice::roll_step`] (so that a step's roll crosses two facets or more).
-    fn on_fine_ring(&self, e: usize, axis: &nalgebra::Vector3<f64>) -> bool {
+    /// Whether hull edge `e` is fine: rolling by at most half a [`Lattice::roll_step`] (so that a
+    /// step's roll crosses two facets or more).
+    fn fine(&self, e: usize) -> bool {
         self.task.object.hull.edges[e].rolling_angle <= 0.5 * self.roll_step()
-            && self.edge_direction(e).cross(axis).norm() < 1e-6
+    }
+
+    /// The face across hull edge `e` from `face`.
+    fn across(&self, e: usize, face: usize) -> usize {
+        let f = self.task.object.hull.edges[e].faces;
+        if f[0] == face { f[1] } else { f[0] }
     }
 
     /// The lattice's roll out of `face` over fine edge `first` and on along its ring (each next
-    /// edge the one of the face reached that is parallel and fine), as long as the rolled angle
+    /// edge the face reached's only other fine edge, on the same [`Ring`]), as long as the rolled angle
     /// stays within a [`Lattice::roll_step`] and the ring goes on: the roll that replaces the facet's tumble, one
     /// step of a lattice that rolls a round side the way it tumbles a polygon. `None` when
     /// `first` is not on a fine ring.
     fn ring_roll(&self, face: usize, first: usize) -> Option<Motion> {
         let hull = &self.task.object.hull;
-        let axis = self.edge_direction(first);
-        if !self.on_fine_ring(first, &axis) {
+        if !self.fine(first) {
             return None;
         }
+        let next = |at: usize, e: usize| -> Option<usize> {
+            let mut others = self.face_edges[at]
+                .iter()
+                .copied()
+                .filter(|&x| x != e && self.fine(x));
+            let x = others.next()?;
+            others.next().is_none().then_some(x)
+        };
+        let ring = Ring::of(self, first, next(self.across(first, face), first)?)?;
         let (mut edges, mut total, mut at, mut e) = (Vec::new(), 0.0, face, first);
         loop {
             edges.push(e);
             total += hull.edges[e].rolling_angle;
-            let f = hull.edges[e].faces;
-            at = if f[0] == at { f[1] } else { f[0] };
+            at = self.across(e, at);
             if at == face {
                 break;
             }
-            match self.face_edges[at]
-                .iter()
-                .find(|&&x| x != e && self.on_fine_ring(x, &axis))
-            {
-                Some(&x) if total + hull.edges[x].rolling_angle <= self.roll_step() + 1e-9 => e = x,
+            match next(at, e) {
+                Some(x)
+                    if ring.holds(self, x)
+                        && total + hull.edges[x].rolling_angle <= self.roll_step() + 1e-9 =>
+                {
+                    e = x
+                }
                 _ => break,
             }
         }
-        (edges.len() >= ROLL_MIN_TUMBLES).then(|| self.roll(edges, total))
+        (edges.len() >= ring.min_edges()).then(|| self.roll(edges, total))
     }
 
     /// The roll over `edges`, of total angle `total` (rad), analysed every [`Lattice::roll_step`].
@@ -589,6 +603,68 @@ impl<'a> Lattice<'a> {
     /// The placement of a lattice state.
     pub fn placement_of(&self, s: &ObjectState) -> Placement {
         self.placement(s)
+    }
+}
+
+/// The edges a roll crosses: a round side's fine edges all parallel (a cylinder: the roll turns
+/// about their direction) or all through one point (a cone, also truncated: the roll turns about
+/// its apex). Two edges of one face always meet, so a ring through a point needs a third edge to
+/// tell it from any two edges of an irregular solid.
+#[derive(Debug, Clone, Copy)]
+enum Ring {
+    /// Parallel to this unit direction (object frame).
+    Parallel(nalgebra::Vector3<f64>),
+    /// Through this point (object frame).
+    Apex(nalgebra::Vector3<f64>),
+}
+
+impl Ring {
+    /// The ring of fine edges `a` and `b`, if they are parallel or meet (within `1e-6` of the
+    /// object's radius).
+    fn of(lattice: &Lattice<'_>, a: usize, b: usize) -> Option<Ring> {
+        if !(lattice.fine(a) && lattice.fine(b)) {
+            return None;
+        }
+        let hull = &lattice.task.object.hull;
+        let (da, db) = (lattice.edge_direction(a), lattice.edge_direction(b));
+        if da.cross(&db).norm() < 1e-6 {
+            return Some(Ring::Parallel(da));
+        }
+        // The closest points of the two lines; they must coincide.
+        let (pa, pb) = (
+            hull.vertices[hull.edges[a].vertices[0]],
+            hull.vertices[hull.edges[b].vertices[0]],
+        );
+        let w = pa - pb;
+        let (c, d, e) = (da.dot(&db), da.dot(&w), db.dot(&w));
+        let den = 1.0 - c * c;
+        let (s, t) = ((c * e - d) / den, (e - c * d) / den);
+        let (qa, qb) = (pa + da * s, pb + db * t);
+        ((qa - qb).norm() <= 1e-6 * lattice.task.object.radius()).then_some(Ring::Apex(qa))
+    }
+
+    /// Whether fine edge `e` lies on the ring.
+    fn holds(&self, lattice: &Lattice<'_>, e: usize) -> bool {
+        if !lattice.fine(e) {
+            return false;
+        }
+        let d = lattice.edge_direction(e);
+        match self {
+            Ring::Parallel(axis) => d.cross(axis).norm() < 1e-6,
+            Ring::Apex(p) => {
+                let hull = &lattice.task.object.hull;
+                let q = hull.vertices[hull.edges[e].vertices[0]];
+                (q - p).cross(&d).norm() <= 1e-6 * lattice.task.object.radius()
+            }
+        }
+    }
+
+    /// Fewest edges a roll on this ring crosses.
+    fn min_edges(&self) -> usize {
+        match self {
+            Ring::Parallel(_) => ROLL_MIN_TUMBLES,
+            Ring::Apex(_) => ROLL_MIN_TUMBLES + 1,
+        }
     }
 }
 
