@@ -6,6 +6,7 @@ use super::cheapest::Cheapest;
 use super::face_graph::FaceGraph;
 use super::heuristic::Heuristic;
 use super::rejection::{Rejection, SearchStats};
+use super::rings::Rings;
 use super::task::Task;
 use crate::error::Result;
 use crate::states::{EdgeRef, Instant, Motion, Placement, face_rest_yaw};
@@ -27,9 +28,6 @@ pub struct ObjectState {
 /// Pivots per state in the skeleton (see [`Lattice::skeleton_successors`]): the best by cost plus
 /// cost to go.
 pub const WALK_PIVOTS: usize = 4;
-
-/// Fewest consecutive fine tumbles the lattice joins into one roll (see `Lattice::route_roll`).
-pub const ROLL_MIN_TUMBLES: usize = 2;
 
 /// The quantised key of an [`ObjectState`].
 pub type StateKey = (usize, i64, i64, i64);
@@ -81,8 +79,8 @@ pub struct Lattice<'a> {
     /// direct motions aim along; finger-independent, so every planner searches the same graph).
     routes_to_goal: Vec<f64>,
     heuristic: Heuristic,
-    /// The hull edges of each face.
-    face_edges: Vec<Vec<usize>>,
+    /// The rings of fine facets (round sides) and their rolls; also each face's hull edges.
+    rings: Rings<'a>,
 }
 
 impl<'a> Lattice<'a> {
@@ -90,14 +88,8 @@ impl<'a> Lattice<'a> {
     pub fn new(task: &'a Task) -> Lattice<'a> {
         let faces = FaceGraph::of(&task.object);
         let heuristic = Lattice::heuristic_over(task, &faces);
-        let mut face_edges = vec![Vec::new(); task.object.hull.faces.len()];
-        for (i, e) in task.object.hull.edges.iter().enumerate() {
-            for &f in &e.faces {
-                face_edges[f].push(i);
-            }
-        }
         Lattice {
-            face_edges,
+            rings: Rings::new(&task.object, task.substeps),
             task,
             // The geometric graph's routes (only used when tumbles are allowed).
             routes_to_goal: heuristic.face_angles().to_vec(),
@@ -302,11 +294,11 @@ impl<'a> Lattice<'a> {
                 motions.push((m, 0.0));
             }
         }
-        let face_edges = &self.face_edges[s.face];
+        let face_edges = self.rings.edges_of(s.face);
         if task.primitives.tumble {
             for &e in face_edges {
                 // On a ring of fine facets, a roll of one sampling step replaces the facet's tumble.
-                let m = self.ring_roll(s.face, e).unwrap_or(Motion::Tumble {
+                let m = self.rings.step_from(s.face, e).unwrap_or(Motion::Tumble {
                     edge: EdgeRef::Index(e),
                     substeps: task.substeps,
                 });
@@ -503,168 +495,20 @@ impl<'a> Lattice<'a> {
     }
 
     /// The roll along the cheapest tumble route from `s`'s face to the goal face, as far as the
-    /// route keeps to one [`Ring`] of fine facets (each tumble by at most half the sampling step,
-    /// a quarter turn divided by `tumble_substeps`), as on a finely tessellated cylinder's or
-    /// cone's side. One motion analysed at that
-    /// step instead of each facet's tumble at its own sub-steps; the same composition of lattice
-    /// tumbles, so the heuristic stays consistent. `None` where the route starts otherwise.
+    /// route keeps to a ring of fine facets (see [`Rings::along`]). `None` where the route starts
+    /// otherwise.
     fn route_roll(&self, s: &ObjectState) -> Option<Motion> {
         let task = self.task;
         if !task.primitives.tumble || s.face == task.goal.face {
             return None;
         }
-        let hull = &task.object.hull;
-        let route = self.faces.route(s.face, &self.routes_to_goal);
-        let ring = Ring::of(self, *route.first()?, *route.get(1)?)?;
-        let edges: Vec<usize> = route
-            .iter()
-            .copied()
-            .take_while(|&e| ring.holds(self, e))
-            .collect();
-        if edges.len() < ring.min_edges() {
-            return None;
-        }
-        let total: f64 = edges.iter().map(|&e| hull.edges[e].rolling_angle).sum();
-        Some(self.roll(edges, total))
-    }
-
-    /// The angle (rad) between a roll's analysed instants: a quarter turn divided by the task's
-    /// `tumble_substeps`, the spacing of a right-angled tumble's sub-steps.
-    fn roll_step(&self) -> f64 {
-        std::f64::consts::FRAC_PI_2 / self.task.substeps as f64
-    }
-
-    /// Unit direction of hull edge `e` (object frame).
-    fn edge_direction(&self, e: usize) -> nalgebra::Vector3<f64> {
-        let hull = &self.task.object.hull;
-        let v = hull.edges[e].vertices;
-        (hull.vertices[v[1]] - hull.vertices[v[0]]).normalize()
-    }
-
-    /// Whether hull edge `e` is fine: rolling by at most half a [`Lattice::roll_step`] (so that a
-    /// step's roll crosses two facets or more).
-    fn fine(&self, e: usize) -> bool {
-        self.task.object.hull.edges[e].rolling_angle <= 0.5 * self.roll_step()
-    }
-
-    /// The face across hull edge `e` from `face`.
-    fn across(&self, e: usize, face: usize) -> usize {
-        let f = self.task.object.hull.edges[e].faces;
-        if f[0] == face { f[1] } else { f[0] }
-    }
-
-    /// The lattice's roll out of `face` over fine edge `first` and on along its ring (each next
-    /// edge the face reached's only other fine edge, on the same [`Ring`]), as long as the rolled angle
-    /// stays within a [`Lattice::roll_step`] and the ring goes on: the roll that replaces the facet's tumble, one
-    /// step of a lattice that rolls a round side the way it tumbles a polygon. `None` when
-    /// `first` is not on a fine ring.
-    fn ring_roll(&self, face: usize, first: usize) -> Option<Motion> {
-        let hull = &self.task.object.hull;
-        if !self.fine(first) {
-            return None;
-        }
-        let next = |at: usize, e: usize| -> Option<usize> {
-            let mut others = self.face_edges[at]
-                .iter()
-                .copied()
-                .filter(|&x| x != e && self.fine(x));
-            let x = others.next()?;
-            others.next().is_none().then_some(x)
-        };
-        let ring = Ring::of(self, first, next(self.across(first, face), first)?)?;
-        let (mut edges, mut total, mut at, mut e) = (Vec::new(), 0.0, face, first);
-        loop {
-            edges.push(e);
-            total += hull.edges[e].rolling_angle;
-            at = self.across(e, at);
-            if at == face {
-                break;
-            }
-            match next(at, e) {
-                Some(x)
-                    if ring.holds(self, x)
-                        && total + hull.edges[x].rolling_angle <= self.roll_step() + 1e-9 =>
-                {
-                    e = x
-                }
-                _ => break,
-            }
-        }
-        (edges.len() >= ring.min_edges()).then(|| self.roll(edges, total))
-    }
-
-    /// The roll over `edges`, of total angle `total` (rad), analysed every [`Lattice::roll_step`].
-    fn roll(&self, edges: Vec<usize>, total: f64) -> Motion {
-        let substeps = ((total / self.roll_step() - 1e-9).ceil() as usize)
-            .clamp(1, crate::validate::MAX_SUBSTEPS);
-        Motion::Roll { edges, substeps }
+        self.rings
+            .along(&self.faces.route(s.face, &self.routes_to_goal))
     }
 
     /// The placement of a lattice state.
     pub fn placement_of(&self, s: &ObjectState) -> Placement {
         self.placement(s)
-    }
-}
-
-/// The edges a roll crosses: a round side's fine edges all parallel (a cylinder: the roll turns
-/// about their direction) or all through one point (a cone, also truncated: the roll turns about
-/// its apex). Two edges of one face always meet, so a ring through a point needs a third edge to
-/// tell it from any two edges of an irregular solid.
-#[derive(Debug, Clone, Copy)]
-enum Ring {
-    /// Parallel to this unit direction (object frame).
-    Parallel(nalgebra::Vector3<f64>),
-    /// Through this point (object frame).
-    Apex(nalgebra::Vector3<f64>),
-}
-
-impl Ring {
-    /// The ring of fine edges `a` and `b`, if they are parallel or meet (within `1e-6` of the
-    /// object's radius).
-    fn of(lattice: &Lattice<'_>, a: usize, b: usize) -> Option<Ring> {
-        if !(lattice.fine(a) && lattice.fine(b)) {
-            return None;
-        }
-        let hull = &lattice.task.object.hull;
-        let (da, db) = (lattice.edge_direction(a), lattice.edge_direction(b));
-        if da.cross(&db).norm() < 1e-6 {
-            return Some(Ring::Parallel(da));
-        }
-        // The closest points of the two lines; they must coincide.
-        let (pa, pb) = (
-            hull.vertices[hull.edges[a].vertices[0]],
-            hull.vertices[hull.edges[b].vertices[0]],
-        );
-        let w = pa - pb;
-        let (c, d, e) = (da.dot(&db), da.dot(&w), db.dot(&w));
-        let den = 1.0 - c * c;
-        let (s, t) = ((c * e - d) / den, (e - c * d) / den);
-        let (qa, qb) = (pa + da * s, pb + db * t);
-        ((qa - qb).norm() <= 1e-6 * lattice.task.object.radius()).then_some(Ring::Apex(qa))
-    }
-
-    /// Whether fine edge `e` lies on the ring.
-    fn holds(&self, lattice: &Lattice<'_>, e: usize) -> bool {
-        if !lattice.fine(e) {
-            return false;
-        }
-        let d = lattice.edge_direction(e);
-        match self {
-            Ring::Parallel(axis) => d.cross(axis).norm() < 1e-6,
-            Ring::Apex(p) => {
-                let hull = &lattice.task.object.hull;
-                let q = hull.vertices[hull.edges[e].vertices[0]];
-                (q - p).cross(&d).norm() <= 1e-6 * lattice.task.object.radius()
-            }
-        }
-    }
-
-    /// Fewest edges a roll on this ring crosses.
-    fn min_edges(&self) -> usize {
-        match self {
-            Ring::Parallel(_) => ROLL_MIN_TUMBLES,
-            Ring::Apex(_) => ROLL_MIN_TUMBLES + 1,
-        }
     }
 }
 

@@ -13,6 +13,7 @@ mod face_graph;
 mod heuristic;
 mod lattice;
 mod rejection;
+mod rings;
 mod search;
 mod stop;
 mod task;
