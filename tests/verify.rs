@@ -675,3 +675,88 @@ fn execution_records_are_checked_against_the_model() {
         "{p:?}"
     );
 }
+
+/// A finger moved onto a face that a roll lays on the table between two analysed instants (at no
+/// analysed instant is it on the table) is reported at the instant after the face touched.
+#[test]
+fn a_finger_on_a_face_a_roll_lays_down_is_reported() {
+    use graspless::plan::MotionParams;
+    use graspless::states::{Motion, Placement};
+    let t = common::plans_task("cylinder2000_roll_quarter", |_| {});
+    let text = std::fs::read_to_string(plans_dir().join("cylinder2000_roll_quarter.plan.json"));
+    let mut plan: Plan = serde_json::from_str(&text.unwrap()).unwrap();
+    assert!(verify_plan(&plan).is_empty());
+    let MotionParams::Roll {
+        edges, substeps, ..
+    } = plan.steps[0].motion.params.clone()
+    else {
+        panic!("the plan starts with a roll");
+    };
+    let hull = &t.object.hull;
+    let edges: Vec<usize> = edges
+        .iter()
+        .map(|e| hull.edge_with_vertices(e[0], e[1]).unwrap())
+        .collect();
+    let from = Placement::resting(&t.object, t.start.0, t.start.2, t.start.1);
+    let roll = Motion::Roll { edges, substeps }
+        .apply(&t.object, &from)
+        .unwrap();
+    let swept = &roll.instants[1].swept;
+    let face = swept[swept.len() / 2];
+    let support = &hull.faces[face].support;
+    let centre = support
+        .iter()
+        .map(|&v| hull.vertices[v])
+        .sum::<nalgebra::Vector3<f64>>()
+        / support.len() as f64;
+    for s in plan.steps.iter_mut().take(roll.instants.len()) {
+        s.fingers[1].point = centre.into();
+        s.fingers[1].normal = (-hull.faces[face].normal).into();
+    }
+    let p = verify_plan(&plan);
+    assert!(
+        p.iter().any(|m| m.contains(&format!(
+            "sits on face {face}, which the roll lays on the table"
+        ))),
+        "{p:#?}"
+    );
+}
+
+/// `verify --task` refuses a roll analysed more coarsely than the task's tumble_substeps allow
+/// (a roll of 29.5 degrees in one sub-step), and a tumble at fewer sub-steps than the task's.
+#[test]
+fn sub_steps_coarser_than_the_task_are_reported() {
+    use graspless::plan::MotionParams;
+    for name in ["cylinder2000_roll_quarter", "tumble_then_slide"] {
+        let t = common::plans_task(name, |_| {});
+        let text = std::fs::read_to_string(plans_dir().join(format!("{name}.plan.json")));
+        let mut plan: Plan = serde_json::from_str(&text.unwrap()).unwrap();
+        assert!(verify_with_task(&plan, &t).is_empty(), "{name}");
+        // The first motion analysed at more than one sub-step.
+        let motion = plan
+            .steps
+            .iter()
+            .find(|s| match s.motion.params {
+                MotionParams::Roll { substeps, .. } | MotionParams::Tumble { substeps, .. } => {
+                    substeps > 1
+                }
+                _ => false,
+            })
+            .unwrap()
+            .motion
+            .index;
+        for s in plan.steps.iter_mut().filter(|s| s.motion.index == motion) {
+            match &mut s.motion.params {
+                MotionParams::Roll { substeps, .. } | MotionParams::Tumble { substeps, .. } => {
+                    *substeps = 1
+                }
+                other => panic!("{name} starts with a {}", other.name()),
+            }
+        }
+        let p = verify_with_task(&plan, &t);
+        assert!(
+            p.iter().any(|m| m.contains("analysed at 1 sub-steps")),
+            "{name}: {p:#?}"
+        );
+    }
+}

@@ -11,7 +11,7 @@ use super::Outcome;
 use super::terminal::{self, say};
 use graspless::io::{refuse_overwrite, require_extension, write_atomic};
 use graspless::plan::PlanStatus;
-use graspless::planner::{StopReason, Task, plan, to_dot};
+use graspless::planner::{Budget, StopReason, Task, plan, to_dot};
 use graspless::verify::{load_plan, task_verification, verification};
 
 #[derive(Debug, Args)]
@@ -253,10 +253,25 @@ fn plan_one(task_path: &std::path::Path, args: &PlanArgs) -> Result<Outcome> {
         Ok(Outcome::Success)
     } else {
         match &result.stop {
-            Some(s @ StopReason::Budget(_)) => say!(
-                "no plan for {}: {s}; a larger limit may find one",
-                terminal::shown(&task.name)
-            ),
+            Some(s @ StopReason::Budget(b)) => {
+                // Advice to raise a limit only where it can be raised.
+                use graspless::planner::{MAX_EXPANSIONS, MAX_SET_CHECKS, MAX_TIME_LIMIT};
+                let raisable = match b {
+                    Budget::Expansions(n) => *n < MAX_EXPANSIONS,
+                    Budget::SetChecks => task.max_set_checks < MAX_SET_CHECKS,
+                    Budget::Time(t) => *t < MAX_TIME_LIMIT,
+                    Budget::Motions(_) => false,
+                };
+                say!(
+                    "no plan for {}: {s}; {}",
+                    terminal::shown(&task.name),
+                    if raisable {
+                        "a larger limit may find one"
+                    } else {
+                        "that limit is at its largest allowed value"
+                    }
+                )
+            }
             Some(s) => say!("no plan for {}: {s}", terminal::shown(&task.name)),
             None => say!("no plan for {}", terminal::shown(&task.name)),
         }

@@ -227,15 +227,24 @@ fn write_summary(out: &mut dyn Write, plan: &Plan) -> std::io::Result<()> {
             "  execution model: {executing} of {} steps execute{}",
             records.len(),
             if executing == records.len() {
-                ""
+                String::new()
+            } else if let Some(k) = plan.summary.modes_choice_stopped_at {
+                format!(
+                    "; the time limit (planner.time_limit_s) stopped re-choosing modes at step \
+                     {k}, later steps keep their assigned ones (`graspless execute PLAN` says why \
+                     they do not execute)"
+                )
             } else if plan.status == PlanStatus::Found && plan.analysis.executable_modes {
                 "; re-choosing their modes does not mend the others (`graspless execute PLAN` says \
                  why)"
+                    .to_string()
             } else if plan.status == PlanStatus::Found {
                 "; modes not chosen to execute (`executable_modes = false`); `graspless execute \
                  PLAN` says why the others do not"
+                    .to_string()
             } else {
                 "; each step's `execution.problems` in the plan file say why the others do not"
+                    .to_string()
             }
         )?;
     }

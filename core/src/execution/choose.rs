@@ -71,15 +71,22 @@ pub fn choose_modes(
     stiffness: &Stiffness,
     limits: &Limits,
     enabled: bool,
-) -> Result<Vec<Chosen>> {
+    deadline: Option<std::time::Instant>,
+) -> Result<(Vec<Chosen>, Option<usize>)> {
     // The plan file's vertices: the model that `verify` re-runs on the file sees the same ones.
     let vertices = PlanObject::from(object).vertices;
     let mut model = Executor::new(&vertices, stiffness, limits);
     let mut out: Vec<Chosen> = Vec::with_capacity(steps.len());
+    let mut stopped = None;
     for (k, s) in steps.iter().enumerate() {
         let mut trial = model.clone();
         let record = trial.step(&s.step)?;
-        let keep = !enabled || s.assigned.is_none() || record.executes != Some(false);
+        let mut keep = !enabled || s.assigned.is_none() || record.executes != Some(false);
+        if !keep && deadline.is_some_and(|d| std::time::Instant::now() >= d) {
+            // Past the deadline: no more trials; the step keeps its assigned vector.
+            stopped.get_or_insert(k);
+            keep = true;
+        }
         let better = if keep {
             None
         } else {
@@ -126,7 +133,7 @@ pub fn choose_modes(
             }
         }
     }
-    Ok(out)
+    Ok((out, stopped))
 }
 
 /// The first admissible vector other than the assigned one, in the order of the module's rule,

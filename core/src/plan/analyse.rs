@@ -80,12 +80,13 @@ pub fn analyse(script: &Script, expansion: &Expansion) -> Result<Plan> {
             admissible,
         });
     }
-    let chosen = choose_modes(
+    let (chosen, _) = choose_modes(
         &options,
         &script.object,
         &script.stiffness,
         &script.limits,
         script.executable_modes,
+        None,
     )?;
     lp_solves += completion.get();
     let mut steps = StepList::new();

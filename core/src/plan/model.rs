@@ -274,6 +274,10 @@ pub struct Summary {
     /// Planner only, `no_plan` plans: why.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub no_plan: Option<NoPlanRecord>,
+    /// Planner only: the step at which the time limit stopped the choice of modes to execute
+    /// (from there on, steps that do not execute keep their assigned vectors untried).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub modes_choice_stopped_at: Option<usize>,
 }
 
 /// A plan file.
@@ -459,6 +463,7 @@ impl StepList {
                 seconds: 0.0,
                 cost_lower_bound: None,
                 no_plan: None,
+                modes_choice_stopped_at: None,
             },
             steps,
         }

@@ -18,12 +18,14 @@ use crate::states::FingerPlacement;
 /// The plan of a planned path, with each step's execution record (`no_plan` with no steps when
 /// there is none). With `task.executable_modes`, a step whose assigned mode vector does not
 /// execute in the model gets an admissible one that does, where there is one (see
-/// [`choose_modes`]); the cost counts the switches of the vectors written.
+/// [`choose_modes`]), until `deadline` (the task's time limit) has passed; the cost counts the
+/// switches of the vectors written.
 pub fn plan_of(
     task: &Task,
     path: Option<&PlannedPath>,
     expanded: usize,
     lp_solves: usize,
+    deadline: Option<std::time::Instant>,
 ) -> crate::error::Result<Plan> {
     let motions: &[PlannedMotion] = path.map_or(&[], |p| &p.motions);
     let mut options = Vec::new();
@@ -69,12 +71,13 @@ pub fn plan_of(
         .windows(2)
         .map(|w| mode_switches_between(w[0].step.modes.as_deref(), w[1].step.modes.as_deref()))
         .sum();
-    let chosen = choose_modes(
+    let (chosen, stopped) = choose_modes(
         &options,
         &task.object,
         &task.stiffness,
         &task.limits,
         task.executable_modes,
+        deadline,
     )?;
     let mut steps = StepList::new();
     for (o, chosen) in options.into_iter().zip(chosen) {
@@ -88,7 +91,7 @@ pub fn plan_of(
         ),
         None => (PlanStatus::NoPlan, 0.0),
     };
-    Ok(steps.into_plan(
+    let mut plan = steps.into_plan(
         &task.name,
         status,
         &task.object,
@@ -109,7 +112,9 @@ pub fn plan_of(
             expanded,
             lp_solves,
         },
-    ))
+    );
+    plan.summary.modes_choice_stopped_at = stopped;
+    Ok(plan)
 }
 
 /// The plan of a search result, with its cost lower bound.
@@ -119,6 +124,7 @@ pub fn build_plan(task: &Task, result: &SearchResult) -> crate::error::Result<Pl
         result.found.as_ref().map(|f| &f.path),
         result.stats.expanded,
         result.stats.lp_solves,
+        result.deadline,
     )?;
     if result.found.is_some() {
         plan.summary.cost_lower_bound = result.lower_bound.map(crate::numeric::tidy);

@@ -32,7 +32,7 @@ pub use search::{
     ASSIGN_SETS, Found, MAX_EDGES, Node, Search, SearchResult, WEIGHT, WEIGHTED_AFTER,
 };
 pub use stop::{Budget, StopKind, StopReason};
-pub use task::{Goal, Primitives, Task};
+pub use task::{Goal, MAX_EXPANSIONS, MAX_SET_CHECKS, MAX_TIME_LIMIT, Primitives, Task};
 
 /// Plan a task: returns the plan (status `no_plan` when the search gave up; a found plan with each
 /// step's execution record) and the search result.

@@ -61,9 +61,10 @@ impl<'a> Rings<'a> {
     }
 
     /// Whether hull edge `e` is fine: rolling by at most half a step (so that a step's roll
-    /// crosses two facets or more).
+    /// crosses two facets or more), to 1e-6 of it (a 48-sided prism's 7.5-degree facets measure
+    /// 7.4999994 to 7.5000006 degrees).
     fn fine(&self, e: usize) -> bool {
-        self.object.hull.edges[e].rolling_angle <= 0.5 * self.step
+        self.object.hull.edges[e].rolling_angle <= 0.5 * self.step * (1.0 + 1e-6)
     }
 
     /// The face across hull edge `e` from `face`.
@@ -144,7 +145,7 @@ impl<'a> Rings<'a> {
             match self.next(at, e) {
                 Some(x)
                     if self.holds(&ring, x)
-                        && total + hull.edges[x].rolling_angle <= self.step + 1e-9 =>
+                        && total + hull.edges[x].rolling_angle <= self.step * (1.0 + 1e-6) =>
                 {
                     e = x
                 }
@@ -176,7 +177,7 @@ impl<'a> Rings<'a> {
     /// The roll over `edges`, of total angle `total` (rad), analysed at most a step apart.
     fn roll(&self, edges: Vec<usize>, total: f64) -> Motion {
         let substeps =
-            ((total / self.step - 1e-9).ceil() as usize).clamp(1, crate::validate::MAX_SUBSTEPS);
+            ((total / self.step - 1e-6).ceil() as usize).clamp(1, crate::validate::MAX_SUBSTEPS);
         Motion::Roll { edges, substeps }
     }
 }

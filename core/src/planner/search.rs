@@ -170,6 +170,9 @@ pub struct SearchResult {
     pub closest: Option<ClosestRecord>,
     /// What blocked the search, when there is no plan.
     pub diagnosis: Option<Diagnosis>,
+    /// The task's deadline (its time limit from the search's start), which writing the plan
+    /// honours too.
+    pub deadline: Option<std::time::Instant>,
 }
 
 /// A plan the search found.
@@ -240,6 +243,7 @@ pub struct Search<'a> {
     lattice: Lattice<'a>,
     placer: Placer<'a>,
     heuristic: bool,
+    deadline: Option<std::time::Instant>,
     /// The witnesses most recently found, newest first (see [`RECENT_WITNESSES`]).
     recent: std::collections::VecDeque<FingerSet>,
 }
@@ -269,6 +273,7 @@ impl<'a> Search<'a> {
             lattice: Lattice::new(task),
             placer,
             heuristic: true,
+            deadline,
             recent: std::collections::VecDeque::new(),
         }
     }
@@ -1007,6 +1012,7 @@ impl<'a> Search<'a> {
             stop,
             closest,
             diagnosis,
+            deadline: self.deadline,
         }
     }
 }

@@ -132,6 +132,7 @@ pub(super) fn check_motions(plan: &Plan, object: &RigidObject, p: &mut Problems)
         }
         for (k, inst) in outcome.instants.iter().enumerate() {
             compare_instant(i + k, &steps[i + k], inst, p);
+            check_swept(i + k, &steps[i + k], inst, object, p);
         }
         if let MotionParams::Relocate { from, to } = &rec.params {
             let points = |s: &Step| s.fingers.iter().map(|f| f.point).collect::<Vec<_>>();
@@ -257,6 +258,32 @@ fn record_mismatch(
             ))
         }
         _ => None,
+    }
+}
+
+/// No finger on a face that a roll laid on the table since its previous instant (the instant's
+/// `swept` faces): a finger counts as on a face when its point snaps to it and its normal is the
+/// face's inward normal.
+fn check_swept(i: usize, s: &Step, inst: &Instant, object: &RigidObject, p: &mut Problems) {
+    if inst.swept.is_empty() {
+        return;
+    }
+    for (k, f) in s.fingers.iter().enumerate() {
+        let point = nalgebra::Vector3::from(f.point);
+        let (placed, dist) = crate::states::FingerPlacement::snapped(object, &point);
+        let normal = nalgebra::Vector3::from(f.normal);
+        if inst.swept.contains(&placed.face)
+            && dist <= GEOMETRY_TOLERANCE * object.radius().max(1.0)
+            && (normal - placed.normal).norm() <= 1e-6
+        {
+            p.step(
+                i,
+                format!(
+                    "fingers[{k}] sits on face {}, which the roll lays on the table before this instant",
+                    placed.face
+                ),
+            );
+        }
     }
 }
 

@@ -5,7 +5,7 @@ use nalgebra::Vector3;
 use super::compare::*;
 use super::{Problem, Problems, Verification, verification};
 use crate::numeric::readable;
-use crate::plan::{Plan, Step};
+use crate::plan::{MotionParams, Plan, Step};
 use crate::planner::{Task, wrap};
 use crate::states::face_rest_yaw;
 
@@ -116,6 +116,36 @@ fn check_task(plan: &Plan, task: &Task, p: &mut Problems) {
             p.plan(format!(
                 "analysis.stiffness.{name} is {got} N/m, the task says {want}"
             ));
+        }
+    }
+    // The planner analyses every tumble and pivot tilt at the task's sub-steps and every roll at
+    // most a quarter turn / tumble_substeps apart.
+    let step = std::f64::consts::FRAC_PI_2 / task.substeps as f64;
+    for s in plan.steps.iter().filter(|s| s.motion.instant == 0) {
+        let (what, substeps, needed) = match &s.motion.params {
+            MotionParams::Tumble { substeps, .. } | MotionParams::Pivot { substeps, .. } => {
+                (s.motion.params.name(), *substeps, task.substeps)
+            }
+            MotionParams::Roll {
+                total_deg,
+                substeps,
+                ..
+            } => (
+                "roll",
+                *substeps,
+                ((total_deg.to_radians() / step - 1e-6).ceil() as usize).max(1),
+            ),
+            _ => continue,
+        };
+        if substeps < needed {
+            p.step(
+                s.index,
+                format!(
+                    "motion {}: a {what} analysed at {substeps} sub-steps, the task's \
+                     tumble_substeps = {} needs {needed}",
+                    s.motion.index, task.substeps
+                ),
+            );
         }
     }
     if a.executable_modes != task.executable_modes {
