@@ -242,8 +242,8 @@ pub fn tumble(
     ))
 }
 
-/// One tumble of a roll: the pose it starts from, its axis and angle, the faces it leaves and
-/// reaches.
+/// One tumble of a roll: the pose it starts from, its axis (through `pivot_point`), its edge and
+/// angle, and the face it leaves.
 struct Leg {
     pose: Isometry3<f64>,
     pivot_point: Vector3<f64>,
