@@ -203,6 +203,16 @@ impl ConvexObject {
         self.edges.iter().position(|e| e.faces == key)
     }
 
+    /// The total rolling angle (rad) of `edges` (a roll over them; indices past the hull's count
+    /// nothing).
+    pub fn rolled_angle(&self, edges: &[usize]) -> f64 {
+        edges
+            .iter()
+            .filter_map(|&e| self.edges.get(e))
+            .map(|e| e.rolling_angle)
+            .sum()
+    }
+
     /// The edge with endpoints `a` and `b` (either order).
     pub fn edge_with_vertices(&self, a: usize, b: usize) -> Option<usize> {
         let key = [a.min(b), a.max(b)];

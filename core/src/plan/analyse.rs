@@ -61,7 +61,7 @@ pub fn analyse(script: &Script, expansion: &Expansion) -> Result<Plan> {
                     .combinations
                     .iter()
                     .filter_map(Combination::choice)
-                    .filter(|c| meets_stability(c.stability, script.min_stability))
+                    .filter(|c| admits(c))
                     .collect())
             })),
             _ => Admissible::Known(Vec::new()),

@@ -140,20 +140,14 @@ impl MotionParams {
                     substeps: *substeps,
                 }
             }
-            Motion::Roll { edges, substeps } => {
-                let total: f64 = edges
+            Motion::Roll { edges, substeps } => MotionParams::Roll {
+                edges: edges
                     .iter()
-                    .map(|&e| object.hull.edges[e].rolling_angle)
-                    .sum();
-                MotionParams::Roll {
-                    edges: edges
-                        .iter()
-                        .map(|&e| object.hull.edges[e].vertices)
-                        .collect(),
-                    total_deg: clean(total.to_degrees()),
-                    substeps: *substeps,
-                }
-            }
+                    .map(|&e| object.hull.edges[e].vertices)
+                    .collect(),
+                total_deg: clean(object.hull.rolled_angle(edges).to_degrees()),
+                substeps: *substeps,
+            },
             Motion::Pivot {
                 about,
                 angle,

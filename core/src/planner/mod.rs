@@ -28,6 +28,7 @@ pub use face_graph::{FaceGraph, Tumble};
 pub use heuristic::Heuristic;
 pub use lattice::{KEY_RESOLUTION, Lattice, MotionEdge, ObjectState, wrap};
 pub use rejection::{Rejection, SearchStats};
+pub use rings::{roll_step, roll_substeps};
 pub use search::{
     ASSIGN_SETS, Found, MAX_EDGES, Node, Search, SearchResult, WEIGHT, WEIGHTED_AFTER,
 };

@@ -25,8 +25,7 @@ pub const ROLL_MIN_TUMBLES: usize = 2;
 /// The rings of one object's hull, for rolls analysed every `step`.
 pub struct Rings<'a> {
     object: &'a RigidObject,
-    /// The angle (rad) between a roll's analysed instants: a quarter turn divided by the task's
-    /// `tumble_substeps`, the spacing of a right-angled tumble's sub-steps.
+    /// The angle (rad) between a roll's analysed instants ([`roll_step`]).
     step: f64,
     /// The hull edges of each face.
     face_edges: Vec<Vec<usize>>,
@@ -43,7 +42,7 @@ impl<'a> Rings<'a> {
         }
         Rings {
             object,
-            step: std::f64::consts::FRAC_PI_2 / substeps as f64,
+            step: roll_step(substeps),
             face_edges,
         }
     }
@@ -167,19 +166,29 @@ impl<'a> Rings<'a> {
         if edges.len() < min_edges(&ring) {
             return None;
         }
-        let total: f64 = edges
-            .iter()
-            .map(|&e| self.object.hull.edges[e].rolling_angle)
-            .sum();
+        let total = self.object.hull.rolled_angle(&edges);
         Some(self.roll(edges, total))
     }
 
     /// The roll over `edges`, of total angle `total` (rad), analysed at most a step apart.
     fn roll(&self, edges: Vec<usize>, total: f64) -> Motion {
-        let substeps =
-            ((total / self.step - 1e-6).ceil() as usize).clamp(1, crate::validate::MAX_SUBSTEPS);
-        Motion::Roll { edges, substeps }
+        Motion::Roll {
+            edges,
+            substeps: roll_substeps(total, self.step),
+        }
     }
+}
+
+/// The angle (rad) between a roll's analysed instants for a task of `tumble_substeps`: a quarter
+/// turn divided by them, the spacing of a right-angled tumble's sub-steps.
+pub fn roll_step(tumble_substeps: usize) -> f64 {
+    std::f64::consts::FRAC_PI_2 / tumble_substeps as f64
+}
+
+/// The sub-steps that analyse a roll of `total` (rad) at most `step` (rad) apart (to 1e-6 of a
+/// step), 1 to [`MAX_SUBSTEPS`](crate::validate::MAX_SUBSTEPS).
+pub fn roll_substeps(total: f64, step: f64) -> usize {
+    ((total / step - 1e-6).ceil() as usize).clamp(1, crate::validate::MAX_SUBSTEPS)
 }
 
 /// Fewest edges a roll on `ring` crosses.

@@ -176,18 +176,11 @@ impl Motion {
                     .map_or(0.0, |i| object.hull.edges[i].rolling_angle);
                 format!("tumble about {} by {:.1} deg", edge(e), roll.to_degrees())
             }
-            Motion::Roll { edges, .. } => {
-                let total: f64 = edges
-                    .iter()
-                    .filter_map(|&e| object.hull.edges.get(e))
-                    .map(|e| e.rolling_angle)
-                    .sum();
-                format!(
-                    "roll over {} edges by {:.1} deg",
-                    edges.len(),
-                    total.to_degrees()
-                )
-            }
+            Motion::Roll { edges, .. } => format!(
+                "roll over {} edges by {:.1} deg",
+                edges.len(),
+                object.hull.rolled_angle(edges).to_degrees()
+            ),
             Motion::Pivot {
                 edge: e,
                 about,
@@ -230,14 +223,10 @@ impl Motion {
                     object.hull.edges[e].rolling_angle,
                 )
             }
-            Motion::Roll { edges, substeps } => {
-                let (instants, to) = roll(object, from, edges, *substeps)?;
-                let total = edges
-                    .iter()
-                    .map(|&e| object.hull.edges[e].rolling_angle)
-                    .sum();
-                done((instants, to), total)
-            }
+            Motion::Roll { edges, substeps } => done(
+                roll(object, from, edges, *substeps)?,
+                object.hull.rolled_angle(edges),
+            ),
             Motion::Pivot {
                 edge,
                 about,

@@ -226,10 +226,7 @@ fn record_mismatch(
     if let (MotionParams::Roll { total_deg, .. }, crate::states::Motion::Roll { edges, .. }) =
         (params, motion)
     {
-        let total: f64 = edges
-            .iter()
-            .map(|&e| object.hull.edges[e].rolling_angle)
-            .sum();
+        let total = object.hull.rolled_angle(edges);
         return ((total_deg.to_radians() - total).abs() > GEOMETRY_TOLERANCE * edges.len() as f64)
             .then(|| {
                 format!(

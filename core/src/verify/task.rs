@@ -120,7 +120,7 @@ fn check_task(plan: &Plan, task: &Task, p: &mut Problems) {
     }
     // The planner analyses every tumble and pivot tilt at the task's sub-steps and every roll at
     // most a quarter turn / tumble_substeps apart.
-    let step = std::f64::consts::FRAC_PI_2 / task.substeps as f64;
+    let step = crate::planner::roll_step(task.substeps);
     for s in plan.steps.iter().filter(|s| s.motion.instant == 0) {
         let (what, substeps, needed) = match &s.motion.params {
             MotionParams::Tumble { substeps, .. } | MotionParams::Pivot { substeps, .. } => {
@@ -133,7 +133,7 @@ fn check_task(plan: &Plan, task: &Task, p: &mut Problems) {
             } => (
                 "roll",
                 *substeps,
-                ((total_deg.to_radians() / step - 1e-6).ceil() as usize).max(1),
+                crate::planner::roll_substeps(total_deg.to_radians(), step),
             ),
             _ => continue,
         };
