@@ -506,7 +506,8 @@ fn modes_are_rechosen_only_where_the_assigned_do_not_execute() {
         "urdf_cylinder_lay_down",
         "tumble",
     ] {
-        let on = common::plans_task(name, |_| {});
+        // The choice alone: no re-search with other finger sets (see the test after this one).
+        let on = common::plans_task(name, |s| s.planner.execution_rounds = 0);
         let off = graspless::planner::Task {
             executable_modes: false,
             ..on.clone()
@@ -547,6 +548,64 @@ fn modes_are_rechosen_only_where_the_assigned_do_not_execute() {
         p_on.summary.lp_solves,
         p_off.summary.lp_solves
     );
+}
+
+/// Where steps still do not execute after the choice of modes, the planner searches again with
+/// those motions' finger sets refused (`planner.execution_rounds`, 4 by default): on tasks of
+/// `plans/` whose first plan has such steps, the plan kept has fewer of them (none on some), it
+/// verifies, it costs at least the first plan's search lower bound, which it states, and its
+/// summary counts the rounds; with `execution_rounds = 0` the plan is the first search's. A
+/// count above the supported maximum is refused naming the field.
+#[test]
+fn failing_motions_are_searched_again_with_other_finger_sets() {
+    let failing = |p: &graspless::plan::Plan| {
+        p.steps
+            .iter()
+            .filter(|s| s.execution.as_ref().unwrap().executes == Some(false))
+            .count()
+    };
+    let mut mended = 0;
+    for name in ["slide", "t_block_push_turn", "pivot_walk", "tall_box_pivot"] {
+        let first = common::plans_task(name, |s| s.planner.execution_rounds = 0);
+        let task = common::plans_task(name, |_| {});
+        assert_eq!(task.execution_rounds, 4);
+        let (p0, _) = graspless::planner::plan(&first, &mut |_| {}).unwrap();
+        let (p, _) = graspless::planner::plan(&task, &mut |_| {}).unwrap();
+        assert!(
+            failing(&p0) > 0,
+            "{name}: the first plan has steps that do not execute"
+        );
+        assert_eq!(p0.summary.execution_rounds, None);
+        assert!(
+            failing(&p) < failing(&p0),
+            "{name}: {} -> {}",
+            failing(&p0),
+            failing(&p)
+        );
+        assert!(
+            p.summary
+                .execution_rounds
+                .is_some_and(|r| (1..=4).contains(&r))
+        );
+        assert_eq!(p.summary.cost_lower_bound, p0.summary.cost_lower_bound);
+        let (c, lb) = (p.summary.cost.unwrap(), p.summary.cost_lower_bound.unwrap());
+        assert!(c >= lb - 1e-9, "{name}: {c} below {lb}");
+        assert!(p.summary.expanded > p0.summary.expanded);
+        let problems = graspless::verify::verify_plan(&p);
+        assert!(problems.is_empty(), "{name}: {problems:?}");
+        assert!(graspless::verify::verify_with_task(&p, &task).is_empty());
+        mended += usize::from(failing(&p) == 0);
+    }
+    assert!(mended >= 3, "{mended} plans with every step executing");
+    use graspless::io::{TaskSpec, parse, read_text};
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("plans");
+    let path = dir.join("slide.toml");
+    let mut spec: TaskSpec = parse(&path, &read_text(&path).unwrap()).unwrap();
+    spec.planner.execution_rounds = 17;
+    let e = graspless::planner::Task::from_spec(&spec, &dir)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("planner.execution_rounds"), "{e}");
 }
 
 /// A tumble's first instant stands on its face: the model takes every hull vertex on the table as a

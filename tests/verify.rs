@@ -596,7 +596,7 @@ fn execution_records_are_checked_against_the_model() {
     let text = std::fs::read_to_string(plans_dir().join("slide.plan.json")).unwrap();
     let base: Value = serde_json::from_str(&text).unwrap();
     assert!(problems(&base).is_empty(), "{:?}", problems(&base));
-    assert_eq!(base["steps"][0]["execution"]["executes"], json!(false));
+    let verdict = base["steps"][0]["execution"]["executes"].as_bool().unwrap();
     let mut noisy = base.clone();
     map_floats(&mut noisy, &|x| x * (1.0 + 1e-12));
     assert!(
@@ -609,10 +609,13 @@ fn execution_records_are_checked_against_the_model() {
         f(&mut v);
         problems(&v)
     };
-    let p = edited(&|v| v["steps"][0]["execution"]["executes"] = json!(true));
+    let p = edited(&|v| v["steps"][0]["execution"]["executes"] = json!(!verdict));
     assert_eq!(
         p,
-        ["step 0: execution record: executes is true, the model says false"]
+        [format!(
+            "step 0: execution record: executes is {}, the model says {verdict}",
+            !verdict
+        )]
     );
     let p = edited(&|v| {
         let f = &mut v["steps"][1]["execution"]["forces"][0]["normal"];

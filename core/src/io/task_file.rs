@@ -143,6 +143,15 @@ pub struct PlannerSection {
     /// execution model, an admissible one that does (on by default).
     #[serde(default = "crate::io::yes")]
     pub executable_modes: bool,
+    /// With `executable_modes`: searches run after the first while steps do not execute, each
+    /// refusing those motions' finger sets (0 turns the re-search off; at most
+    /// [`crate::planner::MAX_EXECUTION_ROUNDS`]).
+    #[serde(default = "default_execution_rounds")]
+    pub execution_rounds: usize,
+}
+
+fn default_execution_rounds() -> usize {
+    crate::planner::DEFAULT_EXECUTION_ROUNDS
 }
 
 impl Default for PlannerSection {
@@ -162,6 +171,7 @@ impl Default for PlannerSection {
             time_limit_s: default_time_limit(),
             cost_weights: Default::default(),
             executable_modes: true,
+            execution_rounds: default_execution_rounds(),
         }
     }
 }

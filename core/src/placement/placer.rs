@@ -82,6 +82,8 @@ struct MotionModel {
     cuts: Vec<Cut>,
     verdicts: HashMap<FingerSet, Option<Rc<Vec<Certificate>>>>,
     best: Option<BestSet>,
+    /// Sets refused for this motion whatever their verdict (see [`Placer::ban`]).
+    banned: Vec<FingerSet>,
 }
 
 /// Proposes and certifies finger sets for object-frame motions (see the module docs).
@@ -211,11 +213,26 @@ impl<'a> Placer<'a> {
             cuts: Vec::new(),
             verdicts: HashMap::new(),
             best: None,
+            banned: Vec::new(),
         });
         self.stats.motions += 1;
         let id = self.motions.len() - 1;
         self.index.insert(key, id);
         id
+    }
+
+    /// Refuse `set` for the motion with these instants from now on, whatever its verdict (the
+    /// planner bans a motion's set that does not execute; see `planner::plan`). Forgets the
+    /// witnesses found so far, since the banned set may be one. `false` when it was banned
+    /// already.
+    pub fn ban(&mut self, instants: &[Instant], set: &FingerSet) -> bool {
+        let m = self.motion(instants);
+        if self.motions[m].banned.contains(set) {
+            return false;
+        }
+        self.motions[m].banned.push(set.clone());
+        self.witnesses.clear();
+        true
     }
 
     /// Whether no candidate at all passes the finger rules of motion `m` with `fingers` fingers.
@@ -230,6 +247,9 @@ impl<'a> Placer<'a> {
 
     /// The per-instant certificates of an admitted set (after [`Placer::admits`] said yes).
     pub fn certificates(&self, m: MotionId, set: &FingerSet) -> Option<Rc<Vec<Certificate>>> {
+        if self.motions[m].banned.contains(set) {
+            return None;
+        }
         self.motions[m].verdicts.get(set).cloned().flatten()
     }
 
@@ -285,6 +305,9 @@ impl<'a> Placer<'a> {
     /// rules, the cuts, the all-position check and finally the mode engine (only a set the engine
     /// certifies is admitted). `false` without a verdict once a limit is reached.
     pub fn admits(&mut self, m: MotionId, set: &FingerSet) -> Result<bool> {
+        if self.motions[m].banned.contains(set) {
+            return Ok(false);
+        }
         if let Some(v) = self.motions[m].verdicts.get(set) {
             return Ok(v.is_some());
         }

@@ -278,6 +278,10 @@ pub struct Summary {
     /// (from there on, steps that do not execute keep their assigned vectors untried).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub modes_choice_stopped_at: Option<usize>,
+    /// Planner only: searches run after the first because steps did not execute (each with the
+    /// failing motions' finger sets refused); absent when there was none.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub execution_rounds: Option<usize>,
 }
 
 /// A plan file.
@@ -464,6 +468,7 @@ impl StepList {
                 cost_lower_bound: None,
                 no_plan: None,
                 modes_choice_stopped_at: None,
+                execution_rounds: None,
             },
             steps,
         }

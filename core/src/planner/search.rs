@@ -244,6 +244,8 @@ pub struct Search<'a> {
     placer: Placer<'a>,
     heuristic: bool,
     deadline: Option<std::time::Instant>,
+    /// Expansions a run may make (the task's `max_expansions` unless lowered).
+    max_expansions: usize,
     /// The witnesses most recently found, newest first (see [`RECENT_WITNESSES`]).
     recent: std::collections::VecDeque<FingerSet>,
 }
@@ -274,6 +276,7 @@ impl<'a> Search<'a> {
             placer,
             heuristic: true,
             deadline,
+            max_expansions: task.max_expansions,
             recent: std::collections::VecDeque::new(),
         }
     }
@@ -289,6 +292,17 @@ impl<'a> Search<'a> {
     pub fn without_heuristic(mut self) -> Search<'a> {
         self.heuristic = false;
         self
+    }
+
+    /// Let the next runs expand at most `n` states each (at most the task's `max_expansions`).
+    pub fn limit_expansions(&mut self, n: usize) {
+        self.max_expansions = n.min(self.task.max_expansions);
+    }
+
+    /// Refuse finger set `set` for the motion with these instants in the runs from now on (see
+    /// [`Placer::ban`]); `false` when it was refused already.
+    pub fn ban(&mut self, instants: &[Instant], set: &FingerSet) -> bool {
+        self.placer.ban(instants, set)
     }
 
     fn h(&self, s: &ObjectState) -> f64 {
@@ -854,12 +868,12 @@ impl<'a> Search<'a> {
             if !closed.admit((n.state.key(), false), &n.constraints, n.g) {
                 continue;
             }
-            if fr.stats.expanded >= self.task.max_expansions {
+            if fr.stats.expanded >= self.max_expansions {
                 if lattice_phase {
                     fr.open_bound = Some(entry.g + entry.h);
                 }
                 return Ok(Some(StopReason::Budget(Budget::Expansions(
-                    self.task.max_expansions,
+                    self.max_expansions,
                 ))));
             }
             if fr.tentatives.len() >= MAX_EDGES {

@@ -93,6 +93,9 @@ pub struct Task {
     /// Whether steps get, where the stability-optimal mode vector does not execute in the
     /// execution model, an admissible one that does (`planner.executable_modes`).
     pub executable_modes: bool,
+    /// Searches run after the first while steps do not execute (`planner.execution_rounds`; see
+    /// [`crate::planner::plan`]).
+    pub execution_rounds: usize,
     /// Expansion limit.
     pub max_expansions: usize,
     /// Limit on (motion, finger set) pairs decided by the placement module.
@@ -355,6 +358,18 @@ impl Task {
             stiffness: spec.execution.validated("execution.")?,
             limits: spec.execution_limits.validated("execution_limits.")?,
             executable_modes: p.executable_modes,
+            execution_rounds: if p.execution_rounds > super::MAX_EXECUTION_ROUNDS {
+                return Err(Error::invalid(
+                    "planner.execution_rounds",
+                    format!(
+                        "{} is above the supported {}",
+                        p.execution_rounds,
+                        super::MAX_EXECUTION_ROUNDS
+                    ),
+                ));
+            } else {
+                p.execution_rounds
+            },
             max_expansions: limit("planner.max_expansions", p.max_expansions, MAX_EXPANSIONS)?,
             max_set_checks: limit("planner.max_set_checks", p.max_set_checks, MAX_SET_CHECKS)?,
             time_limit: in_range(

@@ -1,0 +1,131 @@
+//! Plans whose steps execute: the search is re-run with the finger sets of the motions that do
+//! not execute refused.
+//!
+//! The search certifies that balancing forces exist at every instant; the execution model
+//! (`crate::execution`) says which split the stiffnesses select and whether the step executes.
+//! The choice of modes (`crate::execution::choose_modes`) can only change a step's mode vector.
+//! When steps still do not execute after it, the motions they belong to are *banned with their
+//! finger set* (by the motion's object-frame key, so the same motion elsewhere on the table or at
+//! another yaw is refused with that set too) and the search runs again on the same placer (every
+//! verdict found so far is kept, so a new round mostly costs expansions, not LPs). It then finds
+//! the cheapest plan that avoids the banned pairs: another finger set for the motion, a relocation,
+//! or another route. At most the task's `execution_rounds` ([`DEFAULT_ROUNDS`] unless set) rounds are run, and none once the task's time limit
+//! has passed; the plan kept is the one with the fewest steps that do not execute, then the lowest
+//! cost (the first found on a tie).
+//!
+//! What is stated with it: the plan's `cost_lower_bound` is the first round's (a bound of the
+//! optimum of the lattice without bans, which is what the guarantee speaks of), so
+//! `[cost_lower_bound, cost]` still contains that optimum; a plan from a later round costs more
+//! than the first round's by what executing needs. `summary.execution_rounds` records how many
+//! searches ran beyond the first.
+
+use super::build::build_plan;
+use super::search::{Search, SearchResult};
+use super::task::Task;
+use crate::error::Result;
+use crate::plan::Plan;
+
+/// Searches run after the first one to avoid steps that do not execute, unless the task says
+/// otherwise (`planner.execution_rounds`).
+pub const DEFAULT_ROUNDS: usize = 4;
+
+/// Most rounds a task may ask for.
+pub const MAX_ROUNDS: usize = 16;
+
+/// The rounds after the first together expand at most as many states as the first did, and at
+/// least this many (a deterministic budget: the same task gives the same plan on any machine).
+pub const MIN_ROUND_EXPANSIONS: usize = 200;
+
+/// Steps of `plan` that do not execute in the model.
+fn failing(plan: &Plan) -> usize {
+    plan.steps
+        .iter()
+        .filter(|s| {
+            s.execution
+                .as_ref()
+                .is_some_and(|e| e.executes == Some(false))
+        })
+        .count()
+}
+
+/// Ban, in `search`, each motion of `result`'s plan that has a step of `plan` that does not
+/// execute, with the finger set it was done with; the number of new bans.
+fn ban_failing(search: &mut Search<'_>, plan: &Plan, result: &SearchResult) -> usize {
+    let Some(found) = &result.found else {
+        return 0;
+    };
+    let mut motions: Vec<usize> = plan
+        .steps
+        .iter()
+        .filter(|s| {
+            s.execution
+                .as_ref()
+                .is_some_and(|e| e.executes == Some(false))
+        })
+        .map(|s| s.motion.index)
+        .collect();
+    motions.dedup();
+    motions
+        .into_iter()
+        .filter_map(|i| found.path.motions.get(i))
+        .filter(|m| search.ban(&m.instants, &m.fingers))
+        .count()
+}
+
+/// Search `task` and write its plan; with `task.executable_modes`, re-search with the failing
+/// motions' finger sets banned while steps do not execute (see the module docs). Returns the plan
+/// kept and its search result; the plan's counters (expansions, LPs) are those of every round.
+pub fn plan_rounds(task: &Task, progress: &mut dyn FnMut(usize)) -> Result<(Plan, SearchResult)> {
+    let mut search = Search::new(task);
+    let result = search.run(progress)?;
+    let plan = build_plan(task, &result)?;
+    let lower_bound = plan.summary.cost_lower_bound;
+    let mut expanded = result.stats.expanded;
+    let mut lp_solves = result.stats.lp_solves;
+    let mut best = (failing(&plan), plan, result);
+    // A later plan that was not better than the best: the next bans come from it.
+    let mut latest: Option<(Plan, SearchResult)> = None;
+    let mut rounds = 0;
+    let mut budget = expanded.max(MIN_ROUND_EXPANSIONS);
+    while task.executable_modes
+        && budget > 0
+        && rounds < task.execution_rounds
+        && best.0 > 0
+        && best
+            .2
+            .deadline
+            .is_none_or(|d| std::time::Instant::now() < d)
+    {
+        let (p, r) = latest.as_ref().map_or((&best.1, &best.2), |(p, r)| (p, r));
+        if ban_failing(&mut search, p, r) == 0 {
+            break;
+        }
+        rounds += 1;
+        search.limit_expansions(budget);
+        let result = search.run(progress)?;
+        expanded += result.stats.expanded;
+        budget = budget.saturating_sub(result.stats.expanded);
+        lp_solves = result.stats.lp_solves;
+        if result.found.is_none() {
+            break;
+        }
+        let plan = build_plan(task, &result)?;
+        let f = failing(&plan);
+        if f < best.0 || (f == best.0 && plan.summary.cost < best.1.summary.cost) {
+            best = (f, plan, result);
+            latest = None;
+        } else {
+            latest = Some((plan, result));
+        }
+    }
+    let (_, mut plan, mut result) = best;
+    plan.summary.lp_solves += lp_solves - result.stats.lp_solves;
+    result.stats.expanded = expanded;
+    result.stats.lp_solves = lp_solves;
+    plan.summary.expanded = expanded;
+    if plan.summary.cost_lower_bound.is_some() {
+        plan.summary.cost_lower_bound = lower_bound.or(plan.summary.cost_lower_bound);
+    }
+    plan.summary.execution_rounds = (rounds > 0).then_some(rounds);
+    Ok((plan, result))
+}
