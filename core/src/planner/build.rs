@@ -16,16 +16,18 @@ use crate::plan::{
 use crate::states::FingerPlacement;
 
 /// The plan of a planned path, with each step's execution record (`no_plan` with no steps when
-/// there is none). With `task.executable_modes`, a step whose assigned mode vector does not
-/// execute in the model gets an admissible one that does, where there is one (see
-/// [`choose_modes`]), until `deadline` (the task's time limit) has passed; the cost counts the
-/// switches of the vectors written.
+/// there is none). With `choose` (the planner passes `task.executable_modes`), a step whose
+/// assigned mode vector does not execute in the model gets an admissible one that does, where
+/// there is one (see [`choose_modes`]), until `deadline` (the task's time limit) has passed; the
+/// cost counts the switches of the vectors written. The plan's analysis records the task's
+/// `executable_modes` either way.
 pub fn plan_of(
     task: &Task,
     path: Option<&PlannedPath>,
     expanded: usize,
     lp_solves: usize,
     deadline: Option<std::time::Instant>,
+    choose: bool,
 ) -> crate::error::Result<Plan> {
     let motions: &[PlannedMotion] = path.map_or(&[], |p| &p.motions);
     let mut options = Vec::new();
@@ -76,7 +78,7 @@ pub fn plan_of(
         &task.object,
         &task.stiffness,
         &task.limits,
-        task.executable_modes,
+        choose,
         deadline,
     )?;
     let mut steps = StepList::new();
@@ -117,14 +119,25 @@ pub fn plan_of(
     Ok(plan)
 }
 
-/// The plan of a search result, with its cost lower bound.
+/// The plan of a search result, with its cost lower bound (the modes chosen to execute when the
+/// task says so).
 pub fn build_plan(task: &Task, result: &SearchResult) -> crate::error::Result<Plan> {
+    build_plan_choosing(task, result, task.executable_modes)
+}
+
+/// [`build_plan`] with the choice of modes to execute on or off.
+pub(crate) fn build_plan_choosing(
+    task: &Task,
+    result: &SearchResult,
+    choose: bool,
+) -> crate::error::Result<Plan> {
     let mut plan = plan_of(
         task,
         result.found.as_ref().map(|f| &f.path),
         result.stats.expanded,
         result.stats.lp_solves,
         result.deadline,
+        choose,
     )?;
     if result.found.is_some() {
         plan.summary.cost_lower_bound = result.lower_bound.map(crate::numeric::tidy);

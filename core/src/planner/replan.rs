@@ -4,22 +4,27 @@
 //! The search certifies that balancing forces exist at every instant; the execution model
 //! (`crate::execution`) says which split the stiffnesses select and whether the step executes.
 //! The choice of modes (`crate::execution::choose_modes`) can only change a step's mode vector.
-//! When steps still do not execute after it, the motions they belong to are *banned with their
+//! When steps still do not execute after it, the motions they belong to are *refused with their
 //! finger set* (by the motion's object-frame key, so the same motion elsewhere on the table or at
 //! another yaw is refused with that set too) and the search runs again on the same placer (every
 //! verdict found so far is kept, so a new round mostly costs expansions, not LPs). It then finds
-//! the cheapest plan that avoids the banned pairs: another finger set for the motion, a relocation,
-//! or another route. At most the task's `execution_rounds` ([`DEFAULT_ROUNDS`] unless set) rounds are run, and none once the task's time limit
-//! has passed; the plan kept is the one with the fewest steps that do not execute, then the lowest
-//! cost (the first found on a tie).
+//! the cheapest plan that avoids the refused pairs: another finger set for the motion, a
+//! relocation, or another route.
+//!
+//! Limits: at most the task's `execution_rounds` rounds ([`DEFAULT_ROUNDS`] unless set), together
+//! expanding at most as many states as the first search (at least [`MIN_ROUND_EXPANSIONS`]: a
+//! count, not a time, so the same task gives the same plan on any machine), none once the task's
+//! time limit has passed. A later round's plan is judged with its assigned vectors (one pass of
+//! the model); the rounds stop at the first whose every step executes so. Otherwise the best of
+//! them (fewest failing steps, then lowest cost) is written with the choice of modes and kept if
+//! it beats the first plan (fewer failing steps, or as many and cheaper).
 //!
 //! What is stated with it: the plan's `cost_lower_bound` is the first round's (a bound of the
-//! optimum of the lattice without bans, which is what the guarantee speaks of), so
-//! `[cost_lower_bound, cost]` still contains that optimum; a plan from a later round costs more
-//! than the first round's by what executing needs. `summary.execution_rounds` records how many
-//! searches ran beyond the first.
+//! optimum of the lattice without refusals, which is what the guarantee speaks of), so
+//! `[cost_lower_bound, cost]` still contains that optimum. `summary.execution_rounds` records how
+//! many searches ran beyond the first.
 
-use super::build::build_plan;
+use super::build::{build_plan, build_plan_choosing};
 use super::search::{Search, SearchResult};
 use super::task::Task;
 use crate::error::Result;
@@ -83,8 +88,12 @@ pub fn plan_rounds(task: &Task, progress: &mut dyn FnMut(usize)) -> Result<(Plan
     let mut expanded = result.stats.expanded;
     let mut lp_solves = result.stats.lp_solves;
     let mut best = (failing(&plan), plan, result);
-    // A later plan that was not better than the best: the next bans come from it.
-    let mut latest: Option<(Plan, SearchResult)> = None;
+    // The later rounds' plans are judged with their assigned vectors (one pass of the model;
+    // the choice of modes, which tries the other vectors at every failing step, costs far more).
+    // The best of them is written with the choice at the end, unless one executes as assigned.
+    let mut best_later: Option<(usize, Plan, SearchResult)> = None;
+    // The latest later plan when it is not the best of them: the next bans come from it.
+    let mut latest_worse: Option<(Plan, SearchResult)> = None;
     let mut rounds = 0;
     let mut budget = expanded.max(MIN_ROUND_EXPANSIONS);
     while task.executable_modes
@@ -96,7 +105,11 @@ pub fn plan_rounds(task: &Task, progress: &mut dyn FnMut(usize)) -> Result<(Plan
             .deadline
             .is_none_or(|d| std::time::Instant::now() < d)
     {
-        let (p, r) = latest.as_ref().map_or((&best.1, &best.2), |(p, r)| (p, r));
+        // Ban what failed in the latest plan.
+        let (p, r) = match (&latest_worse, &best_later) {
+            (Some((p, r)), _) | (None, Some((_, p, r))) => (p, r),
+            (None, None) => (&best.1, &best.2),
+        };
         if ban_failing(&mut search, p, r) == 0 {
             break;
         }
@@ -104,18 +117,36 @@ pub fn plan_rounds(task: &Task, progress: &mut dyn FnMut(usize)) -> Result<(Plan
         search.limit_expansions(budget);
         let result = search.run(progress)?;
         expanded += result.stats.expanded;
-        budget = budget.saturating_sub(result.stats.expanded);
         lp_solves = result.stats.lp_solves;
+        budget = budget.saturating_sub(result.stats.expanded);
         if result.found.is_none() {
             break;
         }
+        let plan = build_plan_choosing(task, &result, false)?;
+        let f = failing(&plan);
+        if f == 0 {
+            // Every assigned vector executes: the choice would keep them all.
+            best = (0, plan, result);
+            best_later = None;
+            break;
+        }
+        if best_later
+            .as_ref()
+            .is_none_or(|(g, q, _)| better(f, &plan, *g, q))
+        {
+            best_later = Some((f, plan, result));
+            latest_worse = None;
+        } else {
+            latest_worse = Some((plan, result));
+        }
+    }
+    if let Some((f, _, result)) = best_later
+        && f <= best.0
+    {
         let plan = build_plan(task, &result)?;
         let f = failing(&plan);
-        if f < best.0 || (f == best.0 && plan.summary.cost < best.1.summary.cost) {
+        if better(f, &plan, best.0, &best.1) {
             best = (f, plan, result);
-            latest = None;
-        } else {
-            latest = Some((plan, result));
         }
     }
     let (_, mut plan, mut result) = best;
@@ -128,4 +159,10 @@ pub fn plan_rounds(task: &Task, progress: &mut dyn FnMut(usize)) -> Result<(Plan
     }
     plan.summary.execution_rounds = (rounds > 0).then_some(rounds);
     Ok((plan, result))
+}
+
+/// Whether a plan with `f` failing steps is better than one with `g`: fewer, or as many and
+/// cheaper.
+fn better(f: usize, plan: &Plan, g: usize, other: &Plan) -> bool {
+    f < g || (f == g && plan.summary.cost < other.summary.cost)
 }
