@@ -222,6 +222,16 @@ fn write_summary(out: &mut dyn Write, plan: &Plan) -> std::io::Result<()> {
     }
     if !records.is_empty() {
         let executing = records.iter().filter(|x| x.executes == Some(true)).count();
+        if executing == records.len()
+            && let Some(r) = plan.summary.execution_rounds
+        {
+            writeln!(
+                out,
+                "  searched {r} more time{}, refusing the finger sets of motions that did not \
+                 execute",
+                if r == 1 { "" } else { "s" }
+            )?;
+        }
         writeln!(
             out,
             "  execution model: {executing} of {} steps execute{}",
@@ -235,9 +245,16 @@ fn write_summary(out: &mut dyn Write, plan: &Plan) -> std::io::Result<()> {
                      they do not execute)"
                 )
             } else if plan.status == PlanStatus::Found && plan.analysis.executable_modes {
-                "; re-choosing their modes does not mend the others (`graspless execute PLAN` says \
-                 why)"
-                    .to_string()
+                match plan.summary.execution_rounds {
+                    Some(r) => format!(
+                        "; neither re-choosing their modes nor {r} more search{} refusing their \
+                         finger sets mends the others (`graspless execute PLAN` says why)",
+                        if r == 1 { "" } else { "es" }
+                    ),
+                    None => "; re-choosing their modes does not mend the others (`graspless \
+                             execute PLAN` says why)"
+                        .to_string(),
+                }
             } else if plan.status == PlanStatus::Found {
                 "; modes not chosen to execute (`executable_modes = false`); `graspless execute \
                  PLAN` says why the others do not"
