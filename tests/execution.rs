@@ -570,7 +570,13 @@ fn failing_motions_are_searched_again_with_other_finger_sets() {
         let task = common::plans_task(name, |_| {});
         assert_eq!(task.execution_rounds, 4);
         let (p0, _) = graspless::planner::plan(&first, &mut |_| {}).unwrap();
-        let (p, _) = graspless::planner::plan(&task, &mut |_| {}).unwrap();
+        let (p, result) = graspless::planner::plan(&task, &mut |_| {}).unwrap();
+        // A round's own share of the budget is not the task's limit: no "stopped early" naming
+        // an expansion limit the task does not have.
+        use graspless::planner::{Budget, StopReason};
+        if let Some(StopReason::Budget(Budget::Expansions(n))) = &result.stop {
+            assert_eq!(*n, task.max_expansions, "{name}");
+        }
         assert!(
             failing(&p0) > 0,
             "{name}: the first plan has steps that do not execute"
@@ -594,6 +600,15 @@ fn failing_motions_are_searched_again_with_other_finger_sets() {
         let problems = graspless::verify::verify_plan(&p);
         assert!(problems.is_empty(), "{name}: {problems:?}");
         assert!(graspless::verify::verify_with_task(&p, &task).is_empty());
+        let mut tampered = p.clone();
+        tampered.summary.execution_rounds = Some(99);
+        let problems = graspless::verify::verify_plan(&tampered);
+        assert!(
+            problems
+                .iter()
+                .any(|m| m.contains("execution_rounds is 99")),
+            "{problems:?}"
+        );
         mended += usize::from(failing(&p) == 0);
     }
     assert!(mended >= 3, "{mended} plans with every step executing");

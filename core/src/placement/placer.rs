@@ -377,6 +377,11 @@ impl<'a> Placer<'a> {
         self.limit = None;
     }
 
+    /// Lower the work limit to at most `set_checks` more (motion, finger set) pairs.
+    pub fn limit_work(&mut self, set_checks: u64) {
+        self.work_left = self.work_left.min(set_checks);
+    }
+
     /// The current deadline.
     pub fn deadline(&self) -> Option<Clock> {
         self.deadline

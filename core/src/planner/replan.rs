@@ -7,14 +7,16 @@
 //! When steps still do not execute after it, the motions they belong to are *refused with their
 //! finger set* (by the motion's object-frame key, so the same motion elsewhere on the table or at
 //! another yaw is refused with that set too) and the search runs again on the same placer (every
-//! verdict found so far is kept, so a new round mostly costs expansions, not LPs). It then finds
+//! verdict found so far is kept: a round costs expansions, the LPs of the sets it newly decides
+//! and a pass of the model over its plan). It then finds
 //! the cheapest plan that avoids the refused pairs: another finger set for the motion, a
 //! relocation, or another route.
 //!
 //! Limits: at most the task's `execution_rounds` rounds ([`DEFAULT_ROUNDS`] unless set), together
-//! expanding at most as many states as the first search (at least [`MIN_ROUND_EXPANSIONS`]: a
-//! count, not a time, so the same task gives the same plan on any machine), none once the task's
-//! time limit has passed. A later round's plan is judged with its assigned vectors (one pass of
+//! expanding at most as many states and deciding at most as many (motion, finger set) pairs as
+//! the first search (at least [`MIN_ROUND_EXPANSIONS`] and [`MIN_ROUND_SET_CHECKS`]: counts, not
+//! times, so the same task gives the same plan on any machine); none starts, and no round's plan
+//! is written, once the task's time limit has passed. A later round's plan is judged with its assigned vectors (one pass of
 //! the model); the rounds stop at the first whose every step executes so. Otherwise the best of
 //! them (fewest failing steps, then lowest cost) is written with the choice of modes and kept if
 //! it beats the first plan (fewer failing steps, or as many and cheaper).
@@ -26,6 +28,7 @@
 
 use super::build::{build_plan, build_plan_choosing};
 use super::search::{Search, SearchResult};
+use super::stop::StopReason;
 use super::task::Task;
 use crate::error::Result;
 use crate::plan::Plan;
@@ -40,6 +43,10 @@ pub const MAX_ROUNDS: usize = 16;
 /// The rounds after the first together expand at most as many states as the first did, and at
 /// least this many (a deterministic budget: the same task gives the same plan on any machine).
 pub const MIN_ROUND_EXPANSIONS: usize = 200;
+
+/// The rounds after the first together decide at most as many (motion, finger set) pairs as the
+/// first did, and at least this many.
+pub const MIN_ROUND_SET_CHECKS: usize = 100;
 
 /// Steps of `plan` that do not execute in the model.
 fn failing(plan: &Plan) -> usize {
@@ -96,8 +103,11 @@ pub fn plan_rounds(task: &Task, progress: &mut dyn FnMut(usize)) -> Result<(Plan
     let mut latest_worse: Option<(Plan, SearchResult)> = None;
     let mut rounds = 0;
     let mut budget = expanded.max(MIN_ROUND_EXPANSIONS);
+    let mut set_budget = search.sets_decided().max(MIN_ROUND_SET_CHECKS);
+    let past = |r: &SearchResult| r.deadline.is_some_and(|d| std::time::Instant::now() >= d);
     while task.executable_modes
         && budget > 0
+        && set_budget > 0
         && rounds < task.execution_rounds
         && best.0 > 0
         && best
@@ -114,13 +124,20 @@ pub fn plan_rounds(task: &Task, progress: &mut dyn FnMut(usize)) -> Result<(Plan
             break;
         }
         rounds += 1;
-        search.limit_expansions(budget);
-        let result = search.run(progress)?;
+        search.limit_work(budget, set_budget as u64);
+        let decided = search.sets_decided();
+        let mut result = search.run(progress)?;
         expanded += result.stats.expanded;
         lp_solves = result.stats.lp_solves;
         budget = budget.saturating_sub(result.stats.expanded);
-        if result.found.is_none() {
+        set_budget = set_budget.saturating_sub(search.sets_decided() - decided);
+        if result.found.is_none() || past(&result) {
             break;
+        }
+        // A round that its share of the rounds' budget stopped is not a search that the task's
+        // limits stopped: its plan stands, stated against the first search's bound.
+        if matches!(result.stop, Some(StopReason::Budget(_))) && !past(&result) {
+            result.stop = None;
         }
         let plan = build_plan_choosing(task, &result, false)?;
         let f = failing(&plan);
@@ -142,6 +159,7 @@ pub fn plan_rounds(task: &Task, progress: &mut dyn FnMut(usize)) -> Result<(Plan
     }
     if let Some((f, _, result)) = best_later
         && f <= best.0
+        && !past(&result)
     {
         let plan = build_plan(task, &result)?;
         let f = failing(&plan);

@@ -294,9 +294,16 @@ impl<'a> Search<'a> {
         self
     }
 
-    /// Let the next runs expand at most `n` states each (at most the task's `max_expansions`).
-    pub fn limit_expansions(&mut self, n: usize) {
-        self.max_expansions = n.min(self.task.max_expansions);
+    /// Let the next runs expand at most `expansions` states each (at most the task's
+    /// `max_expansions`) and decide at most `set_checks` more (motion, finger set) pairs in all.
+    pub fn limit_work(&mut self, expansions: usize, set_checks: u64) {
+        self.max_expansions = expansions.min(self.task.max_expansions);
+        self.placer.limit_work(set_checks);
+    }
+
+    /// (Motion, finger set) pairs decided so far.
+    pub fn sets_decided(&self) -> usize {
+        self.placer.stats().sets_decided
     }
 
     /// Refuse finger set `set` for the motion with these instants in the runs from now on (see

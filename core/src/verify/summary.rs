@@ -57,4 +57,19 @@ pub(super) fn check_summary(
     {
         bad(format!("cost_lower_bound {lb} is above the cost {c}"));
     }
+    if let Some(r) = m.execution_rounds
+        && !(1..=crate::planner::MAX_EXECUTION_ROUNDS).contains(&r)
+    {
+        bad(format!(
+            "execution_rounds is {r}, a plan has 1 to {} (absent when there was none)",
+            crate::planner::MAX_EXECUTION_ROUNDS
+        ));
+    }
+    if m.execution_rounds.is_some() && !a.executable_modes {
+        bad(
+            "execution_rounds is set, but the modes were not chosen to execute \
+             (analysis.executable_modes is false)"
+                .to_string(),
+        );
+    }
 }
