@@ -16,10 +16,11 @@
 //! expanding at most as many states and deciding at most as many (motion, finger set) pairs as
 //! the first search (at least [`MIN_ROUND_EXPANSIONS`] and [`MIN_ROUND_SET_CHECKS`]: counts, not
 //! times, so the same task gives the same plan on any machine); none starts, and no round's plan
-//! is written, once the task's time limit has passed. A later round's plan is judged with its assigned vectors (one pass of
-//! the model); the rounds stop at the first whose every step executes so. Otherwise the best of
-//! them (fewest failing steps, then lowest cost) is written with the choice of modes and kept if
-//! it beats the first plan (fewer failing steps, or as many and cheaper).
+//! is written, once the task's time limit has passed. A later round's plan is judged with its
+//! assigned vectors (one pass of the model); the rounds stop at the first whose every step
+//! executes so. Otherwise the best of them (fewest failing steps, then lowest cost) is written
+//! with the choice of modes and kept if it beats the first plan (fewer failing steps, or as many
+//! and cheaper).
 //!
 //! What is stated with it: the plan's `cost_lower_bound` is the first round's (a bound of the
 //! optimum of the lattice without refusals, which is what the guarantee speaks of), so
@@ -31,7 +32,7 @@ use super::search::{Search, SearchResult};
 use super::stop::StopReason;
 use super::task::Task;
 use crate::error::Result;
-use crate::plan::Plan;
+use crate::plan::{Plan, Step};
 
 /// Searches run after the first one to avoid steps that do not execute, unless the task says
 /// otherwise (`planner.execution_rounds`).
@@ -48,16 +49,16 @@ pub const MIN_ROUND_EXPANSIONS: usize = 200;
 /// first did, and at least this many.
 pub const MIN_ROUND_SET_CHECKS: usize = 100;
 
+/// Whether the model says the step does not execute.
+fn fails(step: &Step) -> bool {
+    step.execution
+        .as_ref()
+        .is_some_and(|e| e.executes == Some(false))
+}
+
 /// Steps of `plan` that do not execute in the model.
 fn failing(plan: &Plan) -> usize {
-    plan.steps
-        .iter()
-        .filter(|s| {
-            s.execution
-                .as_ref()
-                .is_some_and(|e| e.executes == Some(false))
-        })
-        .count()
+    plan.steps.iter().filter(|s| fails(s)).count()
 }
 
 /// Ban, in `search`, each motion of `result`'s plan that has a step of `plan` that does not
@@ -69,11 +70,7 @@ fn ban_failing(search: &mut Search<'_>, plan: &Plan, result: &SearchResult) -> u
     let mut motions: Vec<usize> = plan
         .steps
         .iter()
-        .filter(|s| {
-            s.execution
-                .as_ref()
-                .is_some_and(|e| e.executes == Some(false))
-        })
+        .filter(|s| fails(s))
         .map(|s| s.motion.index)
         .collect();
     motions.dedup();
