@@ -560,6 +560,21 @@ fn bad_tasks_get_one_line_and_exit_2() {
             good.replace("count = 2", "count = 9"),
             "1 to 4 fingers",
         ),
+        (
+            "rounds.toml",
+            good.replace("[planner]", "[planner]\nexecution_rounds = 17"),
+            "planner.execution_rounds: 17 is above the supported 16",
+        ),
+        (
+            // A number TOML cannot hold has no field path from the reader: its line's key
+            // names it.
+            "huge.toml",
+            good.replace(
+                "[planner]",
+                "[planner]\nexecution_rounds = 9223372036854775808",
+            ),
+            "field `planner.execution_rounds`",
+        ),
     ];
     for (name, text, want) in cases {
         let p = temp_file(name, &text);

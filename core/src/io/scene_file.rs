@@ -184,6 +184,38 @@ fn line_col(text: &str, offset: usize) -> (usize, usize) {
     (line, col)
 }
 
+/// The dotted key (`planner.execution_rounds`) whose value sits at byte `offset` of a TOML text,
+/// read from its line (`key = value`) and the nearest table header above it; `None` when the
+/// line has no `=` before the offset.
+fn toml_key_at(text: &str, offset: usize) -> Option<String> {
+    let offset = offset.min(text.len());
+    if !text.is_char_boundary(offset) {
+        return None;
+    }
+    let start = text[..offset].rfind('\n').map_or(0, |i| i + 1);
+    let eq = text[start..offset].find('=')?;
+    let key = text[start..start + eq].trim();
+    if key.is_empty() {
+        return None;
+    }
+    let table = text[..start]
+        .lines()
+        .rev()
+        .map(str::trim)
+        .find(|l| l.starts_with('['))
+        .map(|l| {
+            l.trim_start_matches('[')
+                .split(']')
+                .next()
+                .unwrap_or("")
+                .trim()
+        });
+    Some(match table {
+        Some(t) if !t.is_empty() => format!("{t}.{key}"),
+        _ => key.to_string(),
+    })
+}
+
 /// Parse `text` (the contents of `path`) as TOML or JSON into `T`, with one-line errors that give the
 /// line and column.
 pub fn parse<T: serde::de::DeserializeOwned>(path: &Path, text: &str) -> Result<T> {
@@ -207,6 +239,12 @@ pub fn parse<T: serde::de::DeserializeOwned>(path: &Path, text: &str) -> Result<
                 match e.span() {
                     Some(span) => {
                         let (line, col) = line_col(text, span.start);
+                        // A number the TOML reader cannot hold has no field path: the key of
+                        // its line names it.
+                        let prefix = match toml_key_at(text, span.start) {
+                            Some(k) if prefix.is_empty() => format!("field `{k}`: "),
+                            _ => prefix,
+                        };
                         syntax(format!("line {line}, column {col}: {prefix}{msg}"))
                     }
                     None => syntax(format!("{prefix}{msg}")),
