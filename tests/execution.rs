@@ -551,7 +551,7 @@ fn modes_are_rechosen_only_where_the_assigned_do_not_execute() {
 }
 
 /// Where steps still do not execute after the choice of modes, the planner searches again with
-/// those motions' finger sets refused (`planner.execution_rounds`, 4 by default): on tasks of
+/// those motions' finger sets refused (`planner.execution_rounds`, 8 by default): on tasks of
 /// `plans/` whose first plan has such steps, the plan kept has fewer of them (none on some), it
 /// verifies, it costs at least the first plan's search lower bound, which it states, and its
 /// summary counts the rounds; with `execution_rounds = 0` the plan is the first search's. A
@@ -568,7 +568,7 @@ fn failing_motions_are_searched_again_with_other_finger_sets() {
     for name in ["slide", "t_block_push_turn", "pivot_walk", "tall_box_pivot"] {
         let first = common::plans_task(name, |s| s.planner.execution_rounds = 0);
         let task = common::plans_task(name, |_| {});
-        assert_eq!(task.execution_rounds, 4);
+        assert_eq!(task.execution_rounds, 8);
         let (p0, _) = graspless::planner::plan(&first, &mut |_| {}).unwrap();
         let (p, result) = graspless::planner::plan(&task, &mut |_| {}).unwrap();
         // A round's own share of the budget is not the task's limit: no "stopped early" naming
@@ -591,7 +591,7 @@ fn failing_motions_are_searched_again_with_other_finger_sets() {
         assert!(
             p.summary
                 .execution_rounds
-                .is_some_and(|r| (1..=4).contains(&r))
+                .is_some_and(|r| (1..=8).contains(&r))
         );
         assert_eq!(p.summary.cost_lower_bound, p0.summary.cost_lower_bound);
         let (c, lb) = (p.summary.cost.unwrap(), p.summary.cost_lower_bound.unwrap());

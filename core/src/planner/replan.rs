@@ -36,7 +36,7 @@ use crate::plan::{Plan, Step};
 
 /// Searches run after the first one to avoid steps that do not execute, unless the task says
 /// otherwise (`planner.execution_rounds`).
-pub const DEFAULT_ROUNDS: usize = 4;
+pub const DEFAULT_ROUNDS: usize = 8;
 
 /// Most rounds a task may ask for.
 pub const MAX_ROUNDS: usize = 16;
