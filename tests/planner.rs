@@ -15,6 +15,16 @@ fn task(name: &str, edit: impl Fn(&mut TaskSpec)) -> Task {
     common::plans_task(name, edit)
 }
 
+/// The plan of `t` and its search result, asserting that a plan is found and verifies against the
+/// task.
+fn planned_and_verified(t: &Task) -> (graspless::plan::Plan, graspless::planner::SearchResult) {
+    let (p, r) = plan(t, &mut |_| {}).unwrap();
+    assert_eq!(p.status, PlanStatus::Found, "{:?}", p.summary.no_plan);
+    let problems = graspless::verify::verify_with_task(&p, t);
+    assert!(problems.is_empty(), "{problems:?}");
+    (p, r)
+}
+
 /// Small instances: the regression tasks with hand-picked candidates and generated-grid variants
 /// small enough for the reference planner.
 fn small_tasks() -> Vec<Task> {
@@ -407,9 +417,7 @@ fn the_cost_to_go_bound_is_consistent_on_every_motion() {
 #[test]
 fn a_long_pivot_walk_plans_with_a_close_bound() {
     let t = task("urdf_cylinder_pivot_walk", |s| s.goal.position = [0.5, 0.0]);
-    let (p, r) = plan(&t, &mut |_| {}).unwrap();
-    assert_eq!(p.status, PlanStatus::Found, "{:?}", p.summary.no_plan);
-    assert!(graspless::verify::verify_with_task(&p, &t).is_empty());
+    let (p, r) = planned_and_verified(&t);
     // The search's cost (the plan written adds the switches of its execution choice).
     let (cost, lb) = (r.found.as_ref().unwrap().path.cost, r.lower_bound.unwrap());
     assert!(lb <= cost + 1e-9 && cost <= 1.15 * lb, "[{lb}, {cost}]");
@@ -435,9 +443,7 @@ fn a_walk_lands_on_the_goal_with_a_shorter_pivot() {
         s.goal.position = [0.8, 0.0];
         s.goal.yaw_deg = None;
     });
-    let (p, r) = plan(&t, &mut |_| {}).unwrap();
-    assert_eq!(p.status, PlanStatus::Found, "{:?}", p.summary.no_plan);
-    assert!(graspless::verify::verify_with_task(&p, &t).is_empty());
+    let (p, r) = planned_and_verified(&t);
     let angles: Vec<f64> = p
         .steps
         .iter()
@@ -464,9 +470,7 @@ fn a_fine_cylinder_rolls_in_steps_not_facet_by_facet() {
     use graspless::plan::MotionParams;
     use graspless::states::{EdgeRef, FingerPlacement, Motion};
     let t = task("cylinder2000_roll_quarter", |_| {});
-    let (p, r) = plan(&t, &mut |_| {}).unwrap();
-    assert_eq!(p.status, PlanStatus::Found, "{:?}", p.summary.no_plan);
-    assert!(graspless::verify::verify_with_task(&p, &t).is_empty());
+    let (p, r) = planned_and_verified(&t);
     assert!(p.steps.len() < 40, "{} steps", p.steps.len());
     let step = std::f64::consts::FRAC_PI_2 / t.substeps as f64;
     let (mut rolled, mut slid) = (0.0, 0.0);
@@ -566,9 +570,7 @@ fn a_fine_cylinder_rolls_in_steps_not_facet_by_facet() {
 fn a_fine_cone_rolls_about_its_apex() {
     use graspless::plan::MotionParams;
     let t = task("cone200_roll", |_| {});
-    let (p, _) = plan(&t, &mut |_| {}).unwrap();
-    assert_eq!(p.status, PlanStatus::Found, "{:?}", p.summary.no_plan);
-    assert!(graspless::verify::verify_with_task(&p, &t).is_empty());
+    let (p, _) = planned_and_verified(&t);
     let motions: Vec<&MotionParams> = p
         .steps
         .iter()

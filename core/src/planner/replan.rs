@@ -88,7 +88,7 @@ pub fn plan_rounds(task: &Task, progress: &mut dyn FnMut(usize)) -> Result<(Plan
     let mut search = Search::new(task);
     let result = search.run(progress)?;
     let plan = build_plan(task, &result)?;
-    let lower_bound = plan.summary.cost_lower_bound;
+    let lower_bound = result.lower_bound;
     let mut expanded = result.stats.expanded;
     let mut lp_solves = result.stats.lp_solves;
     let mut best = (failing(&plan), plan, result);
@@ -107,10 +107,7 @@ pub fn plan_rounds(task: &Task, progress: &mut dyn FnMut(usize)) -> Result<(Plan
         && set_budget > 0
         && rounds < task.execution_rounds
         && best.0 > 0
-        && best
-            .2
-            .deadline
-            .is_none_or(|d| std::time::Instant::now() < d)
+        && !past(&best.2)
     {
         // Ban what failed in the latest plan.
         let (p, r) = match (&latest_worse, &best_later) {
@@ -133,7 +130,7 @@ pub fn plan_rounds(task: &Task, progress: &mut dyn FnMut(usize)) -> Result<(Plan
         }
         // A round that its share of the rounds' budget stopped is not a search that the task's
         // limits stopped: its plan stands, stated against the first search's bound.
-        if matches!(result.stop, Some(StopReason::Budget(_))) && !past(&result) {
+        if matches!(result.stop, Some(StopReason::Budget(_))) {
             result.stop = None;
         }
         let plan = build_plan_choosing(task, &result, false)?;
@@ -169,8 +166,10 @@ pub fn plan_rounds(task: &Task, progress: &mut dyn FnMut(usize)) -> Result<(Plan
     result.stats.expanded = expanded;
     result.stats.lp_solves = lp_solves;
     plan.summary.expanded = expanded;
-    if plan.summary.cost_lower_bound.is_some() {
-        plan.summary.cost_lower_bound = lower_bound.or(plan.summary.cost_lower_bound);
+    // The first search's bound, in the result as in the plan (a later round's result has its own).
+    if result.found.is_some() {
+        result.lower_bound = lower_bound;
+        plan.summary.cost_lower_bound = lower_bound.map(crate::numeric::tidy);
     }
     plan.summary.execution_rounds = (rounds > 0).then_some(rounds);
     Ok((plan, result))

@@ -6,7 +6,8 @@
 //! not fixed: any finger set admitted by every constraint will do, and the node carries one such set
 //! (a witness). A motion out of a node is kept when the parent's witness, one of the
 //! [`RECENT_WITNESSES`] sets found last, or else the first set in the placement module's order is
-//! admitted by the motion and all the constraints; a relocation starts a new segment. Edges are pushed with an optimistic cost and checked only when popped.
+//! admitted by the motion and all the constraints; a relocation starts a new segment. Edges are
+//! pushed with an optimistic cost and checked only when popped.
 //!
 //! The A* cost is motion cost + relocation cost, with the admissible heuristic of the lattice, so
 //! the first goal popped has the least such cost over all plans (a plan's fingers satisfy its
