@@ -37,6 +37,11 @@ pub const MAX_DEVIATION: f64 = 0.05;
 
 /// Most fixed-point rounds of the normal forces.
 pub const MAX_ROUNDS: usize = 60;
+/// Most rounds whose friction bounds hold no equilibrium: beyond them the rounds are cycling between
+/// bounds that hold the object and bounds that let it go, and the instant is answered as one that
+/// does not settle. (Over the instants of the `plans/` tasks that settle, at most 7 rounds lost the
+/// equilibrium; the ones that lost it 14 times or more never settled within [`MAX_ROUNDS`].)
+pub const MAX_LOST_ROUNDS: usize = 12;
 /// The fixed point is reached when no normal force moves by more than this fraction of the force
 /// scale between two rounds.
 pub const ROUND_TOLERANCE: f64 = 1e-7;
@@ -176,6 +181,7 @@ pub fn solve_instant(
     // back instead.
     let mut last: Option<(Vec<f64>, Split)> = None;
     let mut lost = false;
+    let mut losses = 0;
     for round in 1..=MAX_ROUNDS {
         // The first round's solver failure is the caller's; a later one means these bounds hold
         // nothing (an unbounded problem can end as a numerical error).
@@ -190,8 +196,10 @@ pub fn solve_instant(
         });
         lost = found.is_none();
         let Some(found) = found else {
+            losses += 1;
             match &last {
                 None => return Ok(active_set_or_not_held(contacts, load, previous, stiffness)),
+                Some(_) if losses >= MAX_LOST_ROUNDS => break,
                 Some((good, _)) => {
                     for (b, g) in bounds.iter_mut().zip(good) {
                         *b = 0.5 * (*b + g);
@@ -221,9 +229,9 @@ pub fn solve_instant(
             *b += relax * (n - *b);
         }
     }
-    // Not settled: the last equilibrium found, marked so, unless the last rounds held nothing or
-    // it breaks Coulomb's law against its own normal forces by more than 1% (then no equilibrium
-    // the friction can hold was found).
+    // Not settled (or cycling, see [`MAX_LOST_ROUNDS`]): the last equilibrium found, marked so,
+    // unless the last rounds held nothing or it breaks Coulomb's law against its own normal forces
+    // by more than 1% (then no equilibrium the friction can hold was found).
     let coulomb = |split: &Split| {
         contacts
             .iter()
