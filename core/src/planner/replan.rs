@@ -12,7 +12,8 @@
 //! the cheapest plan that avoids the refused pairs: another finger set for the motion, a
 //! relocation, or another route.
 //!
-//! Limits: at most the task's `execution_rounds` rounds ([`DEFAULT_ROUNDS`] unless set), together
+//! Limits: at most the task's `execution_rounds` rounds ([`DEFAULT_ROUNDS`] unless set), ending
+//! after [`STALLED_ROUNDS`] in a row that did not improve on the best later plan, together
 //! expanding at most as many states and deciding at most as many (motion, finger set) pairs as
 //! the first search (at least [`MIN_ROUND_EXPANSIONS`] and [`MIN_ROUND_SET_CHECKS`]: counts, not
 //! times, so the same task gives the same plan on any machine); none starts, and no round's plan
@@ -37,6 +38,11 @@ use crate::plan::{Plan, Step};
 /// Searches run after the first one to avoid steps that do not execute, unless the task says
 /// otherwise (`planner.execution_rounds`).
 pub const DEFAULT_ROUNDS: usize = 8;
+
+/// The rounds stop when this many in a row found no plan better than the best later plan so far
+/// (fewer failing steps, or as many and cheaper): on the `plans/` tasks no round after such a run
+/// ever improved on it, and each round costs a search and a pass of the model.
+pub const STALLED_ROUNDS: usize = 3;
 
 /// Most rounds a task may ask for.
 pub const MAX_ROUNDS: usize = 16;
@@ -99,6 +105,7 @@ pub fn plan_rounds(task: &Task, progress: &mut dyn FnMut(usize)) -> Result<(Plan
     // The latest later plan when it is not the best of them: the next bans come from it.
     let mut latest_worse: Option<(Plan, SearchResult)> = None;
     let mut rounds = 0;
+    let mut stalled = 0;
     let mut budget = expanded.max(MIN_ROUND_EXPANSIONS);
     let mut set_budget = search.sets_decided().max(MIN_ROUND_SET_CHECKS);
     let past = |r: &SearchResult| r.deadline.is_some_and(|d| std::time::Instant::now() >= d);
@@ -106,6 +113,7 @@ pub fn plan_rounds(task: &Task, progress: &mut dyn FnMut(usize)) -> Result<(Plan
         && budget > 0
         && set_budget > 0
         && rounds < task.execution_rounds
+        && stalled < STALLED_ROUNDS
         && best.0 > 0
         && !past(&best.2)
     {
@@ -147,8 +155,10 @@ pub fn plan_rounds(task: &Task, progress: &mut dyn FnMut(usize)) -> Result<(Plan
         {
             best_later = Some((f, plan, result));
             latest_worse = None;
+            stalled = 0;
         } else {
             latest_worse = Some((plan, result));
+            stalled += 1;
         }
     }
     if let Some((f, _, result)) = best_later
