@@ -384,6 +384,8 @@ fn solve_bounded(
     for (q, v) in cp.q.iter_mut().zip(linear) {
         *q += v;
     }
+    #[cfg(test)]
+    tests::CONE_SOLVES.with(|c| c.set(c.get() + 1));
     let x = match solve_cone(&cp, task)? {
         ConeOutcome::Optimal { x, .. } => x,
         ConeOutcome::Unbounded | ConeOutcome::Infeasible => return Ok(None),
@@ -581,5 +583,76 @@ impl Slot {
             free += *t * (self.offsets[a] + motion_row(t, &self.r).dot(xi));
         }
         free
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use std::cell::Cell;
+
+    use super::*;
+
+    thread_local! {
+        /// Cone programs solved on this thread.
+        pub(super) static CONE_SOLVES: Cell<usize> = const { Cell::new(0) };
+    }
+
+    /// A tall box (0.4 x 0.4 x 0.8 m, 3 kg) tilted 10 degrees onto an edge, pinched by a force
+    /// finger at 30 N and a position finger: an instant of `plans/tall_box_pivot`'s search whose
+    /// fixed point cycles between bounds that hold the box and bounds that let it go.
+    fn cycling_instant() -> (Vec<ElasticContact>, Load) {
+        let (s, c) = 10f64.to_radians().sin_cos();
+        let contact = |role, point: [f64; 3], normal: Vector3<f64>, friction| ElasticContact {
+            role,
+            point: Vector3::from(point),
+            normal,
+            friction,
+            carried: Vector3::zeros(),
+            previous_normal: None,
+        };
+        let table = Vector3::new(s, 0.0, c);
+        let contacts = vec![
+            contact(
+                Role::Table { sliding: None },
+                [-0.2, -0.2, -0.4],
+                table,
+                0.4,
+            ),
+            contact(Role::Table { sliding: None }, [-0.2, 0.2, -0.4], table, 0.4),
+            contact(
+                Role::Force { commanded: 30.0 },
+                [0.0, -0.2, 0.0],
+                Vector3::y(),
+                0.6,
+            ),
+            contact(Role::Position, [-0.1, 0.2, 0.0], -Vector3::y(), 0.6),
+        ];
+        let weight = 3.0 * 9.81;
+        let load = Load {
+            force: -table * weight,
+            moment: Vector3::zeros(),
+            length: (0.2f64 * 0.2 + 0.2 * 0.2 + 0.4 * 0.4).sqrt(),
+            force_scale: 30.0,
+        };
+        (contacts, load)
+    }
+
+    #[test]
+    fn a_cycling_fixed_point_stops_after_its_lost_rounds_with_the_answer_of_sixty() {
+        let (contacts, load) = cycling_instant();
+        CONE_SOLVES.with(|c| c.set(0));
+        let out = solve_instant(
+            &contacts,
+            &load,
+            &Vector6::zeros(),
+            &Stiffness::default(),
+            "test",
+        )
+        .unwrap();
+        let solves = CONE_SOLVES.with(|c| c.get());
+        // Sixty rounds (one cone program each) end not held too; the 12th lost round ends it
+        // sooner.
+        assert_eq!(out, InstantOutcome::NotHeld);
+        assert!(solves < MAX_ROUNDS, "{solves} cone programs");
     }
 }
