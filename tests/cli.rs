@@ -1268,3 +1268,52 @@ fn plan_and_verify_report_as_json() {
         assert_eq!(row["stability"], step["stability"]);
     }
 }
+
+/// A plan whose search ended the whole-lattice phase on its own budget says so, in the table and
+/// in the JSON report, beside a bound that is below its cost; one whose search closed its gap
+/// says nothing.
+#[test]
+fn a_plan_whose_gap_stayed_open_says_the_search_stopped_early() {
+    let out = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("bar_roll_yaw.plan.json");
+    let o = run(&[
+        "plan",
+        &example("plans/bar_roll_yaw.toml"),
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let table = String::from_utf8_lossy(&o.stdout).into_owned();
+    assert!(
+        table.contains(
+            "search stopped early: the whole lattice was searched for 2000 more expansions"
+        ),
+        "{table}"
+    );
+    let plan: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    let s = &plan["summary"];
+    assert!(s["cost_lower_bound"].as_f64().unwrap() < 0.999 * s["cost"].as_f64().unwrap());
+    let o = run(&[
+        "plan",
+        &example("plans/bar_roll_yaw.toml"),
+        "-o",
+        out.to_str().unwrap(),
+        "--json",
+    ]);
+    let report: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert!(
+        report["stopped_early"]
+            .as_str()
+            .is_some_and(|s| s.contains("2000 more expansions")),
+        "{report}"
+    );
+    let out = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("tumble_gap.plan.json");
+    let o = run(&[
+        "plan",
+        &example("plans/tumble.toml"),
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(!String::from_utf8_lossy(&o.stdout).contains("stopped early"));
+}

@@ -11,7 +11,7 @@ use super::Outcome;
 use super::terminal::{self, say};
 use graspless::io::{refuse_overwrite, require_extension, write_atomic};
 use graspless::plan::PlanStatus;
-use graspless::planner::{Budget, StopReason, Task, plan, to_dot};
+use graspless::planner::{Budget, SearchResult, StopReason, Task, plan, to_dot};
 use graspless::verify::{load_plan, task_verification, verification};
 
 #[derive(Debug, Args)]
@@ -223,7 +223,7 @@ fn plan_one(task_path: &std::path::Path, args: &PlanArgs) -> Result<Outcome> {
             summary: &plan_file.summary,
             search: Some(PlanSearch {
                 stopped_early: match plan_file.status {
-                    PlanStatus::Found => result.stop.as_ref().map(|s| s.to_string()),
+                    PlanStatus::Found => stopped_early(&result),
                     PlanStatus::NoPlan => None,
                 },
                 search: SearchCounts::of(st),
@@ -243,7 +243,7 @@ fn plan_one(task_path: &std::path::Path, args: &PlanArgs) -> Result<Outcome> {
         {
             writeln!(table, "  optimal cost lies in [{lb:.4}, {cost:.4}]")?;
         }
-        if let Some(why) = &result.stop {
+        if let Some(why) = stopped_early(&result) {
             writeln!(
                 table,
                 "  search stopped early: {why}; the plan may not be the best"
@@ -384,4 +384,19 @@ fn ranges(steps: &[usize]) -> String {
         i = j + 1;
     }
     out.join(", ")
+}
+
+/// Why a search that found a plan stopped before proving it the best: a limit of the task, or
+/// the whole-lattice phase's own budget for improving the skeleton's plan (then the stated bound
+/// is the least estimate left open).
+fn stopped_early(result: &SearchResult) -> Option<String> {
+    result.stop.as_ref().map(|s| s.to_string()).or_else(|| {
+        result.improvement_stopped.then(|| {
+            format!(
+                "the whole lattice was searched for {} more expansions after the first plan \
+                 (open states could still cost less)",
+                graspless::planner::IMPROVE_EXPANSIONS
+            )
+        })
+    })
 }

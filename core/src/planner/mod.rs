@@ -32,7 +32,8 @@ pub use rejection::{Rejection, SearchStats};
 pub use replan::{DEFAULT_ROUNDS as DEFAULT_EXECUTION_ROUNDS, MAX_ROUNDS as MAX_EXECUTION_ROUNDS};
 pub use rings::{roll_step, roll_substeps};
 pub use search::{
-    ASSIGN_SETS, Found, MAX_EDGES, Node, Search, SearchResult, WEIGHT, WEIGHTED_AFTER,
+    ASSIGN_SETS, Found, IMPROVE_EXPANSIONS, MAX_EDGES, Node, Search, SearchResult, WEIGHT,
+    WEIGHTED_AFTER,
 };
 pub use stop::{Budget, StopKind, StopReason};
 pub use task::{Goal, MAX_EXPANSIONS, MAX_SET_CHECKS, MAX_TIME_LIMIT, Primitives, Task};

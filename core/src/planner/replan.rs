@@ -94,7 +94,7 @@ pub fn plan_rounds(task: &Task, progress: &mut dyn FnMut(usize)) -> Result<(Plan
     let mut search = Search::new(task);
     let result = search.run(progress)?;
     let plan = build_plan(task, &result)?;
-    let lower_bound = result.lower_bound;
+    let (lower_bound, improvement_stopped) = (result.lower_bound, result.improvement_stopped);
     let mut expanded = result.stats.expanded;
     let mut lp_solves = result.stats.lp_solves;
     let mut best = (failing(&plan), plan, result);
@@ -179,6 +179,7 @@ pub fn plan_rounds(task: &Task, progress: &mut dyn FnMut(usize)) -> Result<(Plan
     // The first search's bound, in the result as in the plan (a later round's result has its own).
     if result.found.is_some() {
         result.lower_bound = lower_bound;
+        result.improvement_stopped = improvement_stopped;
         plan.summary.cost_lower_bound = lower_bound.map(crate::numeric::tidy);
     }
     plan.summary.execution_rounds = (rounds > 0).then_some(rounds);

@@ -17,7 +17,9 @@
 //! still lead to a cheaper complete plan. Guarantee, stated in the summary: the optimal cost lies
 //! in `[lower_bound, cost]`, where `lower_bound` is the motion + relocation cost of the first goal;
 //! the gap is at most the plan's mode-switch cost, and the plan is optimal (for the lattice and the
-//! candidates) when `mode_switch_cost = 0`. Complete: if some single finger set makes a lattice
+//! candidates) when `mode_switch_cost = 0`. (When the whole-lattice phase ends on its own budget
+//! the bound is the least estimate left open and the gap can be larger:
+//! [`SearchResult::improvement_stopped`].) Complete: if some single finger set makes a lattice
 //! path stable, every prefix of that path keeps a witness, so a plan is found (within the limits).
 //!
 //! Before the search, `prove_unreachable` looks for a local proof that no plan exists (see
@@ -174,6 +176,10 @@ pub struct SearchResult {
     /// The task's deadline (its time limit from the search's start), which writing the plan
     /// honours too.
     pub deadline: Option<std::time::Instant>,
+    /// Whether the whole-lattice phase ended after its [`IMPROVE_EXPANSIONS`] with open nodes that
+    /// could still beat the skeleton's plan by more than [`IMPROVE_GAP`]: the plan may not be the
+    /// best, and `lower_bound` (the least estimate left open) says how far it can be from it.
+    pub improvement_stopped: bool,
 }
 
 /// A plan the search found.
@@ -200,6 +206,8 @@ struct Frontier {
     first_goal: Option<f64>,
     /// The least unweighted `f` left unexpanded when the whole-lattice phase stopped.
     open_bound: Option<f64>,
+    /// See [`SearchResult::improvement_stopped`].
+    improvement_stopped: bool,
     /// Tentatives that no finger set could do (for the diagnosis).
     rejected: Vec<usize>,
     /// The checked state with the least cost-to-go bound, and that bound.
@@ -893,6 +901,7 @@ impl<'a> Search<'a> {
             if lattice_phase && fr.best.is_some() && expanded >= IMPROVE_EXPANSIONS {
                 // A plan to beat exists: stop improving it, stating the least f left open.
                 fr.open_bound = Some(entry.g + entry.h);
+                fr.improvement_stopped = fr.first_goal.is_none();
                 return Ok(None);
             }
             fr.stats.expanded += 1;
@@ -1035,6 +1044,7 @@ impl<'a> Search<'a> {
             closest,
             diagnosis,
             deadline: self.deadline,
+            improvement_stopped: fr.improvement_stopped,
         }
     }
 }
