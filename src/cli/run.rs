@@ -131,10 +131,14 @@ pub(crate) fn step_rows(plan: &Plan) -> Vec<StepRow> {
                 executes: s.execution.as_ref().and_then(|x| x.executes),
                 commanded_normal_forces: s.commanded_normal_forces.clone(),
                 motion: format!(
-                    "{} {} {}{angle} ({}/{})",
+                    "{} {}{angle} ({}/{})",
                     m.index,
-                    m.params.name(),
-                    m.params.summary(),
+                    [m.params.name(), &m.params.summary()]
+                        .iter()
+                        .filter(|t| !t.is_empty())
+                        .copied()
+                        .collect::<Vec<_>>()
+                        .join(" "),
                     m.instant + 1,
                     m.instants
                 ),
@@ -247,12 +251,13 @@ fn write_summary(out: &mut dyn Write, plan: &Plan) -> std::io::Result<()> {
             } else if plan.status == PlanStatus::Found && plan.analysis.executable_modes {
                 match plan.summary.execution_rounds {
                     Some(r) => format!(
-                        "; neither re-choosing their modes nor {r} more search{} refusing their \
-                         finger sets mends the others (`graspless execute PLAN` says why)",
+                        "; neither re-choosing the modes of the others nor {r} more search{} \
+                         refusing their finger sets made them execute (`graspless execute PLAN` \
+                         says why)",
                         if r == 1 { "" } else { "es" }
                     ),
-                    None => "; re-choosing their modes does not mend the others (`graspless \
-                             execute PLAN` says why)"
+                    None => "; re-choosing the modes of the others did not make them execute \
+                             (`graspless execute PLAN` says why)"
                         .to_string(),
                 }
             } else if plan.status == PlanStatus::Found {

@@ -176,6 +176,26 @@ impl Format {
     }
 }
 
+/// A reader's message with Rust's type names in words (`expected usize` -> `expected a whole
+/// number >= 0`), for users who write task files, not Rust.
+fn plain_types(msg: &str) -> String {
+    let mut msg = msg.to_string();
+    for (rust, words) in [
+        ("usize", "a whole number >= 0"),
+        ("u64", "a whole number >= 0"),
+        ("u32", "a whole number >= 0"),
+        ("u16", "a whole number >= 0"),
+        ("u8", "a whole number >= 0"),
+        ("i64", "a whole number"),
+        ("i32", "a whole number"),
+        ("f64", "a number"),
+        ("f32", "a number"),
+    ] {
+        msg = msg.replace(&format!("expected {rust}"), &format!("expected {words}"));
+    }
+    msg
+}
+
 /// Line and column (1-based) of a byte offset.
 fn line_col(text: &str, offset: usize) -> (usize, usize) {
     let before = &text[..offset.min(text.len())];
@@ -235,7 +255,7 @@ pub fn parse<T: serde::de::DeserializeOwned>(path: &Path, text: &str) -> Result<
     match Format::of(path)? {
         Format::Toml => {
             let toml_error = |e: toml::de::Error, prefix: String| {
-                let msg = e.message().trim().replace('\n', " ");
+                let msg = plain_types(&e.message().trim().replace('\n', " "));
                 match e.span() {
                     Some(span) => {
                         let (line, col) = line_col(text, span.start);
@@ -277,7 +297,7 @@ pub fn parse<T: serde::de::DeserializeOwned>(path: &Path, text: &str) -> Result<
         }
         Format::Json => {
             let json_error = |e: serde_json::Error, prefix: String| {
-                let msg = e.to_string();
+                let msg = plain_types(&e.to_string());
                 // serde_json appends " at line L column C"; put the position first like TOML errors.
                 match msg.rfind(" at line ") {
                     Some(i) => syntax(format!(
