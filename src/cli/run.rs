@@ -121,6 +121,11 @@ pub(crate) fn step_rows(plan: &Plan) -> Vec<StepRow> {
             } else {
                 String::new()
             };
+            // A rest has no parameters: no space before the empty summary.
+            let what = match m.params.summary() {
+                p if p.is_empty() => m.params.name().to_string(),
+                p => format!("{} {p}", m.params.name()),
+            };
             StepRow {
                 index: s.index,
                 primitive: s.primitive.name(),
@@ -131,14 +136,8 @@ pub(crate) fn step_rows(plan: &Plan) -> Vec<StepRow> {
                 executes: s.execution.as_ref().and_then(|x| x.executes),
                 commanded_normal_forces: s.commanded_normal_forces.clone(),
                 motion: format!(
-                    "{} {}{angle} ({}/{})",
+                    "{} {what}{angle} ({}/{})",
                     m.index,
-                    [m.params.name(), &m.params.summary()]
-                        .iter()
-                        .filter(|t| !t.is_empty())
-                        .copied()
-                        .collect::<Vec<_>>()
-                        .join(" "),
                     m.instant + 1,
                     m.instants
                 ),
