@@ -181,16 +181,23 @@ impl DenseProgram {
         }
     }
 
-    /// Minimise the LP's objective with the dense simplex (heuristic: not certified); the point is in
-    /// the original variables.
-    pub fn minimise(&self) -> SmallLpResult {
+    /// Minimise the LP's objective with the dense simplex; the point is in the original variables,
+    /// and the flag says whether its optimality is certified by duals checked from the data (see
+    /// [`DenseSystem::maximise_certified`]; an uncertified point is only the simplex's answer).
+    pub fn minimise(&self) -> (SmallLpResult, bool) {
         let negated: Vec<f64> = self.objective.iter().map(|c| -c).collect();
-        match self.system.maximise(&negated, &self.b_eq, &self.b_le) {
-            SmallLpResult::Point(x) => SmallLpResult::Point(
-                self.columns
-                    .iter()
-                    .map(|&(pos, neg)| x[pos] - neg.map_or(0.0, |n| x[n]))
-                    .collect(),
+        match self
+            .system
+            .maximise_certified(&negated, &self.b_eq, &self.b_le)
+        {
+            (SmallLpResult::Point(x), certified) => (
+                SmallLpResult::Point(
+                    self.columns
+                        .iter()
+                        .map(|&(pos, neg)| x[pos] - neg.map_or(0.0, |n| x[n]))
+                        .collect(),
+                ),
+                certified,
             ),
             other => other,
         }
@@ -387,6 +394,82 @@ impl DenseSystem {
             Ok((_, true, _)) => SmallLpResult::Unbounded,
             Err(_) => SmallLpResult::NotFound,
         }
+    }
+
+    /// Maximise `objective . x` over the system, with a certificate of optimality when one can be
+    /// given (the flag): the final basis's point (solved afresh and refined) satisfies the rows
+    /// (checked from the data, as [`DenseSystem::satisfies`]) and its duals `y = B^-T c_B` satisfy
+    /// the dual constraints from the data (`y . A_j >= c_j` for every column, `y >= 0` on the `<=`
+    /// rows, each to a relative `1e-9`) with a duality gap `y . b - c . x` within a relative `1e-9`.
+    /// So no point of the system has an objective larger than the certified one's by more than
+    /// that gap. Without a certificate (an artificial left in the basis, a check that fails) the
+    /// point is the simplex's own, as [`DenseSystem::maximise`].
+    pub fn maximise_certified(
+        &self,
+        objective: &[f64],
+        b_eq: &[f64],
+        b_le: &[f64],
+    ) -> (SmallLpResult, bool) {
+        let (x, basis) = match self.simplex(b_eq, b_le, Some(objective), &mut None, SMALL) {
+            Ok((x, false, basis)) => (x, basis),
+            Ok((_, true, _)) => return (SmallLpResult::Unbounded, false),
+            Err(_) => return (SmallLpResult::NotFound, false),
+        };
+        match basis.and_then(|b| self.certified_point(&b, objective, b_eq, b_le)) {
+            Some(certified) => (SmallLpResult::Point(certified), true),
+            None => (SmallLpResult::Point(x), false),
+        }
+    }
+
+    /// The refined point of an optimal `basis` if the certificate of
+    /// [`DenseSystem::maximise_certified`] holds.
+    fn certified_point(
+        &self,
+        basis: &Basis,
+        objective: &[f64],
+        b_eq: &[f64],
+        b_le: &[f64],
+    ) -> Option<Vec<f64>> {
+        let x = self.refined_point(basis, b_eq, b_le)?;
+        if !self.satisfies(&x, b_eq, b_le) {
+            return None;
+        }
+        let me = self.a_eq.len();
+        let c_b = DVector::from_iterator(
+            self.rows(),
+            basis
+                .columns
+                .iter()
+                .map(|&c| if c < self.n { objective[c] } else { 0.0 }),
+        );
+        let y = basis.inverse.transpose() * c_b;
+        if y.iter().any(|v| !v.is_finite()) {
+            return None;
+        }
+        let rows = || self.a_eq.iter().chain(&self.a_le);
+        let scale = y.amax();
+        let dual_feasible = (0..self.n).all(|j| {
+            let (dot, size, column) = rows()
+                .zip(y.iter())
+                .fold((0.0, 0.0, 0.0f64), |(d, s, c), (r, yi)| {
+                    (d + r[j] * yi, s + (r[j] * yi).abs(), c.max(r[j].abs()))
+                });
+            // Relative to the terms summed, with a floor at rounding of the largest of them.
+            dot - objective[j] >= -1e-9 * (size + objective[j].abs()) - 1e-13 * scale * column
+        });
+        let slacks_ok = y.iter().skip(me).all(|v| *v >= -1e-9 * scale);
+        let (yb, yb_size) = y
+            .iter()
+            .zip(b_eq.iter().chain(b_le))
+            .fold((0.0, 0.0), |(d, s), (yi, b)| {
+                (d + yi * b, s + (yi * b).abs())
+            });
+        let (cx, cx_size) = objective
+            .iter()
+            .zip(&x)
+            .fold((0.0, 0.0), |(d, s), (c, v)| (d + c * v, s + (c * v).abs()));
+        let gap_ok = (yb - cx).abs() <= 1e-9 * (yb_size + cx_size).max(1e-300);
+        (dual_feasible && slacks_ok && gap_ok).then_some(x)
     }
 
     /// The basic solution of `basis` for these right-hand sides, if it is non-negative.
@@ -693,5 +776,38 @@ mod tests {
             s.maximise(&[1.0, 0.0], &[1.0], &[]),
             SmallLpResult::Unbounded
         );
+    }
+
+    #[test]
+    fn certifies_an_optimum_and_refuses_a_basis_that_is_not_one() {
+        // max x0 + 2 x1 s.t. x0 + x1 <= 4, x1 <= 3, x0 - x1 = -1: optimum x = (1.5, 2.5) (value
+        // 6.5, the first row binding; x1 <= 3 is slack).
+        let s = sys(
+            2,
+            vec![vec![1.0, -1.0]],
+            vec![vec![1.0, 1.0], vec![0.0, 1.0]],
+        );
+        let (b_eq, b_le, c) = ([-1.0], [4.0, 3.0], [1.0, 2.0]);
+        match s.maximise_certified(&c, &b_eq, &b_le) {
+            (SmallLpResult::Point(x), true) => {
+                assert!(
+                    (x[0] - 1.5).abs() < 1e-12 && (x[1] - 2.5).abs() < 1e-12,
+                    "{x:?}"
+                )
+            }
+            other => panic!("{other:?}"),
+        }
+        // A feasible but not optimal vertex: x = (0, 1) with both slacks basic (columns 1, 2, 3).
+        // Its point satisfies the rows, but its duals violate the dual constraint of column 0.
+        let basis = s.make_basis(vec![1, 2, 3]).expect("invertible");
+        let x = s.refined_point(&basis, &b_eq, &b_le).expect("a point");
+        assert!(
+            s.satisfies(&x, &b_eq, &b_le) && x == vec![0.0, 1.0],
+            "{x:?}"
+        );
+        assert_eq!(s.certified_point(&basis, &c, &b_eq, &b_le), None);
+        // The optimal basis (x0, x1 and the slack of x1 <= 3) is certified.
+        let basis = s.make_basis(vec![0, 1, 3]).expect("invertible");
+        assert!(s.certified_point(&basis, &c, &b_eq, &b_le).is_some());
     }
 }
