@@ -49,8 +49,9 @@ const SMALL_ROUNDS: usize = 12;
 const SMALL_ADD: usize = 1;
 /// Slack of the heuristic phase's check (looser than the final one: it only picks directions).
 const SMALL_SLACK: f64 = 1e-6;
-/// Bases kept for re-use by the feasibility check.
-const POOL_SIZE: usize = 8;
+/// Bases kept for re-use by the feasibility check (24 rather than 8: 2.4% fewer instructions on
+/// plans/tall_box_pivot, callgrind, the same plan).
+const POOL_SIZE: usize = 24;
 
 /// The per-direction checks of one mode vector: "is the wrench `t` resisted at these commands?"
 struct Checker<'a> {
