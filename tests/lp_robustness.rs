@@ -302,3 +302,55 @@ fn inputs_outside_the_answerable_range_are_refused() {
     assert_eq!(zero, tiny);
     assert!((zero.1 - 2.655528).abs() < 1e-5, "{zero:?}");
 }
+
+/// Commanded forces are written within `[0, f_max]` of their finger, also when the optimum puts a
+/// force at a limit that is not a round number (rounding to ten digits below the force scale wrote
+/// 19.700724677 N as 19.7007247 N), with both strategies and for every evaluated vector.
+#[test]
+fn a_force_at_its_limit_is_never_written_above_it() {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures/force_at_limit.toml");
+    let scene = graspless::io::load_scene(path.as_ref()).unwrap();
+    let limits: Vec<f64> = scene.fingers.iter().map(|f| f.max_normal_force).collect();
+    for strategy in [Strategy::Lazy, Strategy::Full] {
+        let d = determine(&scene, strategy, SolveLimits::default());
+        let mut at_limit = 0;
+        for c in &d.combinations {
+            for (f, limit) in c.forces().into_iter().flatten().zip(&limits) {
+                if let Some(f) = f {
+                    assert!(
+                        (0.0..=*limit).contains(f),
+                        "{strategy:?} {:?}: {f} N, limit {limit} N",
+                        c.modes
+                    );
+                    at_limit += usize::from(*f == *limit);
+                }
+            }
+        }
+        assert!(at_limit > 0, "{strategy:?}: no force at its limit");
+    }
+}
+
+/// A stability within the LPs' accuracy of zero is zero: on a scene whose best stability is zero
+/// (a symmetric pinch), every vector of the exhaustive determination and the pruned one's best say
+/// "not stable" with both strategies (noise had one vector at 1e-11, "stable", beside an exact 0).
+#[test]
+fn noise_never_decides_stable() {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/fixtures/noise_level_stability.toml"
+    );
+    let scene = graspless::io::load_scene(path.as_ref()).unwrap();
+    for strategy in [Strategy::Lazy, Strategy::Full] {
+        let all = determine(&scene, strategy, SolveLimits::default());
+        let pruned = Analyzer::new(scene.clone())
+            .with_strategy(strategy)
+            .determine(&DetermineOptions::default())
+            .unwrap();
+        assert!(!all.stable() && !pruned.stable(), "{strategy:?}");
+        let evaluated: Vec<f64> = all.combinations.iter().filter_map(|c| c.stability()).collect();
+        assert!(
+            evaluated.len() >= 3 && evaluated.iter().all(|z| *z == 0.0),
+            "{strategy:?}: {evaluated:?}"
+        );
+    }
+}
