@@ -308,7 +308,10 @@ fn inputs_outside_the_answerable_range_are_refused() {
 /// 19.700724677 N as 19.7007247 N), with both strategies and for every evaluated vector.
 #[test]
 fn a_force_at_its_limit_is_never_written_above_it() {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures/force_at_limit.toml");
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/fixtures/force_at_limit.toml"
+    );
     let scene = graspless::io::load_scene(path.as_ref()).unwrap();
     let limits: Vec<f64> = scene.fingers.iter().map(|f| f.max_normal_force).collect();
     for strategy in [Strategy::Lazy, Strategy::Full] {
@@ -347,7 +350,11 @@ fn noise_never_decides_stable() {
             .determine(&DetermineOptions::default())
             .unwrap();
         assert!(!all.stable() && !pruned.stable(), "{strategy:?}");
-        let evaluated: Vec<f64> = all.combinations.iter().filter_map(|c| c.stability()).collect();
+        let evaluated: Vec<f64> = all
+            .combinations
+            .iter()
+            .filter_map(|c| c.stability())
+            .collect();
         assert!(
             evaluated.len() >= 3 && evaluated.iter().all(|z| *z == 0.0),
             "{strategy:?}: {evaluated:?}"
