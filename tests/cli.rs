@@ -667,6 +667,11 @@ fn oversized_and_non_finite_inputs_exit_2_with_one_line() {
             vec!["modes".into(), "--min-stability".into(), "0".into(), example("examples/scenes/case1_pinch.toml")],
             "--min-stability: must be a finite number > 0",
         ),
+        (
+            // A negative value is the option's value, not another flag (clap's default).
+            vec!["modes".into(), "--min-stability".into(), "-1".into(), example("examples/scenes/case1_pinch.toml")],
+            "--min-stability: must be a finite number > 0 (got -1)",
+        ),
     ];
     for (args, expected) in cases {
         let args: Vec<&str> = args.iter().map(String::as_str).collect();

@@ -23,7 +23,7 @@ pub(crate) struct ModesArgs {
     #[arg(long)]
     all: bool,
     /// Paper's variant: minimise the sum of commanded forces subject to stability >= Z.
-    #[arg(long, value_name = "Z")]
+    #[arg(long, value_name = "Z", allow_hyphen_values = true)]
     min_stability: Option<f64>,
     /// How the stability LP is posed (same answer; `full` is the paper's LP as written).
     #[arg(long, value_enum, default_value_t = StrategyArg::Lazy)]
