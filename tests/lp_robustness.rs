@@ -303,16 +303,18 @@ fn inputs_outside_the_answerable_range_are_refused() {
     assert!((zero.1 - 2.655528).abs() < 1e-5, "{zero:?}");
 }
 
+/// The scene `tests/fixtures/NAME.toml`.
+fn fixture_scene(name: &str) -> Scene {
+    let path = format!("{}/tests/fixtures/{name}.toml", env!("CARGO_MANIFEST_DIR"));
+    graspless::io::load_scene(path.as_ref()).unwrap()
+}
+
 /// Commanded forces are written within `[0, f_max]` of their finger, also when the optimum puts a
 /// force at a limit that is not a round number (rounding to ten digits below the force scale wrote
 /// 19.700724677 N as 19.7007247 N), with both strategies and for every evaluated vector.
 #[test]
 fn a_force_at_its_limit_is_never_written_above_it() {
-    let path = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/tests/fixtures/force_at_limit.toml"
-    );
-    let scene = graspless::io::load_scene(path.as_ref()).unwrap();
+    let scene = fixture_scene("force_at_limit");
     let limits: Vec<f64> = scene.fingers.iter().map(|f| f.max_normal_force).collect();
     for strategy in [Strategy::Lazy, Strategy::Full] {
         let d = determine(&scene, strategy, SolveLimits::default());
@@ -338,11 +340,7 @@ fn a_force_at_its_limit_is_never_written_above_it() {
 /// "not stable" with both strategies (noise had one vector at 1e-11, "stable", beside an exact 0).
 #[test]
 fn noise_never_decides_stable() {
-    let path = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/tests/fixtures/noise_level_stability.toml"
-    );
-    let scene = graspless::io::load_scene(path.as_ref()).unwrap();
+    let scene = fixture_scene("noise_level_stability");
     for strategy in [Strategy::Lazy, Strategy::Full] {
         let all = determine(&scene, strategy, SolveLimits::default());
         let pruned = Analyzer::new(scene.clone())

@@ -190,17 +190,19 @@ impl DenseProgram {
             .system
             .maximise_certified(&negated, &self.b_eq, &self.b_le)
         {
-            (SmallLpResult::Point(x), certified) => (
-                SmallLpResult::Point(
-                    self.columns
-                        .iter()
-                        .map(|&(pos, neg)| x[pos] - neg.map_or(0.0, |n| x[n]))
-                        .collect(),
-                ),
-                certified,
-            ),
+            (SmallLpResult::Point(x), certified) => {
+                (SmallLpResult::Point(self.original(&x)), certified)
+            }
             other => other,
         }
+    }
+
+    /// A point of the dense columns in the original variables (`x = x+ - x-` for free ones).
+    fn original(&self, x: &[f64]) -> Vec<f64> {
+        self.columns
+            .iter()
+            .map(|&(pos, neg)| x[pos] - neg.map_or(0.0, |n| x[n]))
+            .collect()
     }
 }
 
@@ -221,12 +223,6 @@ impl DenseProgram {
         let negated: Vec<f64> = self.objective.iter().map(|c| -c).collect();
         let mut dual = None;
         let (b_eq, b_le) = (&self.b_eq, &self.b_le);
-        let point = |x: Vec<f64>| -> Vec<f64> {
-            self.columns
-                .iter()
-                .map(|&(pos, neg)| x[pos] - neg.map_or(0.0, |n| x[n]))
-                .collect()
-        };
         match self
             .system
             .simplex(b_eq, b_le, Some(&negated), &mut dual, pivots)
@@ -240,7 +236,7 @@ impl DenseProgram {
                     .flatten()
                     .find(|x| self.system.satisfies(x, b_eq, b_le))
                     .map(|x| LpOutcome::Optimal {
-                        x: point(x),
+                        x: self.original(&x),
                         objective: 0.0,
                     })
             }
@@ -371,7 +367,6 @@ impl DenseSystem {
         if ynorm == 0.0 || y[me..].iter().any(|v| *v > 0.0) {
             return false;
         }
-        let rows = || self.a_eq.iter().chain(&self.a_le);
         let yb: f64 = y
             .iter()
             .zip(b_eq.iter().chain(b_le))
@@ -379,12 +374,22 @@ impl DenseSystem {
             .sum();
         let bnorm = b_eq.iter().chain(b_le).map(|v| v.abs()).fold(0.0, f64::max);
         let columns_ok = (0..self.n).all(|j| {
-            let (dot, size) = rows().zip(y).fold((0.0, 0.0), |(d, s), (r, yi)| {
-                (d + r[j] * yi, s + (r[j] * yi).abs())
-            });
+            let (dot, size, _) = self.column_product(y, j);
             dot <= 1e-12 * size.max(ynorm)
         });
         columns_ok && yb > 1e-9 * ynorm * bnorm.max(1e-300)
+    }
+
+    /// `y . A_j` for column `j` of the rows (equality rows first), with the sum of the terms'
+    /// magnitudes and the column's largest entry: the sizes the checks' tolerances refer to.
+    fn column_product(&self, y: &[f64], j: usize) -> (f64, f64, f64) {
+        self.a_eq
+            .iter()
+            .chain(&self.a_le)
+            .zip(y)
+            .fold((0.0, 0.0, 0.0f64), |(d, s, c), (r, yi)| {
+                (d + r[j] * yi, s + (r[j] * yi).abs(), c.max(r[j].abs()))
+            })
     }
 
     /// Maximise `objective . x` over the system (heuristic: the optimum is not certified).
@@ -446,14 +451,9 @@ impl DenseSystem {
         if y.iter().any(|v| !v.is_finite()) {
             return None;
         }
-        let rows = || self.a_eq.iter().chain(&self.a_le);
         let scale = y.amax();
         let dual_feasible = (0..self.n).all(|j| {
-            let (dot, size, column) = rows()
-                .zip(y.iter())
-                .fold((0.0, 0.0, 0.0f64), |(d, s, c), (r, yi)| {
-                    (d + r[j] * yi, s + (r[j] * yi).abs(), c.max(r[j].abs()))
-                });
+            let (dot, size, column) = self.column_product(y.as_slice(), j);
             // Relative to the terms summed, with a floor at rounding of the largest of them.
             dot - objective[j] >= -1e-9 * (size + objective[j].abs()) - 1e-13 * scale * column
         });

@@ -223,8 +223,8 @@ impl Analyzer {
     /// Round solver noise: the stability and forces to multiples of `10^round_exponent` N (ten
     /// digits below the scene's force scale). A stability within ten such steps of zero (1e-9 of
     /// the force scale, the LPs' accuracy: [`crate::modes::STABILITY_SLACK`]) is zero, so noise
-    /// never decides `stable` (a symmetric pinch at its friction limit came out 1e-11 "stable" for
-    /// one vector and exactly 0 for another). A commanded force is kept within `[0, f_max]` of its
+    /// never decides `stable` (a symmetric pinch came out 1e-11 "stable" for one vector and exactly
+    /// 0 for another). A commanded force is kept within `[0, f_max]` of its
     /// finger, so a force at its limit is never written above it (rounding 19.700724677 N to
     /// 19.7007247 N did).
     fn tidy(&self, p: StabilityPoint) -> (f64, Vec<Option<f64>>) {
