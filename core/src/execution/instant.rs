@@ -18,8 +18,8 @@
 //! over `xi`, the slips `s` and penetrations `p >= max(0, -n . u)`: a convex second-order cone
 //! program (Clarabel, through [`crate::lp::solve_cone`]), whose stationarity is force and moment
 //! balance with the spring laws and Coulomb's law with the bound `mu N*`. The normal forces found
-//! become the next `N*` until they repeat (a fixed point: the Coulomb problem itself is not
-//! convex). Solved in units of the force scale `W`, the object's radius `L` for moment arms and
+//! give the next `N*` (Anderson-accelerated, see [`ANDERSON_MEMORY`]) until they repeat (a fixed
+//! point: the Coulomb problem itself is not convex). Solved in units of the force scale `W`, the object's radius `L` for moment arms and
 //! the deflection `W / k_max` for displacements, so that the numbers the solver sees do not depend
 //! on the units and the deflections are of order one.
 
@@ -40,7 +40,8 @@ pub const MAX_ROUNDS: usize = 60;
 /// Most rounds whose friction bounds hold no equilibrium: beyond them the rounds are cycling between
 /// bounds that hold the object and bounds that let it go, and the instant is answered as one that
 /// does not settle. (Over the instants of the `plans/` tasks that settle, at most 7 rounds lost the
-/// equilibrium; the ones that lost it 14 times or more never settled within [`MAX_ROUNDS`].)
+/// equilibrium; with plain substitution, the ones that lost it 14 times or more never settled
+/// within [`MAX_ROUNDS`].)
 pub const MAX_LOST_ROUNDS: usize = 12;
 /// The fixed point is reached when no normal force moves by more than this fraction of the force
 /// scale between two rounds.
