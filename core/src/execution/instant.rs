@@ -212,11 +212,7 @@ pub fn solve_instant(
             }
         };
         let normals: Vec<f64> = found.contacts.iter().map(|c| c.normal / w).collect();
-        let moved = normals
-            .iter()
-            .zip(&bounds)
-            .map(|(a, b)| (a - b).abs())
-            .fold(0.0, f64::max);
+        let moved = largest_difference(&normals, &bounds);
         if moved <= ROUND_TOLERANCE {
             return Ok(InstantOutcome::Held(Split {
                 rounds: round,
@@ -246,6 +242,14 @@ pub fn solve_instant(
         }),
         _ => active_set_or_not_held(contacts, load, previous, stiffness),
     })
+}
+
+/// The largest `|a_i - b_i|`.
+fn largest_difference(a: &[f64], b: &[f64]) -> f64 {
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max)
 }
 
 /// Rounds of the normal forces' fixed point that an accelerated step looks back on.
@@ -283,13 +287,12 @@ impl Anderson {
         let residual = |(b, g): &(Vec<f64>, Vec<f64>)| -> Vec<f64> {
             g.iter().zip(b).map(|(g, b)| g - b).collect()
         };
-        let largest = |r: &[f64]| r.iter().fold(0.0f64, |m, x| m.max(x.abs()));
         let latest = (bounds.to_vec(), image.to_vec());
         let f = residual(&latest);
         if self
             .rounds
             .last()
-            .is_some_and(|p| largest(&residual(p)) < largest(&f))
+            .is_some_and(|(b, g)| largest_difference(g, b) < largest_difference(image, bounds))
         {
             self.rounds.clear();
         }
@@ -737,11 +740,7 @@ mod tests {
         loop {
             rounds += 1;
             let image = g(&b);
-            let moved = image
-                .iter()
-                .zip(&b)
-                .map(|(x, y)| (x - y).abs())
-                .fold(0.0, f64::max);
+            let moved = largest_difference(&image, &b);
             if moved <= ROUND_TOLERANCE {
                 break;
             }
