@@ -369,6 +369,15 @@ fn run_rejects_bad_scripts() {
             ),
             "sits on face",
         ),
+        (
+            // 0.5 mm off the face: more than the 0.1 mm that snaps.
+            "off.toml",
+            good.replace(
+                "[0.0, 1.0, 0.0], [0.0, -1.0, 0.0]",
+                "[0.0, 1.0005, 0.0], [0.0, -1.0, 0.0]",
+            ),
+            "is 0.000500 m from the object's surface",
+        ),
     ];
     for (name, text, want) in cases {
         let p = temp_file(name, &text);
@@ -378,6 +387,14 @@ fn run_rejects_bad_scripts() {
         assert_eq!(err.lines().count(), 1, "{name}: {err}");
         assert!(err.contains(want), "{name}: {err}");
     }
+    // A point typed to 4-5 decimals, 0.05 mm off its face, snaps onto it.
+    let typed = good.replace(
+        "[0.0, 1.0, 0.0], [0.0, -1.0, 0.0]",
+        "[0.0, 1.00005, 0.0], [0.0, -1.0, 0.0]",
+    );
+    let p = temp_file("typed.toml", &typed);
+    let o = run(&["run", p.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
 }
 
 #[test]
@@ -564,6 +581,22 @@ fn bad_tasks_get_one_line_and_exit_2() {
             "rounds.toml",
             good.replace("[planner]", "[planner]\nexecution_rounds = 17"),
             "planner.execution_rounds: 17 is above the supported 16",
+        ),
+        (
+            // A plan file needs a positive limit: a task without one could write a plan file
+            // that no command reads.
+            "push.toml",
+            good.replace("max_normal_force = 10.0", "max_normal_force = 0.0"),
+            "fingers.max_normal_force: is 0 N",
+        ),
+        (
+            // Far stiffer than any contact: the model's deflections would drown in rounding.
+            "stiff.toml",
+            format!(
+                "{good}\n[execution]\ntable_normal = 1e19\ntable_tangential = 1e19\n\
+                 position_normal = 1e19\nposition_tangential = 1e19\nforce_tangential = 1e19\n"
+            ),
+            "execution.table_normal: 1e19 N/m deflects by",
         ),
         (
             // A number TOML cannot hold has no field path from the reader: its line's key

@@ -184,9 +184,16 @@ pub fn force_resolution(field: &str, largest_limit: f64, known: f64) -> Result<(
     }
 }
 
-/// A task's or script's finger force limit (N) against the object's weight (N): at most
-/// [`MAX_FORCE`], and not (positive but) below [`RESOLUTION`] of the weight.
+/// A task's or script's finger force limit (N) against the object's weight (N): positive, at
+/// most [`MAX_FORCE`], and not below [`RESOLUTION`] of the weight.
 pub fn finger_force(max_normal_force: f64, weight: f64) -> Result<()> {
+    if max_normal_force <= 0.0 {
+        // (A plan file requires a positive limit too: a plan written for it could not be read.)
+        return Err(Error::invalid(
+            "fingers.max_normal_force",
+            format!("is {max_normal_force} N: fingers that cannot push cannot manipulate"),
+        ));
+    }
     force_limit("fingers.max_normal_force", max_normal_force)?;
     force_resolution("fingers.max_normal_force", max_normal_force, weight)
 }

@@ -170,7 +170,7 @@ pub fn check_step(
             } else if f.normal > noise && used > limits.stick_use {
                 check.warnings.push(format!(
                     "{name} uses {:.0}% of its friction (margin: at most {:.0}%)",
-                    100.0 * used.min(1.0),
+                    100.0 * used,
                     100.0 * limits.stick_use
                 ));
             }

@@ -42,6 +42,12 @@ impl Default for Stiffness {
 /// ill-conditioned for its solver's tolerances.
 pub const MAX_STIFFNESS_RATIO: f64 = 1e6;
 
+/// Smallest deflection scale of the model, as a fraction of the object's radius: the force
+/// scale over the largest stiffness must deflect a contact by at least this much, or the model's
+/// displacements fall into the rounding of the contact points' coordinates (at about 1e-16 its
+/// solves fail).
+pub const MIN_DEFLECTION: f64 = 1e-12;
+
 impl Stiffness {
     /// Whether every stiffness is its default (the plan file then omits them).
     pub fn is_default(&self) -> bool {
@@ -112,6 +118,31 @@ impl Stiffness {
                     readable(named.1),
                     field(other.0),
                     readable(other.1)
+                ),
+            ));
+        }
+        Ok(self)
+    }
+
+    /// Errors (naming the stiffest field, under `prefix`) when the force scale `force_scale` (N:
+    /// the largest of the weight and the force limits) deflects the stiffest contact by less than
+    /// [`MIN_DEFLECTION`] of the object's radius `radius` (m); the stiffnesses otherwise. Only
+    /// the ratio of forces to stiffnesses matters to the model: scaling both keeps its answers.
+    pub fn deflecting(self, prefix: &str, force_scale: f64, radius: f64) -> Result<Stiffness> {
+        let (name, k) = self
+            .named()
+            .into_iter()
+            .fold(("", 0.0), |a, b| if b.1 > a.1 { b } else { a });
+        let delta = force_scale / k;
+        if delta < MIN_DEFLECTION * radius {
+            return Err(Error::invalid(
+                format!("{prefix}{name}"),
+                format!(
+                    "{} N/m deflects by {delta:.1e} m under the force scale of {} N, below \
+                     {MIN_DEFLECTION:e} of the object's radius ({radius:.3} m): the model's \
+                     deflections would drown in the rounding of its coordinates",
+                    readable(k),
+                    readable(force_scale),
                 ),
             ));
         }

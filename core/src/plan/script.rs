@@ -12,9 +12,10 @@ use crate::io::{MotionSpec, ScriptSpec, VertexRef, load_object, parse, read_text
 use crate::states::{ContactParams, EdgeRef, FingerPlacement, Instant, Motion, Placement, Stance};
 use crate::validate::{nonneg, positive};
 
-/// How far (m, relative to the object's size) a finger point may be from the hull before snapping is
-/// reported as an error.
-const SNAP_TOLERANCE: f64 = 1e-6;
+/// How far a finger point may be from the hull before snapping is reported as an error: this
+/// fraction of the object's radius, at least this many metres (0.1 mm: points typed from the
+/// coordinates `inspect` prints, to 4-5 decimals, snap).
+const SNAP_TOLERANCE: f64 = 1e-4;
 
 /// Longest slide of one script motion (m): the table's reach.
 const MAX_SLIDE: f64 = 1000.0;
@@ -328,6 +329,11 @@ impl Script {
                 })
             })
             .collect::<Result<Vec<_>>>()?;
+        let stiffness = spec.execution.validated("execution.")?.deflecting(
+            "execution.",
+            (object.mass.mass * params.gravity).max(params.max_normal_force),
+            object.radius(),
+        )?;
         let script = Script {
             name: spec
                 .name
@@ -338,7 +344,7 @@ impl Script {
             min_stability: nonneg("analysis.min_stability", a.min_stability)?,
             mode_switch_cost: nonneg("analysis.mode_switch_cost", a.mode_switch_cost)?,
             relocation_cost: nonneg("analysis.relocation_cost", a.relocation_cost)?,
-            stiffness: spec.execution.validated("execution.")?,
+            stiffness,
             limits: spec.execution_limits.validated("execution_limits.")?,
             executable_modes: a.executable_modes,
             start,
