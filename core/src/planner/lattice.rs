@@ -512,12 +512,33 @@ impl<'a> Lattice<'a> {
     }
 }
 
+/// What the finger-free lattice says of the cost of every plan ([`Lattice::bound_below`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum FreeBound {
+    /// The least motion cost of reaching the goal without fingers: no plan costs less.
+    Optimum(f64),
+    /// No plan costs less than this (the search stopped at its limit before the goal).
+    AtLeast(f64),
+    /// The expansion budget ran out first (or the goal is out of the heuristic's reach).
+    Unknown,
+}
+
 impl Lattice<'_> {
     /// The least motion cost of reaching the goal when the fingers are ignored (every motion
     /// allowed): A* over the lattice alone with the same heuristic, exact for the lattice and a
     /// lower bound of every plan's motion and relocation cost. `None` when the goal is not reached
     /// within `max_expansions` states.
     pub fn optimum(&self, max_expansions: usize) -> Option<f64> {
+        match self.bound_below(max_expansions, f64::INFINITY) {
+            FreeBound::Optimum(g) => Some(g),
+            FreeBound::AtLeast(_) | FreeBound::Unknown => None,
+        }
+    }
+
+    /// The same A* as [`Lattice::optimum`], stopped once the least estimate left open reaches
+    /// `limit`: then every plan costs at least that estimate (the heuristic is consistent, so the
+    /// estimates popped never decrease).
+    pub fn bound_below(&self, max_expansions: usize, limit: f64) -> FreeBound {
         use std::collections::{BinaryHeap, HashMap};
         let mut stats = SearchStats::default();
         let mut best: HashMap<StateKey, f64> = HashMap::new();
@@ -525,16 +546,19 @@ impl Lattice<'_> {
         let start = self.start();
         let h0 = self.heuristic(&start);
         if !h0.is_finite() {
-            return None;
+            return FreeBound::Unknown;
         }
         heap.push(Cheapest(h0, 0, (0.0, start)));
         let (mut tick, mut expanded) = (1u64, 0usize);
-        while let Some(Cheapest(_, _, (g, s))) = heap.pop() {
+        while let Some(Cheapest(f, _, (g, s))) = heap.pop() {
             if self.at_goal(&s) {
-                return Some(g);
+                return FreeBound::Optimum(g);
+            }
+            if f >= limit {
+                return FreeBound::AtLeast(f);
             }
             if expanded >= max_expansions {
-                return None;
+                return FreeBound::Unknown;
             }
             if best.get(&s.key()).is_some_and(|&b| b < g - 1e-12) {
                 continue;
@@ -554,7 +578,7 @@ impl Lattice<'_> {
                 tick += 1;
             }
         }
-        None
+        FreeBound::Unknown
     }
 
     /// The instants of `motion` out of `s` (as [`Lattice::successors`] computes them).

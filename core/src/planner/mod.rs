@@ -27,7 +27,7 @@ pub use edge::EdgeRecord;
 pub use exhaustive::{EXHAUSTIVE_MAX_EXPANSIONS, ExhaustiveResult, plan_exhaustive, plan_switches};
 pub use face_graph::{FaceGraph, Tumble};
 pub use heuristic::Heuristic;
-pub use lattice::{KEY_RESOLUTION, Lattice, MotionEdge, ObjectState, wrap};
+pub use lattice::{FreeBound, KEY_RESOLUTION, Lattice, MotionEdge, ObjectState, wrap};
 pub use rejection::{Rejection, SearchStats};
 pub use replan::{DEFAULT_ROUNDS as DEFAULT_EXECUTION_ROUNDS, MAX_ROUNDS as MAX_EXECUTION_ROUNDS};
 pub use rings::{roll_step, roll_substeps};

@@ -30,7 +30,11 @@
 //! best to the goal: a subgraph, at most [`SKELETON_EXPANSIONS`]), whose plan, if any, is the one
 //! to beat; then the whole lattice, pruned by that plan's cost and given at most
 //! [`IMPROVE_EXPANSIONS`] to improve it by more than [`IMPROVE_GAP`] of its cost (the stated bound
-//! is then the least `f` left open). Each
+//! is then the least `f` left open). That phase is skipped when the finger-free lattice already
+//! shows it cannot succeed: A* over the object lattice alone (no finger set checked, at most
+//! [`FREE_BOUND_EXPANSIONS`] states, [`Lattice::bound_below`]) that reaches an estimate of
+//! `(1 - IMPROVE_GAP)` times the plan's cost before any goal proves that no plan costs less, and
+//! that estimate is the stated bound. Each
 //! phase starts as plain A*; after [`WEIGHTED_AFTER`] expansions of the whole lattice without a
 //! plan its priority becomes `g + WEIGHT h` (weighted A*: with a consistent heuristic a plan then
 //! costs at most [`WEIGHT`] times the optimum, and the stated lower bound is divided by it). A
@@ -47,7 +51,7 @@ use super::assign::{PlannedPath, Segment, SegmentMotion, assign};
 use super::diagnosis::{Diagnosis, diagnose};
 use super::dominance::Dominance;
 use super::edge::EdgeRecord;
-use super::lattice::{Lattice, ObjectState, wrap};
+use super::lattice::{FreeBound, Lattice, ObjectState, wrap};
 use super::rejection::{Rejection, SearchStats};
 use super::stop::{Budget, StopReason};
 use super::task::Task;
@@ -63,6 +67,11 @@ pub const SKELETON_EXPANSIONS: usize = 2_000;
 /// Most expansions of the whole-lattice phase spent improving a plan the skeleton found; the
 /// stated lower bound is then the least `f` left open.
 pub const IMPROVE_EXPANSIONS: usize = 2_000;
+
+/// Most expansions of the finger-free lattice's A* that may show, before the whole-lattice phase,
+/// that the skeleton's plan cannot be beaten by more than [`IMPROVE_GAP`] (see
+/// [`Lattice::bound_below`]); a finger-free expansion checks no finger set.
+pub const FREE_BOUND_EXPANSIONS: usize = 5_000;
 
 /// Relative gap at which the whole-lattice phase stops improving a plan: once the least `f` left
 /// open is at least `(1 - IMPROVE_GAP)` times the plan's cost, the plan stands and that `f` is the
@@ -817,6 +826,9 @@ impl<'a> Search<'a> {
         };
         let mut stop = None;
         for &phase in phases {
+            if phase == Phase::Lattice && self.free_bound_settles(&mut fr) {
+                break;
+            }
             stop = self.run_phase(&mut fr, phase, h0, progress)?;
             if stop.is_some() {
                 break;
@@ -837,6 +849,25 @@ impl<'a> Search<'a> {
             None
         };
         Ok(self.finish(fr, stop, diagnosis))
+    }
+
+    /// Whether the finger-free lattice shows that no plan beats the skeleton's by more than
+    /// [`IMPROVE_GAP`] of its cost (the whole-lattice phase could then find nothing better): its
+    /// A* stopped at that cost, within [`FREE_BOUND_EXPANSIONS`]. The bound it proves becomes the
+    /// stated one.
+    fn free_bound_settles(&self, fr: &mut Frontier) -> bool {
+        let Some(c) = fr.best_cost() else {
+            return false;
+        };
+        let limit = c * (1.0 - IMPROVE_GAP);
+        let bound = match self.lattice.bound_below(FREE_BOUND_EXPANSIONS, limit) {
+            FreeBound::Optimum(l) | FreeBound::AtLeast(l) if l >= limit - 1e-12 => l,
+            _ => return false,
+        };
+        fr.heap.clear();
+        fr.weight = 1.0;
+        fr.open_bound = Some(bound.min(c));
+        true
     }
 
     /// One phase of the search from the root; `Some` when a budget ends the whole search.
