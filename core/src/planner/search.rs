@@ -70,8 +70,10 @@ pub const IMPROVE_EXPANSIONS: usize = 2_000;
 
 /// Most expansions of the finger-free lattice's A* that may show, before the whole-lattice phase,
 /// that the skeleton's plan cannot be beaten by more than [`IMPROVE_GAP`] (see
-/// [`Lattice::bound_below`]); a finger-free expansion checks no finger set.
-pub const FREE_BOUND_EXPANSIONS: usize = 5_000;
+/// [`Lattice::bound_below`]). A finger-free expansion checks no finger set but still builds
+/// every successor's instants (~70 us): at 20,000 states `cube_flip_yaw_far`, whose bound it does
+/// not reach, took twice as long; every task of `plans/` that it bounds needs fewer than 2,000.
+pub const FREE_BOUND_EXPANSIONS: usize = 2_000;
 
 /// Relative gap at which the whole-lattice phase stops improving a plan: once the least `f` left
 /// open is at least `(1 - IMPROVE_GAP)` times the plan's cost, the plan stands and that `f` is the
