@@ -19,9 +19,9 @@
 //! program (Clarabel, through [`crate::lp::solve_cone`]), whose stationarity is force and moment
 //! balance with the spring laws and Coulomb's law with the bound `mu N*`. The normal forces found
 //! give the next `N*` (Anderson-accelerated, see [`ANDERSON_MEMORY`]) until they repeat (a fixed
-//! point: the Coulomb problem itself is not convex). Solved in units of the force scale `W`, the object's radius `L` for moment arms and
-//! the deflection `W / k_max` for displacements, so that the numbers the solver sees do not depend
-//! on the units and the deflections are of order one.
+//! point: the Coulomb problem itself is not convex). Solved in units of the force scale `W`, the
+//! object's radius `L` for moment arms and the deflection `W / k_max` for displacements, so that
+//! the numbers the solver sees do not depend on the units and the deflections are of order one.
 
 use nalgebra::{DMatrix, DVector, Matrix6, Vector3, Vector6};
 

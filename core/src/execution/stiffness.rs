@@ -4,7 +4,9 @@
 
 use super::instant::Role;
 use crate::error::{Error, Result};
+use crate::geometry::RigidObject;
 use crate::numeric::readable;
+use crate::states::ContactParams;
 
 /// Contact stiffnesses (N/m) of the compliant model, per contact point. Defaults: a stiff table
 /// (1e6 N/m normal and tangential, a hard surface), position fingers as servos of 1e5 N/m along
@@ -124,11 +126,25 @@ impl Stiffness {
         Ok(self)
     }
 
+    /// [`Stiffness::validated`], then [`Stiffness::deflecting`] at the force scale of `object`
+    /// under `params` (the larger of its weight and the fingers' force limit), both under `prefix`:
+    /// the check a task and a script make of their `[execution]` section.
+    pub fn validated_for(
+        self,
+        prefix: &str,
+        object: &RigidObject,
+        params: &ContactParams,
+    ) -> Result<Stiffness> {
+        let force_scale = (object.mass.mass * params.gravity).max(params.max_normal_force);
+        self.validated(prefix)?
+            .deflecting(prefix, force_scale, object.radius())
+    }
+
     /// Errors (naming the stiffest field, under `prefix`) when the force scale `force_scale` (N:
     /// the largest of the weight and the force limits) deflects the stiffest contact by less than
     /// [`MIN_DEFLECTION`] of the object's radius `radius` (m); the stiffnesses otherwise. Only
     /// the ratio of forces to stiffnesses matters to the model: scaling both keeps its answers.
-    pub fn deflecting(self, prefix: &str, force_scale: f64, radius: f64) -> Result<Stiffness> {
+    fn deflecting(self, prefix: &str, force_scale: f64, radius: f64) -> Result<Stiffness> {
         let (name, k) = self
             .named()
             .into_iter()

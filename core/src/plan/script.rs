@@ -329,11 +329,9 @@ impl Script {
                 })
             })
             .collect::<Result<Vec<_>>>()?;
-        let stiffness = spec.execution.validated("execution.")?.deflecting(
-            "execution.",
-            (object.mass.mass * params.gravity).max(params.max_normal_force),
-            object.radius(),
-        )?;
+        let stiffness = spec
+            .execution
+            .validated_for("execution.", &object, &params)?;
         let script = Script {
             name: spec
                 .name

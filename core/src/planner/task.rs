@@ -355,11 +355,9 @@ impl Task {
             mode_switch_cost: nonneg("planner.mode_switch_cost", p.mode_switch_cost)?,
             relocation_cost: nonneg("planner.relocation_cost", p.relocation_cost)?,
             weights: p.cost_weights.validated("planner.cost_weights")?,
-            stiffness: spec.execution.validated("execution.")?.deflecting(
-                "execution.",
-                (object.mass.mass * params.gravity).max(params.max_normal_force),
-                object.radius(),
-            )?,
+            stiffness: spec
+                .execution
+                .validated_for("execution.", &object, &params)?,
             limits: spec.execution_limits.validated("execution_limits.")?,
             executable_modes: p.executable_modes,
             execution_rounds: if p.execution_rounds > super::MAX_EXECUTION_ROUNDS {
