@@ -58,6 +58,41 @@ pub struct DenseSystem {
 pub struct Basis {
     columns: Vec<usize>,
     inverse: DMatrix<f64>,
+    /// `B^-1 [A_eq 0; A_le I]` row-major (`n + ml` entries per row): the basis's tableau without a
+    /// right-hand side, the same for every right-hand side (the start of
+    /// [`DenseSystem::find_point_from`]).
+    tableau: Vec<f64>,
+    /// Warm starts since the inverse was last computed from the data (each carries the rounding of
+    /// its pivots); at [`MAX_WARM_DEPTH`] the basis is refactored from the data.
+    depth: usize,
+}
+
+/// Warm starts in a row before a basis found by one is refactored from the data.
+const MAX_WARM_DEPTH: usize = 8;
+
+impl Basis {
+    /// The basis of `columns` read off a tableau `t` whose first `cols` columns are
+    /// `B^-1 [A_eq 0; A_le I]`, with `B^-1` given.
+    fn from_tableau(
+        columns: Vec<usize>,
+        inverse: DMatrix<f64>,
+        t: &Tableau,
+        cols: usize,
+        depth: usize,
+    ) -> Basis {
+        let tableau = t
+            .data
+            .chunks_exact(t.width)
+            .flat_map(|row| &row[..cols])
+            .copied()
+            .collect();
+        Basis {
+            columns,
+            inverse,
+            tableau,
+            depth,
+        }
+    }
 }
 
 /// Result of [`DenseSystem::maximise`].
@@ -472,10 +507,86 @@ impl DenseSystem {
         (dual_feasible && slacks_ok && gap_ok).then_some(x)
     }
 
-    /// The basic solution of `basis` for these right-hand sides, if it is non-negative.
-    pub fn point_from_basis(&self, basis: &Basis, b_eq: &[f64], b_le: &[f64]) -> Option<Vec<f64>> {
+    /// The basic solution of `basis` for these right-hand sides, if it is non-negative; otherwise
+    /// the sum of its negative basic values relative to the largest (how far the basis is from
+    /// serving these right-hand sides: the better start for [`DenseSystem::find_point_from`]).
+    pub fn point_from_basis(
+        &self,
+        basis: &Basis,
+        b_eq: &[f64],
+        b_le: &[f64],
+    ) -> Result<Vec<f64>, f64> {
         let b = DVector::from_iterator(self.rows(), b_eq.iter().chain(b_le).copied());
-        self.basic_point(basis, &(&basis.inverse * b), 1e-12)
+        let xb = &basis.inverse * b;
+        self.basic_point(basis, &xb, 1e-12).ok_or_else(|| {
+            let negative: f64 = xb.iter().map(|v| (-v).max(0.0)).sum();
+            negative / (1.0 + xb.amax())
+        })
+    }
+
+    /// Try to find `x >= 0` for the right-hand sides starting from `start`, a basis found for
+    /// others: phase 1 with a single artificial variable, whose column is `-1` in the rows where
+    /// `start`'s basic value is negative; entering at the most negative of them it makes every
+    /// basic value non-negative at once, and the simplex then drives it to zero. When it stays
+    /// above zero (or the pivot limit is reached) the answer is [`DenseSystem::find_point`]'s from
+    /// scratch, so an infeasible system gets the same infeasibility measure either way.
+    pub fn find_point_from(
+        &self,
+        start: &Basis,
+        b_eq: &[f64],
+        b_le: &[f64],
+    ) -> Result<(Vec<f64>, Option<Basis>), Failure> {
+        let m = self.rows();
+        let cols = self.n + self.a_le.len();
+        // Columns: x and slacks (cols), the artificial, B^-1 carried along (m), rhs.
+        let (art, inv, rhs) = (cols, cols + 1, cols + 1 + m);
+        let width = rhs + 1;
+        if start.tableau.is_empty()
+            || start.depth >= MAX_WARM_DEPTH
+            || (m + 2).saturating_mul(width) > DENSE_LIMIT
+        {
+            return self.find_point(b_eq, b_le);
+        }
+        let b = DVector::from_iterator(m, b_eq.iter().chain(b_le).copied());
+        let beta = &start.inverse * b;
+        let Some(r) = (0..m)
+            .filter(|&i| beta[i] < 0.0)
+            .min_by(|&a, &c| beta[a].total_cmp(&beta[c]).then(a.cmp(&c)))
+        else {
+            return self.find_point(b_eq, b_le);
+        };
+        let mut t = Tableau::new(m, width);
+        for k in 0..m {
+            let row = &mut t[k];
+            row[..cols].copy_from_slice(&start.tableau[k * cols..(k + 1) * cols]);
+            row[art] = if beta[k] < 0.0 { -1.0 } else { 0.0 };
+            for i in 0..m {
+                row[inv + i] = start.inverse[(k, i)];
+            }
+            row[rhs] = beta[k];
+        }
+        let mut basis = start.columns.clone();
+        // "Minimise the artificial": its cost is 1 while it is out of the basis.
+        let mut cost = vec![0.0; width];
+        cost[art] = 1.0;
+        let mut scratch = vec![0.0; width];
+        pivot(&mut t, &mut cost, &mut basis, r, art, &mut scratch);
+        if run(&mut t, &mut cost, &mut basis, art + 1, SMALL).is_err()
+            || -cost[rhs] > 1e-9 * 2.0 * data_scale(b_eq.iter().chain(b_le))
+        {
+            return self.find_point(b_eq, b_le);
+        }
+        let mut x = vec![0.0; self.n];
+        for (i, &c) in basis.iter().enumerate() {
+            if c < self.n {
+                x[c] = t[i][rhs].max(0.0);
+            }
+        }
+        let reusable = basis.iter().all(|&c| c < cols).then(|| {
+            let inverse = DMatrix::from_fn(m, m, |k, i| t[k][inv + i]);
+            Basis::from_tableau(basis, inverse, &t, cols, start.depth + 1)
+        });
+        Ok((x, reusable))
     }
 
     /// The structural variables of basic values `xb` (slacks dropped), if every value is
@@ -506,10 +617,16 @@ impl DenseSystem {
         self.basic_point(basis, &xb, 1e-9)
     }
 
+    /// The basis of `columns` factored from the data (its tableau left empty: not a warm start).
     fn make_basis(&self, columns: Vec<usize>) -> Option<Basis> {
         let m = self.rows();
         let b = DMatrix::from_fn(m, m, |r, k| self.standard(r, columns[k]));
-        b.try_inverse().map(|inverse| Basis { columns, inverse })
+        b.try_inverse().map(|inverse| Basis {
+            columns,
+            inverse,
+            tableau: Vec::new(),
+            depth: 0,
+        })
     }
 
     /// Two-phase dense simplex. Returns the point, whether phase 2 found the objective unbounded,
@@ -537,6 +654,7 @@ impl DenseSystem {
         let rhs = width - 1;
         let mut t = Tableau::new(m, width);
         let mut basis = vec![0usize; m];
+        let mut signs = vec![1.0; m];
         let mut art = n + ml;
         for i in 0..m {
             let (row, b) = if i < me {
@@ -545,6 +663,7 @@ impl DenseSystem {
                 (&self.a_le[i - me], b_le[i - me])
             };
             let sign = if b < 0.0 { -1.0 } else { 1.0 };
+            signs[i] = sign;
             for j in 0..n {
                 t[i][j] = sign * row[j];
             }
@@ -560,6 +679,8 @@ impl DenseSystem {
                 basis[i] = n + i - me;
             }
         }
+        // The starting basis: the identity in the sign-flipped rows.
+        let start = basis.clone();
         // Reduced costs of "minimise the sum of artificials".
         let mut cost = vec![0.0; width];
         for i in 0..m {
@@ -623,12 +744,20 @@ impl DenseSystem {
                 x[b] = t[i][rhs].max(0.0);
             }
         }
-        let reusable = basis
-            .iter()
-            .all(|&b| b < n + ml)
-            .then(|| self.make_basis(basis))
-            .flatten();
-        Ok((x, unbounded, reusable))
+        // The tableau is `(D B)^-1 D [A I | artificials]` for the sign flips `D`: its first `n + ml`
+        // columns are `B^-1 [A I]`, and the starting basis's columns (the identity of `D [A I]`)
+        // hold `(D B)^-1 = B^-1 D`.
+        // An optimum's basis (which certificates and refined points use) is factored from the
+        // data; a feasible point's, read off the tableau, serves as a warm start.
+        let reusable = basis.iter().all(|&b| b < n + ml).then(|| {
+            if objective.is_some() {
+                self.make_basis(basis)
+            } else {
+                let inverse = DMatrix::from_fn(m, m, |k, i| t[k][start[i]] * signs[i]);
+                Some(Basis::from_tableau(basis, inverse, &t, n + ml, 0))
+            }
+        });
+        Ok((x, unbounded, reusable.flatten()))
     }
 }
 
@@ -643,10 +772,10 @@ fn run(
     let m = t.rows();
     let rhs = cost.len() - 1;
     let mut pivot_row = vec![0.0; cost.len()];
-    for pivot in 0..pivots.max {
+    for count in 0..pivots.max {
         // Dantzig's rule (most negative reduced cost) for speed, then Bland's rule (first negative),
         // which cannot cycle.
-        let enter = if pivot < pivots.dantzig {
+        let enter = if count < pivots.dantzig {
             (0..enter_limit)
                 .filter(|&j| cost[j] < -pivots.eps)
                 .min_by(|&a, &b| cost[a].total_cmp(&cost[b]).then(a.cmp(&b)))
@@ -678,27 +807,39 @@ fn run(
         let Some(r) = leave else {
             return Err(Stop::Unbounded);
         };
-        let p = t[r][enter];
-        for v in t[r].iter_mut() {
-            *v /= p;
-        }
-        pivot_row.copy_from_slice(&t[r]);
-        let width = t.width;
-        for (i, row) in t.data.chunks_exact_mut(width).enumerate() {
-            if i != r && row[enter] != 0.0 {
-                let f = row[enter];
-                for (v, pv) in row.iter_mut().zip(&pivot_row) {
-                    *v -= f * pv;
-                }
-            }
-        }
-        let f = cost[enter];
-        for (v, pv) in cost.iter_mut().zip(&pivot_row) {
-            *v -= f * pv;
-        }
-        basis[r] = enter;
+        pivot(t, cost, basis, r, enter, &mut pivot_row);
     }
     Err(Stop::Limit)
+}
+
+/// Bring column `enter` into the basis at row `r` (`scratch`: one row's storage).
+fn pivot(
+    t: &mut Tableau,
+    cost: &mut [f64],
+    basis: &mut [usize],
+    r: usize,
+    enter: usize,
+    scratch: &mut [f64],
+) {
+    let p = t[r][enter];
+    for v in t[r].iter_mut() {
+        *v /= p;
+    }
+    scratch.copy_from_slice(&t[r]);
+    let width = t.width;
+    for (i, row) in t.data.chunks_exact_mut(width).enumerate() {
+        if i != r && row[enter] != 0.0 {
+            let f = row[enter];
+            for (v, pv) in row.iter_mut().zip(&*scratch) {
+                *v -= f * pv;
+            }
+        }
+    }
+    let f = cost[enter];
+    for (v, pv) in cost.iter_mut().zip(&*scratch) {
+        *v -= f * pv;
+    }
+    basis[r] = enter;
 }
 
 #[cfg(test)]
@@ -723,7 +864,7 @@ mod tests {
         let basis = basis.expect("no artificial left");
         let y = s.point_from_basis(&basis, &[2.0, 1.0], &[2.0]).unwrap();
         assert!((y[0] - 1.5).abs() < 1e-12 && (y[1] - 0.5).abs() < 1e-12);
-        assert!(s.point_from_basis(&basis, &[1.0, 3.0], &[2.0]).is_none());
+        assert!(s.point_from_basis(&basis, &[1.0, 3.0], &[2.0]).is_err());
         // x0 + x1 = -1 has no non-negative solution
         assert!(
             sys(2, vec![vec![1.0, 1.0]], vec![])
@@ -736,6 +877,55 @@ mod tests {
                 .find_point(&[3.0], &[2.0])
                 .is_err()
         );
+    }
+
+    #[test]
+    fn a_warm_start_finds_a_point_where_its_basis_alone_does_not() {
+        // x0 + x1 + x2 = b0, x0 - x1 = b1, x0 <= b2; the basis found for b = (1, 0.5, 2) (x0, x1
+        // and the slack) has the slack at -1 for b = (5, 1, 2), where (2, 1, 2) is a point.
+        let s = sys(
+            3,
+            vec![vec![1.0, 1.0, 1.0], vec![1.0, -1.0, 0.0]],
+            vec![vec![1.0, 0.0, 0.0]],
+        );
+        let (_, basis) = s.find_point(&[1.0, 0.5], &[2.0]).expect("feasible");
+        let basis = basis.expect("no artificial left");
+        assert!(s.point_from_basis(&basis, &[5.0, 1.0], &[2.0]).is_err());
+        let (x, warm) = s
+            .find_point_from(&basis, &[5.0, 1.0], &[2.0])
+            .expect("feasible");
+        assert!(s.satisfies(&x, &[5.0, 1.0], &[2.0]), "{x:?}");
+        assert_eq!(warm.expect("reusable").depth, 1);
+        // x0 - x1 = 3 with x0 <= 2 and x0 + x1 + x2 = 1: no point (x0 >= 3); from scratch the same.
+        let warm = s.find_point_from(&basis, &[1.0, 3.0], &[2.0]);
+        assert_eq!(
+            warm.map(|_| ()),
+            s.find_point(&[1.0, 3.0], &[2.0]).map(|_| ())
+        );
+    }
+
+    proptest::proptest! {
+        /// On random systems, a warm start from a basis found for other right-hand sides finds a
+        /// point exactly when the simplex from scratch does, and its point satisfies the rows.
+        #[test]
+        fn warm_starts_agree_with_the_simplex_from_scratch(
+            entries in proptest::collection::vec(-1.0f64..1.0, 5 * 8),
+            first in proptest::collection::vec(-1.0f64..1.0, 5),
+            second in proptest::collection::vec(-1.0f64..1.0, 5),
+        ) {
+            let rows: Vec<Vec<f64>> = entries.chunks(8).map(<[f64]>::to_vec).collect();
+            let s = sys(8, rows[..3].to_vec(), rows[3..].to_vec());
+            let Ok((_, Some(basis))) = s.find_point(&first[..3], &first[3..]) else {
+                return Ok(());
+            };
+            let (b_eq, b_le) = (&second[..3], &second[3..]);
+            let cold = s.find_point(b_eq, b_le);
+            let warm = s.find_point_from(&basis, b_eq, b_le);
+            proptest::prop_assert_eq!(cold.is_ok(), warm.is_ok());
+            if let Ok((x, _)) = warm {
+                proptest::prop_assert!(s.satisfies(&x, b_eq, b_le), "{:?}", x);
+            }
+        }
     }
 
     #[test]

@@ -157,17 +157,34 @@ impl<'a> Checker<'a> {
         let b_eq = self.rhs(&(l * z - self.statics.known), forces);
         let b_le = &self.position_limits;
         let mut pool = self.pool.borrow_mut();
+        // The basis nearest to serving these right-hand sides, to start from if none does.
+        let mut nearest: Option<(f64, usize)> = None;
         for i in 0..pool.len() {
-            if let Some(k) = self.system.point_from_basis(&pool[i], &b_eq, b_le)
-                && self.satisfies(&k, &b_eq)
-            {
-                // Most recently useful first.
-                let hit = pool.remove(i);
-                pool.insert(0, hit);
-                return Ok(());
+            match self.system.point_from_basis(&pool[i], &b_eq, b_le) {
+                Ok(k) if self.satisfies(&k, &b_eq) => {
+                    // Most recently useful first.
+                    let hit = pool.remove(i);
+                    pool.insert(0, hit);
+                    return Ok(());
+                }
+                Ok(_) => {}
+                Err(negative) => {
+                    if nearest.is_none_or(|(best, _)| negative < best) {
+                        nearest = Some((negative, i));
+                    }
+                }
             }
         }
-        let (k, basis) = match self.system.find_point(&b_eq, b_le) {
+        // A warm start's point carries its start's rounding: one that fails the check is looked
+        // for again from scratch.
+        let found = match nearest {
+            Some((_, i)) => match self.system.find_point_from(&pool[i], &b_eq, b_le) {
+                Ok((k, _)) if !self.satisfies(&k, &b_eq) => self.system.find_point(&b_eq, b_le),
+                other => other,
+            },
+            None => self.system.find_point(&b_eq, b_le),
+        };
+        let (k, basis) = match found {
             Ok(found) => found,
             Err(Failure::Infeasible(v)) => return Err(v),
             Err(Failure::PivotLimit | Failure::TooLarge) => return Err(f64::INFINITY),

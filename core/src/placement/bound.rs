@@ -117,7 +117,7 @@ impl InstantBound {
             let reused = bases.iter().any(|b| {
                 system
                     .point_from_basis(b, b_eq, &b_le)
-                    .is_some_and(|x| system.satisfies(&x, b_eq, &b_le))
+                    .is_ok_and(|x| system.satisfies(&x, b_eq, &b_le))
             });
             if reused {
                 continue;
