@@ -1308,15 +1308,16 @@ fn plan_and_verify_report_as_json() {
 }
 
 /// A plan whose search ended the whole-lattice phase on its own budget says so, in the table and
-/// in the JSON report, beside a bound that is below its cost (`cube_flip_yaw_far`, whose
-/// lattice-only A* does not close the gap within its states either); one whose search closed its
-/// gap says nothing.
+/// in the JSON report, beside a bound that is below its cost (`regrasp_cube_end_over_end`, whose
+/// relocation the lattice-only A* cannot count, so it does not close the gap either); one whose
+/// search closed its gap says nothing.
 #[test]
 fn a_plan_whose_gap_stayed_open_says_the_search_stopped_early() {
-    let out = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("cube_flip_yaw_far.plan.json");
+    let out =
+        PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("regrasp_cube_end_over_end.plan.json");
     let o = run(&[
         "plan",
-        &example("plans/cube_flip_yaw_far.toml"),
+        &example("plans/regrasp_cube_end_over_end.toml"),
         "-o",
         out.to_str().unwrap(),
     ]);
@@ -1334,7 +1335,7 @@ fn a_plan_whose_gap_stayed_open_says_the_search_stopped_early() {
     assert!(s["cost_lower_bound"].as_f64().unwrap() < 0.999 * s["cost"].as_f64().unwrap());
     let o = run(&[
         "plan",
-        &example("plans/cube_flip_yaw_far.toml"),
+        &example("plans/regrasp_cube_end_over_end.toml"),
         "-o",
         out.to_str().unwrap(),
         "--json",

@@ -9,7 +9,7 @@ use super::rejection::{Rejection, SearchStats};
 use super::rings::Rings;
 use super::task::Task;
 use crate::error::Result;
-use crate::states::{EdgeRef, Instant, Motion, Placement, face_rest_yaw};
+use crate::states::{EdgeRef, Instant, Motion, Placement, Sampling, face_rest_yaw};
 
 /// Positions and yaws are merged into one search state when they agree to this resolution (m, rad).
 pub const KEY_RESOLUTION: f64 = 1e-6;
@@ -210,7 +210,7 @@ impl<'a> Lattice<'a> {
         fingers_placed: bool,
         stats: &mut SearchStats,
     ) -> Vec<MotionEdge> {
-        self.successors_of(s, fingers_placed, false, stats)
+        self.successors_of(s, fingers_placed, false, Sampling::Instants, stats)
     }
 
     /// The motions of the *skeleton* out of `s`: tumbles, the direct motions, the straight slide
@@ -224,7 +224,13 @@ impl<'a> Lattice<'a> {
         fingers_placed: bool,
         stats: &mut SearchStats,
     ) -> Vec<MotionEdge> {
-        self.successors_of(s, fingers_placed, true, stats)
+        self.successors_of(s, fingers_placed, true, Sampling::Instants, stats)
+    }
+
+    /// The motions of [`Lattice::successors`] (fingers not placed) without their instants (left
+    /// empty): the same end states and costs, for the finger-free search.
+    fn free_successors(&self, s: &ObjectState, stats: &mut SearchStats) -> Vec<MotionEdge> {
+        self.successors_of(s, false, false, Sampling::EndOnly, stats)
     }
 
     fn successors_of(
@@ -232,6 +238,7 @@ impl<'a> Lattice<'a> {
         s: &ObjectState,
         fingers_placed: bool,
         skeleton: bool,
+        sampling: Sampling,
         stats: &mut SearchStats,
     ) -> Vec<MotionEdge> {
         let task = self.task;
@@ -325,7 +332,7 @@ impl<'a> Lattice<'a> {
         }
         let mut out: Vec<MotionEdge> = Vec::with_capacity(motions.len());
         for (motion, extra) in motions {
-            match motion.apply(obj, &from) {
+            match motion.apply_sampled(obj, &from, sampling) {
                 Ok(o) => {
                     let end = self.end_state(s, &o.to);
                     if end.pos.iter().any(|c| c.abs() > task.workspace) {
@@ -564,7 +571,7 @@ impl Lattice<'_> {
                 continue;
             }
             expanded += 1;
-            for e in self.successors(&s, false, &mut stats) {
+            for e in self.free_successors(&s, &mut stats) {
                 if e.motion == Motion::Rest {
                     continue;
                 }

@@ -70,10 +70,11 @@ pub const IMPROVE_EXPANSIONS: usize = 2_000;
 
 /// Most expansions of the finger-free lattice's A* that may show, before the whole-lattice phase,
 /// that the skeleton's plan cannot be beaten by more than [`IMPROVE_GAP`] (see
-/// [`Lattice::bound_below`]). A finger-free expansion checks no finger set but still builds
-/// every successor's instants (~70 us): at 20,000 states `cube_flip_yaw_far`, whose bound it does
-/// not reach, took twice as long; every task of `plans/` that it bounds needs fewer than 2,000.
-pub const FREE_BOUND_EXPANSIONS: usize = 2_000;
+/// [`Lattice::bound_below`]). A finger-free expansion checks no finger set and builds no instant
+/// (~25 us, against ~70 us with the instants): `cube_flip_yaw_far` needs between 17,500 and 20,000
+/// (then 0.9 s instead of 1.1-1.5 s, bound 6.052 for cost 6.058 instead of 5.196), the other tasks
+/// of `plans/` that it bounds fewer than 2,000.
+pub const FREE_BOUND_EXPANSIONS: usize = 20_000;
 
 /// Relative gap at which the whole-lattice phase stops improving a plan: once the least `f` left
 /// open is at least `(1 - IMPROVE_GAP)` times the plan's cost, the plan stands and that `f` is the

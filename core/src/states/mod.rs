@@ -20,5 +20,6 @@ pub use instant::{
 };
 pub use motion::{EdgeRef, Motion, MotionOutcome};
 pub use pose::{face_down_rotation, face_rest_pose, face_rest_yaw, rotate_about, to_world};
+pub(crate) use primitives::Sampling;
 pub use primitives::{Placement, Stance, pivot, roll, rotate, slide, tilt_down, tilt_up, tumble};
 pub use reach::{DEFAULT_WORKSPACE, table_reach};

@@ -3,7 +3,8 @@
 
 use super::instant::{FingerPlacement, Instant, Primitive};
 use super::primitives::{
-    Placement, Stance, pivot, roll, rotate, slide, tilt_down, tilt_up, tumble,
+    Placement, Sampling, Stance, pivot_sampled, roll_sampled, rotate_sampled, slide_sampled,
+    tilt_down_sampled, tilt_up_sampled, tumble_sampled,
 };
 use crate::error::{Error, Result};
 use crate::geometry::RigidObject;
@@ -199,6 +200,17 @@ impl Motion {
 
     /// The instants of this motion from `from`, the placement it reaches and its cost.
     pub fn apply(&self, object: &RigidObject, from: &Placement) -> Result<MotionOutcome> {
+        self.apply_sampled(object, from, Sampling::Instants)
+    }
+
+    /// [`Motion::apply`], or with [`Sampling::EndOnly`] the same without the instants (left
+    /// empty): the same checks, placement reached and cost, for searches that need only those.
+    pub(crate) fn apply_sampled(
+        &self,
+        object: &RigidObject,
+        from: &Placement,
+        sampling: Sampling,
+    ) -> Result<MotionOutcome> {
         let done = |(instants, to): (Vec<Instant>, Placement), cost: f64| MotionOutcome {
             instants,
             to,
@@ -208,23 +220,26 @@ impl Motion {
             Motion::Slide {
                 direction,
                 distance,
-            } => done(slide(object, from, *direction, *distance)?, *distance),
+            } => done(
+                slide_sampled(object, from, *direction, *distance, sampling)?,
+                *distance,
+            ),
             Motion::Rotate { angle, center } => {
                 let c = center.unwrap_or_else(|| {
                     let t = from.pose.translation.vector;
                     [t.x, t.y]
                 });
-                done(rotate(object, from, *angle, c)?, angle.abs())
+                done(rotate_sampled(object, from, *angle, c, sampling)?, angle.abs())
             }
             Motion::Tumble { edge, substeps } => {
                 let e = edge.resolve(object, from)?;
                 done(
-                    tumble(object, from, e, *substeps)?,
+                    tumble_sampled(object, from, e, *substeps, sampling)?,
                     object.hull.edges[e].rolling_angle,
                 )
             }
             Motion::Roll { edges, substeps } => done(
-                roll(object, from, edges, *substeps)?,
+                roll_sampled(object, from, edges, *substeps, sampling)?,
                 object.hull.rolled_angle(edges),
             ),
             Motion::Pivot {
@@ -241,7 +256,7 @@ impl Motion {
                 let mut at = from.clone();
                 match from.stance {
                     Stance::Resting { .. } => {
-                        let (up, p) = tilt_up(object, from, e, *tilt, *substeps)?;
+                        let (up, p) = tilt_up_sampled(object, from, e, *tilt, *substeps, sampling)?;
                         instants.extend(up);
                         cost += tilt;
                         at = p;
@@ -254,11 +269,11 @@ impl Motion {
                     }
                     Stance::Tilted { .. } => {}
                 }
-                let (pi, mut at) = pivot(object, &at, *about, *angle)?;
+                let (pi, mut at) = pivot_sampled(object, &at, *about, *angle, sampling)?;
                 instants.extend(pi);
                 if *lower {
                     let stance_tilt = tilt_of(&at);
-                    let (down, p) = tilt_down(object, &at, *substeps)?;
+                    let (down, p) = tilt_down_sampled(object, &at, *substeps, sampling)?;
                     instants.extend(down);
                     cost += stance_tilt;
                     at = p;
@@ -269,7 +284,10 @@ impl Motion {
                     cost,
                 }
             }
-            Motion::Lower { substeps } => done(tilt_down(object, from, *substeps)?, tilt_of(from)),
+            Motion::Lower { substeps } => done(
+                tilt_down_sampled(object, from, *substeps, sampling)?,
+                tilt_of(from),
+            ),
             Motion::Relocate { .. } => {
                 let face = from.face("relocate")?;
                 if !object.hull.faces[face].is_stable() {
@@ -293,6 +311,13 @@ impl Motion {
                 0.0,
             ),
         })
+        .map(|mut outcome| {
+            // A rest's or relocation's one instant is checked like the others, not kept.
+            if sampling == Sampling::EndOnly {
+                outcome.instants.clear();
+            }
+            outcome
+        })
     }
 }
 
@@ -301,5 +326,95 @@ fn tilt_of(p: &Placement) -> f64 {
     match p.stance {
         Stance::Tilted { tilt, .. } => tilt,
         Stance::Resting { .. } => 0.0,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::{MassProperties, MassSpec, prism_mesh};
+
+    /// Without its instants a motion reaches the same placement at the same cost, and fails where
+    /// it fails (every primitive, from a rest and from a pivot stance, on a hexagonal prism).
+    #[test]
+    fn the_end_alone_is_the_end_of_the_instants() {
+        let mesh = prism_mesh(0.05, 0.2, 6);
+        let mass = MassProperties::of_mesh(&mesh, MassSpec::Mass(1.0)).unwrap();
+        let object = RigidObject::new(&mesh, mass).unwrap();
+        let hull = &object.hull;
+        let rest = Placement::resting(&object, 0, 0.3, [0.1, -0.2]);
+        let mut motions = vec![
+            Motion::Slide {
+                direction: [0.6, 0.8],
+                distance: 0.3,
+            },
+            Motion::Slide {
+                direction: [0.0, 0.0],
+                distance: 0.3,
+            },
+            Motion::Rotate {
+                angle: -0.7,
+                center: Some([0.2, 0.0]),
+            },
+            Motion::Lower { substeps: 3 },
+            Motion::Rest,
+        ];
+        for e in 0..hull.edges.len() {
+            motions.push(Motion::Tumble {
+                edge: EdgeRef::Index(e),
+                substeps: 4,
+            });
+            motions.push(Motion::Roll {
+                edges: vec![e],
+                substeps: 4,
+            });
+            for about in hull.edges[e].vertices {
+                motions.push(Motion::Pivot {
+                    edge: EdgeRef::Index(e),
+                    about,
+                    angle: 0.4,
+                    tilt: 0.05,
+                    substeps: 3,
+                    lower: e % 2 == 0,
+                });
+            }
+        }
+        let e0 = hull
+            .edges
+            .iter()
+            .position(|e| e.faces.contains(&0))
+            .unwrap();
+        let tilted = Motion::Pivot {
+            edge: EdgeRef::Index(e0),
+            about: hull.edges[e0].vertices[0],
+            angle: 0.2,
+            tilt: 0.05,
+            substeps: 2,
+            lower: false,
+        }
+        .apply(&object, &rest)
+        .unwrap()
+        .to;
+        let (mut ok, mut failed) = (0, 0);
+        for from in [&rest, &tilted] {
+            for m in &motions {
+                let full = m.apply(&object, from);
+                let end = m.apply_sampled(&object, from, Sampling::EndOnly);
+                match (full, end) {
+                    (Ok(a), Ok(b)) => {
+                        assert!(b.instants.is_empty());
+                        assert!(!a.instants.is_empty(), "{m:?}");
+                        assert_eq!((a.to, a.cost), (b.to, b.cost), "{m:?}");
+                        ok += 1;
+                    }
+                    (Err(a), Err(b)) => {
+                        assert_eq!(a.to_string(), b.to_string());
+                        failed += 1;
+                    }
+                    (a, b) => panic!("{m:?}: {a:?} against {b:?}"),
+                }
+            }
+        }
+        assert!(ok > 20 && failed > 20, "{ok} ended, {failed} failed");
     }
 }

@@ -40,6 +40,35 @@ fn err(message: impl Into<String>) -> Error {
     Error::invalid("motion", message)
 }
 
+/// Whether a primitive builds its analysed instants or only finds where it ends: the same checks
+/// and the same end placement either way (a search that needs only the end states and costs, as
+/// the planner's finger-free bound, skips the instants' poses and contact lists).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Sampling {
+    /// Every analysed instant.
+    Instants,
+    /// No instant: the end placement only.
+    EndOnly,
+}
+
+impl Sampling {
+    /// The analysed angles `total k / n`, `k = 0..=n` (none when only the end is wanted).
+    fn angles(self, total: f64, n: usize) -> Vec<f64> {
+        match self {
+            Sampling::Instants => (0..=n).map(|k| total * k as f64 / n as f64).collect(),
+            Sampling::EndOnly => Vec::new(),
+        }
+    }
+
+    /// The one instant of a single-instant primitive (none when only the end is wanted).
+    fn one(self, instant: impl FnOnce() -> Instant) -> Vec<Instant> {
+        match self {
+            Sampling::Instants => vec![instant()],
+            Sampling::EndOnly => Vec::new(),
+        }
+    }
+}
+
 impl Placement {
     /// Resting on `face`, yaw `yaw` (rad), centre of mass above `xy` (m).
     pub fn resting(object: &RigidObject, face: usize, yaw: f64, xy: [f64; 2]) -> Placement {
@@ -101,24 +130,36 @@ pub fn slide(
     direction: [f64; 2],
     distance: f64,
 ) -> Result<(Vec<Instant>, Placement)> {
+    slide_sampled(object, from, direction, distance, Sampling::Instants)
+}
+
+pub(crate) fn slide_sampled(
+    object: &RigidObject,
+    from: &Placement,
+    direction: [f64; 2],
+    distance: f64,
+    sampling: Sampling,
+) -> Result<(Vec<Instant>, Placement)> {
     let face = from.face("slide")?;
     let d = Vector3::new(direction[0], direction[1], 0.0);
     let d = d
         .try_normalize(1e-12)
         .ok_or_else(|| err("slide direction must be non-zero"))?;
-    let support = object.hull.faces[face].support.clone();
-    let instant = Instant {
-        primitive: Primitive::Slide,
-        pose: from.pose,
-        support_kind: SupportKind::Face,
-        velocities: vec![d; support.len()],
-        support,
-        angle: 0.0,
-        swept: Vec::new(),
-    };
+    let instants = sampling.one(|| {
+        let support = object.hull.faces[face].support.clone();
+        Instant {
+            primitive: Primitive::Slide,
+            pose: from.pose,
+            support_kind: SupportKind::Face,
+            velocities: vec![d; support.len()],
+            support,
+            angle: 0.0,
+            swept: Vec::new(),
+        }
+    });
     let mut to = from.clone();
     to.pose.translation.vector += d * distance;
-    Ok((vec![instant], to))
+    Ok((instants, to))
 }
 
 /// Rotate by `angle` (rad, counter-clockwise seen from above) about the vertical axis through the
@@ -129,24 +170,36 @@ pub fn rotate(
     angle: f64,
     center: [f64; 2],
 ) -> Result<(Vec<Instant>, Placement)> {
+    rotate_sampled(object, from, angle, center, Sampling::Instants)
+}
+
+pub(crate) fn rotate_sampled(
+    object: &RigidObject,
+    from: &Placement,
+    angle: f64,
+    center: [f64; 2],
+    sampling: Sampling,
+) -> Result<(Vec<Instant>, Placement)> {
     let face = from.face("rotate")?;
     let c = Vector3::new(center[0], center[1], 0.0);
-    let support = object.hull.faces[face].support.clone();
-    let velocities = turning_velocities(object, &from.pose, &support, &c, angle);
-    let instant = Instant {
-        primitive: Primitive::Rotate,
-        pose: from.pose,
-        support_kind: SupportKind::Face,
-        velocities,
-        support,
-        angle: 0.0,
-        swept: Vec::new(),
-    };
+    let instants = sampling.one(|| {
+        let support = object.hull.faces[face].support.clone();
+        let velocities = turning_velocities(object, &from.pose, &support, &c, angle);
+        Instant {
+            primitive: Primitive::Rotate,
+            pose: from.pose,
+            support_kind: SupportKind::Face,
+            velocities,
+            support,
+            angle: 0.0,
+            swept: Vec::new(),
+        }
+    });
     let to = Placement {
         pose: rotate_about(&from.pose, &c, &Vector3::z_axis(), angle),
         stance: from.stance,
     };
-    Ok((vec![instant], to))
+    Ok((instants, to))
 }
 
 /// World axis (through endpoint `a`) and signed angle that roll the object about support edge `edge`
@@ -221,15 +274,23 @@ pub fn tumble(
     edge: usize,
     substeps: usize,
 ) -> Result<(Vec<Instant>, Placement)> {
+    tumble_sampled(object, from, edge, substeps, Sampling::Instants)
+}
+
+pub(crate) fn tumble_sampled(
+    object: &RigidObject,
+    from: &Placement,
+    edge: usize,
+    substeps: usize,
+    sampling: Sampling,
+) -> Result<(Vec<Instant>, Placement)> {
     let face = from.face("tumble")?;
     if substeps == 0 {
         return Err(err("tumble needs at least 1 sub-step"));
     }
     let (pa, axis, to_face) = roll_axis(object, &from.pose, edge, face)?;
     let phi = object.hull.edges[edge].rolling_angle;
-    let angles: Vec<f64> = (0..=substeps)
-        .map(|k| phi * k as f64 / substeps as f64)
-        .collect();
+    let angles = sampling.angles(phi, substeps);
     let instants = edge_instants(object, &from.pose, edge, &pa, &axis, &angles);
     let mut pose = rotate_about(&from.pose, &pa, &axis, phi);
     pose.translation.vector.z = object.hull.faces[to_face].height;
@@ -265,6 +326,16 @@ pub fn roll(
     from: &Placement,
     edges: &[usize],
     substeps: usize,
+) -> Result<(Vec<Instant>, Placement)> {
+    roll_sampled(object, from, edges, substeps, Sampling::Instants)
+}
+
+pub(crate) fn roll_sampled(
+    object: &RigidObject,
+    from: &Placement,
+    edges: &[usize],
+    substeps: usize,
+    sampling: Sampling,
 ) -> Result<(Vec<Instant>, Placement)> {
     if edges.is_empty() {
         return Err(err("a roll needs at least one edge"));
@@ -306,6 +377,9 @@ pub fn roll(
         .collect();
     let total: f64 = legs.iter().map(|l| l.angle).sum();
     let last_face = at.face("a roll")?;
+    if sampling == Sampling::EndOnly {
+        return Ok((Vec::new(), at));
+    }
     let mut instants = Vec::with_capacity(substeps + 1);
     let (mut leg, mut before) = (0usize, 0.0f64);
     for k in 0..=substeps {
@@ -344,6 +418,17 @@ pub fn tilt_up(
     tilt: f64,
     substeps: usize,
 ) -> Result<(Vec<Instant>, Placement)> {
+    tilt_up_sampled(object, from, edge, tilt, substeps, Sampling::Instants)
+}
+
+pub(crate) fn tilt_up_sampled(
+    object: &RigidObject,
+    from: &Placement,
+    edge: usize,
+    tilt: f64,
+    substeps: usize,
+    sampling: Sampling,
+) -> Result<(Vec<Instant>, Placement)> {
     let face = from.face("a pivot")?;
     let (pa, axis, _) = roll_axis(object, &from.pose, edge, face)?;
     let phi = object.hull.edges[edge].rolling_angle;
@@ -354,8 +439,7 @@ pub fn tilt_up(
             phi.to_degrees()
         )));
     }
-    let n = substeps.max(1);
-    let angles: Vec<f64> = (0..=n).map(|k| tilt * k as f64 / n as f64).collect();
+    let angles = sampling.angles(tilt, substeps.max(1));
     let instants = edge_instants(object, &from.pose, edge, &pa, &axis, &angles);
     let pose = rotate_about(&from.pose, &pa, &axis, tilt);
     Ok((
@@ -377,6 +461,15 @@ pub fn tilt_down(
     from: &Placement,
     substeps: usize,
 ) -> Result<(Vec<Instant>, Placement)> {
+    tilt_down_sampled(object, from, substeps, Sampling::Instants)
+}
+
+pub(crate) fn tilt_down_sampled(
+    object: &RigidObject,
+    from: &Placement,
+    substeps: usize,
+    sampling: Sampling,
+) -> Result<(Vec<Instant>, Placement)> {
     let Stance::Tilted {
         edge,
         from: face,
@@ -393,7 +486,7 @@ pub fn tilt_down(
     let n_face = from.pose.rotation * object.hull.faces[face].normal;
     let axis = downward(axis, tilt, &n_face);
     let n = substeps.max(1);
-    let angles: Vec<f64> = (0..=n).map(|k| tilt * k as f64 / n as f64).collect();
+    let angles = sampling.angles(tilt, n);
     let mut instants = edge_instants(object, &from.pose, edge, &pa, &axis, &angles);
     for (i, k) in instants.iter_mut().zip(0..) {
         i.angle = tilt * (1.0 - k as f64 / n as f64);
@@ -418,6 +511,16 @@ pub fn pivot(
     about: usize,
     angle: f64,
 ) -> Result<(Vec<Instant>, Placement)> {
+    pivot_sampled(object, from, about, angle, Sampling::Instants)
+}
+
+pub(crate) fn pivot_sampled(
+    object: &RigidObject,
+    from: &Placement,
+    about: usize,
+    angle: f64,
+    sampling: Sampling,
+) -> Result<(Vec<Instant>, Placement)> {
     let Stance::Tilted { edge, .. } = from.stance else {
         return Err(err("pivot needs a pivot stance"));
     };
@@ -429,20 +532,19 @@ pub fn pivot(
         )));
     }
     let c = to_world(&from.pose, &object.hull.vertices[about]);
-    let velocities = turning_velocities(object, &from.pose, &e.vertices, &c, angle);
-    let instant = Instant {
+    let instants = sampling.one(|| Instant {
         primitive: Primitive::Pivot,
         pose: from.pose,
         support_kind: SupportKind::Edge,
         support: e.vertices.to_vec(),
-        velocities,
+        velocities: turning_velocities(object, &from.pose, &e.vertices, &c, angle),
         angle: 0.0,
         swept: Vec::new(),
-    };
+    });
     let c0 = Vector3::new(c.x, c.y, 0.0);
     let to = Placement {
         pose: rotate_about(&from.pose, &c0, &Vector3::z_axis(), angle),
         stance: from.stance,
     };
-    Ok((vec![instant], to))
+    Ok((instants, to))
 }
