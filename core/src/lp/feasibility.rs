@@ -516,11 +516,21 @@ impl DenseSystem {
         b_eq: &[f64],
         b_le: &[f64],
     ) -> Result<Vec<f64>, f64> {
-        let b = DVector::from_iterator(self.rows(), b_eq.iter().chain(b_le).copied());
-        let xb = &basis.inverse * b;
+        // x_B = B^-1 b, a column of the inverse (column-major) at a time: called for every pooled
+        // basis of every check, so without temporaries.
+        let m = self.rows();
+        let inverse = basis.inverse.as_slice();
+        let mut xb = vec![0.0; m];
+        for (column, &bc) in inverse.chunks_exact(m).zip(b_eq.iter().chain(b_le)) {
+            if bc != 0.0 {
+                for (x, a) in xb.iter_mut().zip(column) {
+                    *x += a * bc;
+                }
+            }
+        }
         self.basic_point(basis, &xb, 1e-12).ok_or_else(|| {
             let negative: f64 = xb.iter().map(|v| (-v).max(0.0)).sum();
-            negative / (1.0 + xb.amax())
+            negative / (1.0 + xb.iter().fold(0.0f64, |a, v| a.max(v.abs())))
         })
     }
 
@@ -591,8 +601,8 @@ impl DenseSystem {
 
     /// The structural variables of basic values `xb` (slacks dropped), if every value is
     /// non-negative to `tol` relative to the largest (tiny negatives are set to zero).
-    fn basic_point(&self, basis: &Basis, xb: &DVector<f64>, tol: f64) -> Option<Vec<f64>> {
-        let scale = 1.0 + xb.amax();
+    fn basic_point(&self, basis: &Basis, xb: &[f64], tol: f64) -> Option<Vec<f64>> {
+        let scale = 1.0 + xb.iter().fold(0.0f64, |a, v| a.max(v.abs()));
         if xb.iter().any(|v| *v < -tol * scale) {
             return None;
         }
@@ -614,7 +624,7 @@ impl DenseSystem {
         let mut xb = &basis.inverse * &b;
         let residual = &b - &mat * &xb;
         xb += &basis.inverse * residual;
-        self.basic_point(basis, &xb, 1e-9)
+        self.basic_point(basis, xb.as_slice(), 1e-9)
     }
 
     /// The basis of `columns` factored from the data (its tableau left empty: not a warm start).

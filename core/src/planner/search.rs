@@ -863,7 +863,13 @@ impl<'a> Search<'a> {
             return false;
         };
         let limit = c * (1.0 - IMPROVE_GAP);
-        let bound = match self.lattice.bound_below(FREE_BOUND_EXPANSIONS, limit) {
+        let t0 = std::time::Instant::now();
+        let bb = self.lattice.bound_below(FREE_BOUND_EXPANSIONS, limit);
+        eprintln!(
+            "FREE {:.3} {bb:?} limit {limit}",
+            t0.elapsed().as_secs_f64()
+        );
+        let bound = match bb {
             FreeBound::Optimum(l) | FreeBound::AtLeast(l) if l >= limit - 1e-12 => l,
             _ => return false,
         };
