@@ -130,9 +130,7 @@ pub fn plan_rounds(task: &Task, progress: &mut dyn FnMut(usize)) -> Result<(Plan
         rounds += 1;
         search.limit_work(budget, set_budget as u64);
         let decided = search.sets_decided();
-        let t0 = std::time::Instant::now();
         let mut result = search.run(progress)?;
-        let t1 = t0.elapsed().as_secs_f64();
         expanded += result.stats.expanded;
         lp_solves = result.stats.lp_solves;
         budget = budget.saturating_sub(result.stats.expanded);
@@ -145,21 +143,8 @@ pub fn plan_rounds(task: &Task, progress: &mut dyn FnMut(usize)) -> Result<(Plan
         if matches!(result.stop, Some(StopReason::Budget(_))) {
             result.stop = None;
         }
-        let t0 = std::time::Instant::now();
         let plan = build_plan_choosing(task, &result, false)?;
         let f = failing(&plan);
-        eprintln!(
-            "ROUND search {t1:.3} build {:.3} sets {}",
-            t0.elapsed().as_secs_f64(),
-            search.sets_decided() - decided
-        );
-        eprintln!(
-            "ROUND {rounds} failing {f} cost {:?} first {} best_later {:?} expanded {}",
-            plan.summary.cost,
-            best.0,
-            best_later.as_ref().map(|b| b.0),
-            result.stats.expanded
-        );
         if f == 0 {
             // Every assigned vector executes: the choice would keep them all.
             best = (0, plan, result);

@@ -863,13 +863,7 @@ impl<'a> Search<'a> {
             return false;
         };
         let limit = c * (1.0 - IMPROVE_GAP);
-        let t0 = std::time::Instant::now();
-        let bb = self.lattice.bound_below(FREE_BOUND_EXPANSIONS, limit);
-        eprintln!(
-            "FREE {:.3} {bb:?} limit {limit}",
-            t0.elapsed().as_secs_f64()
-        );
-        let bound = match bb {
+        let bound = match self.lattice.bound_below(FREE_BOUND_EXPANSIONS, limit) {
             FreeBound::Optimum(l) | FreeBound::AtLeast(l) if l >= limit - 1e-12 => l,
             _ => return false,
         };
