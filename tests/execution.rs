@@ -565,7 +565,7 @@ fn failing_motions_are_searched_again_with_other_finger_sets() {
             .count()
     };
     let mut mended = 0;
-    for name in ["slide", "t_block_push_turn", "pivot_walk", "tall_box_pivot"] {
+    for name in ["slide", "t_block_push_turn", "tetra_roll", "tall_box_pivot"] {
         let first = common::plans_task(name, |s| s.planner.execution_rounds = 0);
         let task = common::plans_task(name, |_| {});
         assert_eq!(task.execution_rounds, 8);

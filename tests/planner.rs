@@ -460,6 +460,34 @@ fn a_walk_lands_on_the_goal_with_a_shorter_pivot() {
     assert!(r.lower_bound.unwrap() <= p.summary.cost.unwrap() + 1e-9);
 }
 
+/// A walk that must also end at a yaw (the 1 x 1 x 2 cuboid, 0.6 m, yaw 0 within 5 deg, position
+/// within 3 cm, grid 2: a fresh user's task that ran out of 20,000 expansions, since no single
+/// pivot lands both the position and the yaw) ends with two pivots that do: found, verified, at
+/// the goal pose, and optimal for its lattice (the stated bound is the cost).
+#[test]
+fn a_walk_lands_on_the_goal_pose_with_two_pivots() {
+    let t = task("pivot_walk", |s| {
+        s.fingers.candidates = None;
+        s.fingers.grid = Some(2);
+        s.fingers.max_normal_force = 15.0;
+        s.environment.friction = 0.3;
+        s.goal.position = [0.6, 0.0];
+        s.goal.position_tolerance = 0.03;
+        s.goal.yaw_deg = Some(0.0);
+        s.goal.yaw_tolerance_deg = 5.0;
+    });
+    let (p, r) = planned_and_verified(&t);
+    let last = p.steps.last().unwrap();
+    let end = last.pose.isometry();
+    let (x, y) = (end.translation.vector.x, end.translation.vector.y);
+    assert!((x - 0.6).hypot(y) <= 0.03, "ends at ({x}, {y})");
+    let (cost, lb) = (r.found.as_ref().unwrap().path.cost, r.lower_bound.unwrap());
+    assert!(
+        lb <= cost + 1e-9 && cost <= lb * (1.0 + 1e-3),
+        "[{lb}, {cost}]"
+    );
+}
+
 /// A 2,000-sided cylinder rolled a quarter turn: the plan rolls (no facet is tumbled on its own),
 /// every roll is analysed at most a quarter turn / `tumble_substeps` apart, the plan verifies and
 /// reaches the goal, and it costs what its motions roll and slide. Each roll ends where the same

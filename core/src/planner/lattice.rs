@@ -324,6 +324,11 @@ impl<'a> Lattice<'a> {
                     if let Some(m) = self.landing_pivot(s, &from, e, about) {
                         motions.push((m, 0.0));
                     }
+                    for m in self.pivots_before_landing(s, &from, e, about) {
+                        if !motions.iter().any(|(x, _)| *x == m) {
+                            motions.push((m, 0.0));
+                        }
+                    }
                 }
             }
         }
@@ -389,6 +394,84 @@ impl<'a> Lattice<'a> {
             return None;
         }
         Some(self.pivot(e, about, angle))
+    }
+
+    /// The pivots about vertex `about` (tilting on edge `e`) after which a
+    /// [landing pivot](Lattice::landing_pivot) about another vertex `b` of the face lands the centre
+    /// of mass on the goal position, at the goal yaw within its tolerance when the goal has one:
+    /// the first pivot turns `b` about `about`, and the landing needs `b` as far from the goal as it
+    /// is from the centre of mass, so `b` must end on the intersection of two circles (about
+    /// `about` through `b`, about the goal with radius `|c - b|`): at most two angles per pair of
+    /// vertices, each of at most `pivot_angle`, as is the landing's. Two pivots reach a pose (position
+    /// and yaw) that a walk of fixed angles passes by; a direct connection of the lattice, like the
+    /// straight slide to the goal. Only on the goal face.
+    fn pivots_before_landing(
+        &self,
+        s: &ObjectState,
+        from: &Placement,
+        e: usize,
+        about: usize,
+    ) -> Vec<Motion> {
+        let task = self.task;
+        let (obj, goal) = (&task.object, &task.goal);
+        let limit = task.pivot_angle - 1e-9;
+        let mut out = Vec::new();
+        let at_goal = (s.pos[0] - goal.position[0]).hypot(s.pos[1] - goal.position[1]);
+        if s.face != goal.face || (at_goal <= goal.tolerance && goal.yaw.is_none()) {
+            return out;
+        }
+        let xy = |v: usize| {
+            let p = from.pose * nalgebra::Point3::from(obj.hull.vertices[v]);
+            nalgebra::Vector2::new(p.x, p.y)
+        };
+        let turn = |v: nalgebra::Vector2<f64>, angle: f64| nalgebra::Rotation2::new(angle) * v;
+        let angle_between = |u: nalgebra::Vector2<f64>, v: nalgebra::Vector2<f64>| {
+            (u.x * v.y - u.y * v.x).atan2(u.dot(&v))
+        };
+        let (a, c, g) = (
+            xy(about),
+            nalgebra::Vector2::new(s.pos[0], s.pos[1]),
+            nalgebra::Vector2::new(goal.position[0], goal.position[1]),
+        );
+        // The landing vertices: endpoints of the face's edges that a pivot can tilt on.
+        let mut landing: Vec<usize> = self
+            .rings
+            .edges_of(s.face)
+            .iter()
+            .filter(|&&f| obj.hull.edges[f].rolling_angle > task.pivot_tilt)
+            .flat_map(|&f| obj.hull.edges[f].vertices)
+            .filter(|&v| v != about)
+            .collect();
+        landing.sort_unstable();
+        landing.dedup();
+        for b in landing {
+            let (rho, r) = ((xy(b) - a).norm(), (c - xy(b)).norm());
+            let d = (g - a).norm();
+            if rho < 1e-12 || r < 1e-12 || d < 1e-12 || d > rho + r || d < (rho - r).abs() {
+                continue;
+            }
+            let along = (rho * rho - r * r + d * d) / (2.0 * d);
+            let across = (rho * rho - along * along).max(0.0).sqrt();
+            let u = (g - a) / d;
+            let normal = nalgebra::Vector2::new(-u.y, u.x);
+            for side in [1.0, -1.0] {
+                let p = a + u * along + normal * (side * across);
+                let first = angle_between(xy(b) - a, p - a);
+                let moved = a + turn(c - a, first);
+                let second = angle_between(moved - p, g - p);
+                if first.abs() < 1e-9 || first.abs() > limit || second.abs() > limit {
+                    continue;
+                }
+                let yaw_ok = goal
+                    .yaw
+                    .is_none_or(|(y, tol)| wrap(y - (s.yaw + first + second)).abs() <= 0.999 * tol);
+                let m = self.pivot(e, about, first);
+                if yaw_ok && !out.contains(&m) {
+                    out.push(m);
+                }
+            }
+        }
+        out
     }
 
     /// The lattice's pivot macro on edge `e` about vertex `about` by `angle` (rad): tilt up by
