@@ -13,7 +13,7 @@
 //! relocation, or another route.
 //!
 //! Limits: at most the task's `execution_rounds` rounds ([`DEFAULT_ROUNDS`] unless set), ending
-//! after [`STALLED_ROUNDS`] in a row that did not improve on the best later plan, together
+//! after [`STALLED_ROUNDS`] in a row that did not improve on the best plan so far, together
 //! expanding at most half as many states and deciding at most as many (motion, finger set) pairs
 //! as the first search (at least [`MIN_ROUND_EXPANSIONS`] and [`MIN_ROUND_SET_CHECKS`]: counts, not
 //! times, so the same task gives the same plan on any machine); none starts, and no round's plan
@@ -39,9 +39,12 @@ use crate::plan::{Plan, Step};
 /// otherwise (`planner.execution_rounds`).
 pub const DEFAULT_ROUNDS: usize = 8;
 
-/// The rounds stop when this many in a row found no plan better than the best later plan so far
-/// (fewer failing steps, or as many and cheaper): on the `plans/` tasks no round after such a run
-/// ever improved on it, and each round costs a search and a pass of the model.
+/// The rounds stop when this many in a row found no plan better than the best so far, the first
+/// search's included (fewer failing steps, or as many and cheaper): on the `plans/` tasks no round
+/// after such a run ever improved on it, and each round costs a search and a pass of the model.
+/// (Counting from the best later plan only, a first round no better than the first plan did not
+/// count: `cone200_roll`, `rock30_two_faces_yaw` and four more ran one or two rounds more, every
+/// plan the same.)
 pub const STALLED_ROUNDS: usize = 3;
 
 /// Most rounds a task may ask for.
@@ -151,16 +154,20 @@ pub fn plan_rounds(task: &Task, progress: &mut dyn FnMut(usize)) -> Result<(Plan
             best_later = None;
             break;
         }
-        if best_later
+        let best_of_later = best_later
             .as_ref()
-            .is_none_or(|(g, q, _)| better(f, &plan, *g, q))
-        {
-            best_later = Some((f, plan, result));
-            latest_worse = None;
+            .is_none_or(|(g, q, _)| better(f, &plan, *g, q));
+        // A round that beats neither the first plan nor an earlier round's is a stalled one.
+        if best_of_later && better(f, &plan, best.0, &best.1) {
             stalled = 0;
         } else {
-            latest_worse = Some((plan, result));
             stalled += 1;
+        }
+        if best_of_later {
+            best_later = Some((f, plan, result));
+            latest_worse = None;
+        } else {
+            latest_worse = Some((plan, result));
         }
     }
     if let Some((f, _, result)) = best_later
