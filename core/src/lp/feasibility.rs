@@ -582,16 +582,11 @@ impl DenseSystem {
         let mut scratch = vec![0.0; width];
         pivot(&mut t, &mut cost, &mut basis, r, art, &mut scratch);
         if run(&mut t, &mut cost, &mut basis, art + 1, SMALL).is_err()
-            || -cost[rhs] > 1e-9 * 2.0 * data_scale(b_eq.iter().chain(b_le))
+            || -cost[rhs] > PHASE_ONE_TOLERANCE * phase_one_scale(b_eq, b_le)
         {
             return self.find_point(b_eq, b_le);
         }
-        let mut x = vec![0.0; self.n];
-        for (i, &c) in basis.iter().enumerate() {
-            if c < self.n {
-                x[c] = t[i][rhs].max(0.0);
-            }
-        }
+        let x = structural_point(&t, &basis, self.n);
         let reusable = basis.iter().all(|&c| c < cols).then(|| {
             let inverse = DMatrix::from_fn(m, m, |k, i| t[k][inv + i]);
             Basis::from_tableau(basis, inverse, &t, cols, start.depth + 1)
@@ -706,9 +701,8 @@ impl DenseSystem {
             return Err(Failure::PivotLimit);
         }
         let infeasibility = -cost[rhs];
-        // Twice the data's size: at least the `1 + max |b|` of the normalised programs.
-        let scale = 2.0 * data_scale(b_eq.iter().chain(b_le));
-        if infeasibility > 1e-9 * scale {
+        let scale = phase_one_scale(b_eq, b_le);
+        if infeasibility > PHASE_ONE_TOLERANCE * scale {
             // Phase-1 duals from the final reduced costs: an artificial column `e_i` has reduced
             // cost `1 - y_i`, a slack column `e_i` has `-y_i`; undo the row sign flips.
             let mut y = vec![0.0; m];
@@ -748,12 +742,7 @@ impl DenseSystem {
                 Err(Stop::Limit) => return Err(Failure::PivotLimit),
             }
         }
-        let mut x = vec![0.0; n];
-        for (i, &b) in basis.iter().enumerate() {
-            if b < n {
-                x[b] = t[i][rhs].max(0.0);
-            }
-        }
+        let x = structural_point(&t, &basis, n);
         // The tableau is `(D B)^-1 D [A I | artificials]` for the sign flips `D`: its first `n + ml`
         // columns are `B^-1 [A I]`, and the starting basis's columns (the identity of `D [A I]`)
         // hold `(D B)^-1 = B^-1 D`.
@@ -769,6 +758,29 @@ impl DenseSystem {
         });
         Ok((x, unbounded, reusable.flatten()))
     }
+}
+
+/// Phase 1 ends feasible when its sum of artificials is at most this fraction of
+/// [`phase_one_scale`].
+const PHASE_ONE_TOLERANCE: f64 = 1e-9;
+
+/// The size phase 1's infeasibility is measured against: twice the data's size, at least the
+/// `1 + max |b|` of the normalised programs.
+fn phase_one_scale(b_eq: &[f64], b_le: &[f64]) -> f64 {
+    2.0 * data_scale(b_eq.iter().chain(b_le))
+}
+
+/// The structural variables (the first `n` columns) of a tableau's basic solution; tiny negatives
+/// are set to zero.
+fn structural_point(t: &Tableau, basis: &[usize], n: usize) -> Vec<f64> {
+    let rhs = t.width - 1;
+    let mut x = vec![0.0; n];
+    for (i, &b) in basis.iter().enumerate() {
+        if b < n {
+            x[b] = t[i][rhs].max(0.0);
+        }
+    }
+    x
 }
 
 /// Pivot with Bland's rule until no column `< enter_limit` has a negative reduced cost.

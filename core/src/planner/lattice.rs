@@ -10,6 +10,18 @@ use super::rings::Rings;
 use super::task::Task;
 use crate::error::Result;
 use crate::states::{EdgeRef, Instant, Motion, Placement, Sampling, face_rest_yaw};
+use nalgebra::Vector2;
+
+/// The table-plane position (world x, y; m) of hull vertex `v` at placement `from`.
+fn table_xy(from: &Placement, object: &crate::geometry::RigidObject, v: usize) -> Vector2<f64> {
+    let p = from.pose * nalgebra::Point3::from(object.hull.vertices[v]);
+    Vector2::new(p.x, p.y)
+}
+
+/// The signed angle (rad, counter-clockwise positive) that turns `u` to the direction of `v`.
+fn signed_angle(u: Vector2<f64>, v: Vector2<f64>) -> f64 {
+    (u.x * v.y - u.y * v.x).atan2(u.x * v.x + u.y * v.y)
+}
 
 /// Positions and yaws are merged into one search state when they agree to this resolution (m, rad).
 pub const KEY_RESOLUTION: f64 = 1e-6;
@@ -379,17 +391,17 @@ impl<'a> Lattice<'a> {
         if s.face != goal.face {
             return None;
         }
-        let v = from.pose * nalgebra::Point3::from(task.object.hull.vertices[about]);
+        let v = table_xy(from, &task.object, about);
         let (c, g) = (
-            [s.pos[0] - v.x, s.pos[1] - v.y],
-            [goal.position[0] - v.x, goal.position[1] - v.y],
+            Vector2::new(s.pos[0], s.pos[1]) - v,
+            Vector2::new(goal.position[0], goal.position[1]) - v,
         );
-        let (r, d) = (c[0].hypot(c[1]), g[0].hypot(g[1]));
+        let (r, d) = (c.x.hypot(c.y), g.x.hypot(g.y));
         let at_goal = (s.pos[0] - goal.position[0]).hypot(s.pos[1] - goal.position[1]);
         if r < 1e-12 || (d - r).abs() > 0.999 * goal.tolerance || at_goal <= goal.tolerance {
             return None;
         }
-        let angle = (c[0] * g[1] - c[1] * g[0]).atan2(c[0] * g[0] + c[1] * g[1]);
+        let angle = signed_angle(c, g);
         if angle.abs() < 1e-9 || angle.abs() > task.pivot_angle - 1e-9 {
             return None;
         }
@@ -420,18 +432,10 @@ impl<'a> Lattice<'a> {
         if s.face != goal.face || (at_goal <= goal.tolerance && goal.yaw.is_none()) {
             return out;
         }
-        let xy = |v: usize| {
-            let p = from.pose * nalgebra::Point3::from(obj.hull.vertices[v]);
-            nalgebra::Vector2::new(p.x, p.y)
-        };
-        let turn = |v: nalgebra::Vector2<f64>, angle: f64| nalgebra::Rotation2::new(angle) * v;
-        let angle_between = |u: nalgebra::Vector2<f64>, v: nalgebra::Vector2<f64>| {
-            (u.x * v.y - u.y * v.x).atan2(u.dot(&v))
-        };
         let (a, c, g) = (
-            xy(about),
-            nalgebra::Vector2::new(s.pos[0], s.pos[1]),
-            nalgebra::Vector2::new(goal.position[0], goal.position[1]),
+            table_xy(from, obj, about),
+            Vector2::new(s.pos[0], s.pos[1]),
+            Vector2::new(goal.position[0], goal.position[1]),
         );
         // The landing vertices: endpoints of the face's edges that a pivot can tilt on.
         let mut landing: Vec<usize> = self
@@ -445,7 +449,8 @@ impl<'a> Lattice<'a> {
         landing.sort_unstable();
         landing.dedup();
         for b in landing {
-            let (rho, r) = ((xy(b) - a).norm(), (c - xy(b)).norm());
+            let b = table_xy(from, obj, b);
+            let (rho, r) = ((b - a).norm(), (c - b).norm());
             let d = (g - a).norm();
             if rho < 1e-12 || r < 1e-12 || d < 1e-12 || d > rho + r || d < (rho - r).abs() {
                 continue;
@@ -453,21 +458,20 @@ impl<'a> Lattice<'a> {
             let along = (rho * rho - r * r + d * d) / (2.0 * d);
             let across = (rho * rho - along * along).max(0.0).sqrt();
             let u = (g - a) / d;
-            let normal = nalgebra::Vector2::new(-u.y, u.x);
+            let normal = Vector2::new(-u.y, u.x);
             for side in [1.0, -1.0] {
                 let p = a + u * along + normal * (side * across);
-                let first = angle_between(xy(b) - a, p - a);
-                let moved = a + turn(c - a, first);
-                let second = angle_between(moved - p, g - p);
+                let first = signed_angle(b - a, p - a);
+                let moved = a + nalgebra::Rotation2::new(first) * (c - a);
+                let second = signed_angle(moved - p, g - p);
                 if first.abs() < 1e-9 || first.abs() > limit || second.abs() > limit {
                     continue;
                 }
                 let yaw_ok = goal
                     .yaw
                     .is_none_or(|(y, tol)| wrap(y - (s.yaw + first + second)).abs() <= 0.999 * tol);
-                let m = self.pivot(e, about, first);
-                if yaw_ok && !out.contains(&m) {
-                    out.push(m);
+                if yaw_ok {
+                    out.push(self.pivot(e, about, first));
                 }
             }
         }
