@@ -6,7 +6,9 @@
 mod common;
 
 use graspless::io::TaskSpec;
-use graspless::placement::{Combinations, FingerSet, PlacementLimits, Placer, certify};
+use graspless::placement::{
+    Certificate, Combinations, FingerSet, PlacementLimits, Placer, certify,
+};
 use graspless::planner::{Lattice, SearchStats, Task};
 use graspless::states::Instant;
 
@@ -22,20 +24,25 @@ fn all_sets(n: usize, k: usize) -> Vec<FingerSet> {
     sets
 }
 
-/// The engine's verdict alone: finger rules, then every instant has an admissible mode vector.
-fn brute_force(task: &Task, instants: &[Instant], set: &FingerSet) -> bool {
+/// The engine's verdict alone: finger rules, then every instant has an admissible mode vector;
+/// the per-instant certificates (every admissible vector, evaluated at once) when it admits.
+fn brute_force(task: &Task, instants: &[Instant], set: &FingerSet) -> Option<Vec<Certificate>> {
     let fingers: Vec<_> = set.indices().map(|i| task.candidates[i].clone()).collect();
-    instants.iter().all(|i| {
-        i.check_fingers(&task.object, &fingers).is_ok()
-            && !certify(
-                i.scene(&task.object, &fingers, &task.params).unwrap(),
-                task.min_stability,
-                None,
-            )
-            .unwrap()
-            .choices
-            .is_empty()
-    })
+    let mut certs = Vec::new();
+    for i in instants {
+        i.check_fingers(&task.object, &fingers).ok()?;
+        let c = certify(
+            i.scene(&task.object, &fingers, &task.params).unwrap(),
+            task.min_stability,
+            None,
+        )
+        .unwrap();
+        if c.choices.is_empty() {
+            return None;
+        }
+        certs.push(c);
+    }
+    Some(certs)
 }
 
 /// A placer for `task` without limits.
@@ -63,10 +70,11 @@ fn check_task(task: &Task, seed: u64) -> (usize, usize) {
     let mut rng = common::Rng(seed);
     let (mut admitted, mut rejected) = (0, 0);
     for e in &edges {
-        let truth: Vec<bool> = sets
+        let eager: Vec<Option<Vec<Certificate>>> = sets
             .iter()
             .map(|s| brute_force(task, &e.instants, s))
             .collect();
+        let truth: Vec<bool> = eager.iter().map(Option::is_some).collect();
         // Asked one by one in a random order.
         let mut p = placer(task);
         let m = p.motion(&e.instants);
@@ -82,6 +90,21 @@ fn check_task(task: &Task, seed: u64) -> (usize, usize) {
                 task.name,
                 e.motion.name(),
                 sets[i]
+            );
+        }
+        // An admitted set's certificates, completed on demand from its screening, are the eager
+        // ones: the same admissible vectors, forces and stabilities.
+        for (set, want) in sets.iter().zip(&eager) {
+            let got = p.certificates(m, set).unwrap();
+            let pick = |c: &[Certificate]| -> Vec<_> {
+                c.iter().map(|c| (c.choices.clone(), c.best)).collect()
+            };
+            assert_eq!(
+                got.map(|c| pick(&c)),
+                want.as_deref().map(pick),
+                "{}: {} with set {set:?}",
+                task.name,
+                e.motion.name()
             );
         }
         // Through the enumeration with its partial-set pruning, from a fresh placer.
@@ -153,7 +176,7 @@ fn witness_is_the_first_admitted_set_and_respects_every_constraint() {
         edges
             .iter()
             .take(3)
-            .all(|e| brute_force(&t, &e.instants, s))
+            .all(|e| brute_force(&t, &e.instants, s).is_some())
     });
     assert_eq!(w.as_ref(), first);
 }
@@ -170,7 +193,7 @@ fn a_passed_deadline_leaves_no_verdict() {
     let sets = all_sets(task.candidates.len(), task.finger_count);
     let set = sets
         .iter()
-        .find(|s| brute_force(&task, &e.instants, s))
+        .find(|s| brute_force(&task, &e.instants, s).is_some())
         .expect("some set does the first motion");
     let fingers: Vec<_> = set.indices().map(|i| task.candidates[i].clone()).collect();
     let scene = e.instants[0]

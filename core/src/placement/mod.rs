@@ -12,8 +12,11 @@
 //! 3. the all-position check at `min_stability`: an upper bound of every mode vector's stability,
 //!    answered per direction by the dense simplex; a failure comes with a checked Farkas vector and
 //!    becomes a new cut;
-//! 4. the mode engine on every instant (every admissible mode vector): the only test that admits a
-//!    set.
+//! 4. the mode engine on every instant: the only test that admits a set. Admission needs only the
+//!    pruned determination (the best vector); the other admissible vectors, which the assignment
+//!    and the execution model choose among, are evaluated when a plan is assigned from the set
+//!    ([`Placer::certificates`]), so the sets a search admits and never uses cost a fraction
+//!    (on `plans/` the summed planning time fell by about a fifth, every plan the same).
 //!
 //! Results are cached per object-frame motion ([`MotionKey`]), so the same slide at another place or
 //! yaw costs nothing. Soundness: tests 1-3 reject a set only when no mode vector can reach
@@ -26,7 +29,7 @@ mod finger_set;
 mod motion_key;
 mod placer;
 
-pub use certify::{Certificate, certify};
+pub use certify::{Certificate, Screening, certify};
 pub use finger_set::{Combinations, FingerSet, set_count};
 pub use motion_key::MotionKey;
 pub use placer::{BestSet, LimitReached, MotionId, PlacementLimits, PlacementStats, Placer};

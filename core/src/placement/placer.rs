@@ -6,12 +6,13 @@ use std::rc::Rc;
 use std::time::Instant as Clock;
 
 use super::bound::{BoundOutcome, Cut, InstantBound};
-use super::certify::{Certificate, certify};
+use super::certify::{Certificate, Screening};
 use super::finger_set::{Combinations, FingerSet};
 use super::motion_key::MotionKey;
 use crate::error::Result;
 use crate::geometry::RigidObject;
 use crate::mechanics::{FingerColumns, Statics};
+use crate::modes::Analyzer;
 use crate::states::{ContactParams, FingerPlacement, Instant};
 
 /// Most cuts kept per motion (more make the enumeration's pruning test slower than it saves).
@@ -80,10 +81,20 @@ struct MotionModel {
     /// The all-position check per instant, built on first use.
     bounds: Option<Vec<InstantBound>>,
     cuts: Vec<Cut>,
-    verdicts: HashMap<FingerSet, Option<Rc<Vec<Certificate>>>>,
+    verdicts: HashMap<FingerSet, Verdict>,
     best: Option<BestSet>,
     /// Sets refused for this motion whatever their verdict (see [`Placer::ban`]).
     banned: Vec<FingerSet>,
+}
+
+/// The placer's verdict on one (motion, finger set) pair.
+enum Verdict {
+    /// Some instant has no admissible mode vector (or a cheaper test said so).
+    Rejected,
+    /// Every instant has one: the screenings, completed when a plan is assigned from the set.
+    Admitted(Vec<Screening>),
+    /// Completed: every admissible mode vector of every instant.
+    Certified(Rc<Vec<Certificate>>),
 }
 
 /// Proposes and certifies finger sets for object-frame motions (see the module docs).
@@ -245,12 +256,51 @@ impl<'a> Placer<'a> {
         self.motions[m].best.as_ref()
     }
 
-    /// The per-instant certificates of an admitted set (after [`Placer::admits`] said yes).
-    pub fn certificates(&self, m: MotionId, set: &FingerSet) -> Option<Rc<Vec<Certificate>>> {
+    /// The per-instant certificates of an admitted set (after [`Placer::admits`] said yes): every
+    /// admissible mode vector of every instant, evaluated on the first call (the vectors the
+    /// admission's pruned determination skipped; no deadline: a plan being assigned is finished).
+    /// A solver failure on a skipped vector leaves that vector out. `None` for a set not admitted
+    /// or banned.
+    pub fn certificates(
+        &mut self,
+        m: MotionId,
+        set: &FingerSet,
+    ) -> Result<Option<Rc<Vec<Certificate>>>> {
         if self.motions[m].banned.contains(set) {
-            return None;
+            return Ok(None);
         }
-        self.motions[m].verdicts.get(set).cloned().flatten()
+        let screenings = match self.motions[m].verdicts.get(set) {
+            None | Some(Verdict::Rejected) => return Ok(None),
+            Some(Verdict::Certified(c)) => return Ok(Some(c.clone())),
+            Some(Verdict::Admitted(s)) => s.clone(),
+        };
+        let fingers = self.placements(set);
+        let (object, params, min) = (self.object, self.params, self.min_stability);
+        let work: Vec<(&Instant, Screening)> =
+            self.motions[m].instants.iter().zip(screenings).collect();
+        let results = crate::parallel::map_in_order(&work, self.threads, |(i, s)| {
+            let analyzer = Analyzer::new(i.scene(object, &fingers, &params)?);
+            let before = s.lp_solves;
+            match s.clone().complete(&analyzer, min, None) {
+                Ok(c) => Ok((c.lp_solves - before, c, false)),
+                Err(crate::error::Error::Solver { .. }) => {
+                    Ok((0, s.clone().pruned_certificate(min), true))
+                }
+                Err(e) => Err(e),
+            }
+        });
+        let mut certs = Vec::with_capacity(results.len());
+        for r in results {
+            let (lps, c, failed) = r?;
+            self.stats.lp_solves += lps;
+            self.stats.solver_failures += usize::from(failed);
+            certs.push(c);
+        }
+        let certs = Rc::new(certs);
+        self.motions[m]
+            .verdicts
+            .insert(set.clone(), Verdict::Certified(certs.clone()));
+        Ok(Some(certs))
     }
 
     fn placements(&self, set: &FingerSet) -> Vec<FingerPlacement> {
@@ -279,7 +329,9 @@ impl<'a> Placer<'a> {
     }
 
     fn reject(&mut self, m: MotionId, set: &FingerSet, why: SetRejection) -> Result<bool> {
-        self.motions[m].verdicts.insert(set.clone(), None);
+        self.motions[m]
+            .verdicts
+            .insert(set.clone(), Verdict::Rejected);
         match why {
             SetRejection::FingerRule => self.stats.rejected_by_rule += 1,
             SetRejection::Cut => self.stats.rejected_by_cut += 1,
@@ -309,7 +361,7 @@ impl<'a> Placer<'a> {
             return Ok(false);
         }
         if let Some(v) = self.motions[m].verdicts.get(set) {
-            return Ok(v.is_some());
+            return Ok(!matches!(v, Verdict::Rejected));
         }
         if self.out_of_work() {
             return Ok(false);
@@ -349,18 +401,18 @@ impl<'a> Placer<'a> {
             }
             return self.reject(m, set, SetRejection::Bound);
         }
-        let Some(certs) = self.engine(m, set)? else {
+        let Some(screenings) = self.engine(m, set)? else {
             // The deadline passed inside the engine: no verdict.
             self.stats.sets_decided -= 1;
             return Ok(false);
         };
-        if certs.iter().any(|c| c.choices.is_empty()) {
+        if !screenings.iter().all(|s| s.admits(self.min_stability)) {
             return self.reject(m, set, SetRejection::ModeEngine);
         }
         self.stats.admitted += 1;
         self.motions[m]
             .verdicts
-            .insert(set.clone(), Some(Rc::new(certs)));
+            .insert(set.clone(), Verdict::Admitted(screenings));
         Ok(true)
     }
 
@@ -434,19 +486,22 @@ impl<'a> Placer<'a> {
         self.work_left -= 1;
         Ok(self
             .engine(m, set)?
-            .map(|certs| certs.iter().all(|c| !c.choices.is_empty())))
+            .map(|s| s.iter().all(|s| s.admits(self.min_stability))))
     }
 
     /// The mode engine on every instant of `m` with `set`; records the motion's best set.
     /// A solver failure on some instant counts as "not admitted" (and is counted), so that one
     /// numerically difficult set never aborts a search. `None` when the deadline passed during the
     /// run (the time limit is then reached and nothing is recorded).
-    fn engine(&mut self, m: MotionId, set: &FingerSet) -> Result<Option<Vec<Certificate>>> {
+    fn engine(&mut self, m: MotionId, set: &FingerSet) -> Result<Option<Vec<Screening>>> {
         let fingers = self.placements(set);
-        let (object, params, min) = (self.object, self.params, self.min_stability);
+        let (object, params) = (self.object, self.params);
         let deadline = self.deadline;
         let results = crate::parallel::map_in_order(&self.motions[m].instants, self.threads, |i| {
-            certify(i.scene(object, &fingers, &params)?, min, deadline)
+            Screening::of(
+                &Analyzer::new(i.scene(object, &fingers, &params)?),
+                deadline,
+            )
         });
         if results
             .iter()
@@ -456,23 +511,19 @@ impl<'a> Placer<'a> {
             self.limit = Some(LimitReached::Time);
             return Ok(None);
         }
-        let mut certs = Vec::with_capacity(results.len());
+        let mut screenings = Vec::with_capacity(results.len());
         for r in results {
             match r {
-                Ok(c) => certs.push(c),
+                Ok(c) => screenings.push(c),
                 Err(crate::error::Error::Solver { .. }) => {
                     self.stats.solver_failures += 1;
-                    certs.push(Certificate {
-                        choices: Vec::new(),
-                        best: None,
-                        lp_solves: 0,
-                    });
+                    screenings.push(Screening::unsolved());
                 }
                 Err(e) => return Err(e),
             }
         }
-        self.stats.lp_solves += certs.iter().map(|c| c.lp_solves).sum::<usize>();
-        let (instant, worst) = certs
+        self.stats.lp_solves += screenings.iter().map(|c| c.lp_solves).sum::<usize>();
+        let (instant, worst) = screenings
             .iter()
             .enumerate()
             .map(|(i, c)| (i, c.best))
@@ -491,7 +542,7 @@ impl<'a> Placer<'a> {
                 instant,
             });
         }
-        Ok(Some(certs))
+        Ok(Some(screenings))
     }
 
     /// The first finger set (in lexicographic order) admitted by every motion of `constraints`,

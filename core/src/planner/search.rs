@@ -711,7 +711,7 @@ impl<'a> Search<'a> {
 
     /// The assignment over `runs` (segments of path node indices) with these sets per segment.
     fn assign_runs(
-        &self,
+        &mut self,
         nodes: &[Node],
         runs: &[(Vec<usize>, usize)],
         sets_per_run: Vec<Vec<FingerSet>>,
@@ -719,24 +719,23 @@ impl<'a> Search<'a> {
         if sets_per_run.iter().any(|s| s.is_empty()) {
             return Ok(None);
         }
-        let Some(certs) = runs
-            .iter()
-            .zip(&sets_per_run)
-            .map(|((members, _), sets)| {
-                members
-                    .iter()
-                    .map(|&i| {
-                        let m = nodes[i].edge.as_ref().expect("edge").motion_id;
-                        sets.iter()
-                            .map(|s| self.placer.certificates(m, s))
-                            .collect::<Option<Vec<_>>>()
-                    })
-                    .collect::<Option<Vec<_>>>()
-            })
-            .collect::<Option<Vec<Vec<Vec<_>>>>>()
-        else {
-            return Ok(None);
-        };
+        // Per run, per member motion, per set: the certificates (completed here, on first use).
+        let mut certs = Vec::with_capacity(runs.len());
+        for ((members, _), sets) in runs.iter().zip(&sets_per_run) {
+            let mut per_member = Vec::with_capacity(members.len());
+            for &i in members {
+                let m = nodes[i].edge.as_ref().expect("edge").motion_id;
+                let mut per_set = Vec::with_capacity(sets.len());
+                for s in sets {
+                    let Some(c) = self.placer.certificates(m, s)? else {
+                        return Ok(None);
+                    };
+                    per_set.push(c);
+                }
+                per_member.push(per_set);
+            }
+            certs.push(per_member);
+        }
         let instants: Vec<Vec<Vec<Instant>>> = runs
             .iter()
             .map(|(members, _)| {
