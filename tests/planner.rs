@@ -8,7 +8,8 @@ use std::path::Path;
 use graspless::io::{TaskSpec, parse, read_text};
 use graspless::plan::PlanStatus;
 use graspless::planner::{
-    Budget, Search, StopReason, Task, build_plan, plan, plan_exhaustive, plan_switches,
+    Alternatives, Budget, Search, StopReason, Task, build_plan, plan, plan_exhaustive,
+    plan_switches,
 };
 
 fn task(name: &str, edit: impl Fn(&mut TaskSpec)) -> Task {
@@ -172,6 +173,65 @@ fn astar_equals_dijkstra() {
             t.name
         );
     }
+}
+
+/// Where the search assigns modes over the pruned determinations (every other vector provably no
+/// better), the plan is the one over every admissible vector, and the alternatives it finds from
+/// the screenings are the vectors the complete evaluation lists.
+#[test]
+fn assignments_over_pruned_determinations_are_the_complete_ones() {
+    let mut screened = 0;
+    for name in [
+        "tumble",
+        "switches_costly",
+        "tumble_then_slide",
+        "flat_box_slide_tumble",
+        "prism_roll",
+        "relocate_grid2",
+        "tall_box_end_over_end",
+        "hex_prism_rotate",
+        "pivot_walk",
+    ] {
+        let t = task(name, |_| {});
+        let a = Search::new(&t).run(&mut |_| {}).unwrap();
+        let b = Search::new(&t)
+            .with_complete_certificates()
+            .run(&mut |_| {})
+            .unwrap();
+        let (a, b) = (a.found.expect(name).path, b.found.expect(name).path);
+        assert_eq!(a.switches, b.switches, "{name}");
+        assert_eq!(a.cost, b.cost, "{name}");
+        assert_eq!(a.motions.len(), b.motions.len(), "{name}");
+        for (x, y) in a.motions.iter().zip(&b.motions) {
+            assert_eq!(x.fingers, y.fingers, "{name}");
+            assert_eq!(x.choices, y.choices, "{name}");
+            let fingers: Vec<_> = x
+                .fingers
+                .indices()
+                .map(|i| t.candidates[i].clone())
+                .collect();
+            for ((alt, want), inst) in x.admissible.iter().zip(&y.admissible).zip(&x.instants) {
+                let Alternatives::Known(want) = want else {
+                    panic!("{name}: the complete search left alternatives unevaluated");
+                };
+                let got = match alt {
+                    Alternatives::Known(all) => all.clone(),
+                    Alternatives::Screened(s) => {
+                        screened += 1;
+                        let scene = inst.scene(&t.object, &fingers, &t.params).unwrap();
+                        let analyzer = graspless::modes::Analyzer::new(scene);
+                        s.clone()
+                            .complete(&analyzer, t.min_stability, None)
+                            .unwrap()
+                            .choices
+                    }
+                };
+                assert_eq!(&got, want, "{name}");
+            }
+        }
+    }
+    // The comparison means something only if the shortcut was taken often.
+    assert!(screened >= 50, "{screened} screened instants");
 }
 
 /// The plan does not depend on the number of threads checking finger sets.

@@ -8,6 +8,7 @@ use graspless::mechanics::{Scene, cone_edges, scaling, sliding_edge, wrench};
 use graspless::modes::{
     Analyzer, Combination, Criterion, Determination, DetermineOptions, Mode, Status, Strategy,
 };
+use graspless::placement::Screening;
 use nalgebra::{Matrix3, Vector3, Vector6};
 use proptest::prelude::*;
 
@@ -166,6 +167,42 @@ proptest! {
             prop_assert_eq!(done.best, all.best);
             prop_assert!(done.lp_solves <= all.lp_solves);
         }
+    }
+
+    /// The stability bounds a screening gives every vector (what the planner's assignment over
+    /// pruned determinations relies on) bound the complete evaluation: a vector with no bound is
+    /// not admissible and a bound is at least the vector's stability; the completed certificate
+    /// is the exhaustive determination's admissible set.
+    #[test]
+    fn screening_bounds_hold(seed in any::<u64>(), fingers in 2usize..=3, min in 0.0f64..2.0) {
+        let scene = scene_from(seed, fingers);
+        let a = Analyzer::new(scene);
+        let screening = Screening::of(&a, None).unwrap();
+        let bounds: Vec<(Vec<Mode>, Option<f64>)> = screening
+            .stability_bounds(min)
+            .into_iter()
+            .map(|(m, b)| (m.to_vec(), b))
+            .collect();
+        let all = a.complete(a.determine(&DetermineOptions::default()).unwrap(), &DetermineOptions::default()).unwrap();
+        let cert = screening.complete(&a, min, None).unwrap();
+        prop_assert_eq!(bounds.len(), all.combinations.len());
+        let mut admissible = 0;
+        for ((modes, bound), c) in bounds.iter().zip(&all.combinations) {
+            prop_assert_eq!(modes, &c.modes);
+            let chosen = cert.choices.iter().find(|x| &x.modes == modes);
+            match (bound, chosen) {
+                (None, Some(x)) => prop_assert!(false, "{:?} admissible ({}) without a bound", modes, x.stability),
+                (Some(b), Some(x)) => {
+                    admissible += 1;
+                    prop_assert!(x.stability <= b + 1e-6 * (1.0 + b.abs()), "{:?}: {} > bound {}", modes, x.stability, b);
+                }
+                _ => {}
+            }
+            if let Some(z) = c.stability() && graspless::modes::meets_stability(z, min) {
+                prop_assert!(chosen.is_some(), "{:?} ({}) missing from the certificate", modes, z);
+            }
+        }
+        prop_assert_eq!(admissible, cert.choices.len());
     }
 
     /// The lazy direction generation gives the full 76-direction LP's answer.

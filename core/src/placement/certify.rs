@@ -11,7 +11,8 @@
 use crate::error::Result;
 use crate::mechanics::Scene;
 use crate::modes::{
-    Analyzer, Combination, Determination, DetermineOptions, ModeChoice, meets_stability,
+    Analyzer, Combination, Determination, DetermineOptions, Mode, ModeChoice, Outcome,
+    meets_stability,
 };
 
 /// What the mode engine found for one scene.
@@ -98,6 +99,49 @@ impl Screening {
             best: self.best,
             lp_solves: d.lp_solves,
         })
+    }
+
+    /// Per mode vector of the screened scene (in enumeration order, with its modes): an upper
+    /// bound of its stability if it may be admissible at required stability `min`, `None` if it
+    /// cannot be. An evaluated vector's bound is its stability; a vector the pruning skipped is no
+    /// more stable than any evaluated vector whose force fingers are a subset of its own (the
+    /// paper's first monotonicity fact: a position finger can exert whatever a force finger is
+    /// commanded), and has no equilibrium if such a vector has none.
+    pub fn stability_bounds(&self, min: f64) -> Vec<(&[Mode], Option<f64>)> {
+        let combos = &self.pruned.combinations;
+        let mask = |m: &[Mode]| -> u32 {
+            m.iter()
+                .enumerate()
+                .filter(|(_, m)| **m == Mode::Force)
+                .fold(0, |acc, (i, _)| acc | (1 << i))
+        };
+        combos
+            .iter()
+            .map(|c| {
+                let bound = match c.outcome {
+                    Outcome::Evaluated { stability, .. } => Some(stability),
+                    Outcome::Pruned => {
+                        let own = mask(&c.modes);
+                        combos
+                            .iter()
+                            .filter(|u| {
+                                let sub = mask(&u.modes);
+                                sub & own == sub && sub != own
+                            })
+                            .try_fold(f64::INFINITY, |z, u| match u.outcome {
+                                Outcome::Evaluated { stability, .. } => Some(z.min(stability)),
+                                Outcome::Infeasible => None,
+                                _ => Some(z),
+                            })
+                    }
+                    Outcome::ExcessiveInternalForce | Outcome::Infeasible => None,
+                };
+                (
+                    c.modes.as_slice(),
+                    bound.filter(|z| meets_stability(*z, min)),
+                )
+            })
+            .collect()
     }
 
     /// The certificate of the vectors the screening evaluated only (those the pruning kept, the

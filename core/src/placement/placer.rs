@@ -12,7 +12,7 @@ use super::motion_key::MotionKey;
 use crate::error::Result;
 use crate::geometry::RigidObject;
 use crate::mechanics::{FingerColumns, Statics};
-use crate::modes::Analyzer;
+use crate::modes::{Analyzer, enumerate_mode_vectors};
 use crate::states::{ContactParams, FingerPlacement, Instant};
 
 /// Most cuts kept per motion (more make the enumeration's pruning test slower than it saves).
@@ -254,6 +254,72 @@ impl<'a> Placer<'a> {
     /// The best set the mode engine has seen for motion `m`.
     pub fn best_set(&self, m: MotionId) -> Option<&BestSet> {
         self.motions[m].best.as_ref()
+    }
+
+    /// What is known of an admitted set's admissible vectors without evaluating more: per instant,
+    /// the certificate (`true`: every admissible vector; `false`: those of the pruned determination
+    /// only, see [`Screening`]). `None` for a set not admitted or banned.
+    pub fn known_certificates(
+        &self,
+        m: MotionId,
+        set: &FingerSet,
+    ) -> Option<(Rc<Vec<Certificate>>, bool)> {
+        if self.motions[m].banned.contains(set) {
+            return None;
+        }
+        match self.motions[m].verdicts.get(set)? {
+            Verdict::Rejected => None,
+            Verdict::Certified(c) => Some((c.clone(), true)),
+            Verdict::Admitted(s) => Some((
+                Rc::new(
+                    s.iter()
+                        .map(|s| s.pruned_certificate(self.min_stability))
+                        .collect(),
+                ),
+                false,
+            )),
+        }
+    }
+
+    /// Per instant of motion `m` with admitted `set`, per mode vector in enumeration order: an
+    /// upper bound of its stability if it may be admissible, `None` if it is not (exact once the
+    /// set's certificates are complete; see [`Screening::stability_bounds`]).
+    pub fn stability_bounds(&self, m: MotionId, set: &FingerSet) -> Option<Vec<Vec<Option<f64>>>> {
+        let min = self.min_stability;
+        match self.motions[m].verdicts.get(set)? {
+            Verdict::Rejected => None,
+            Verdict::Admitted(s) => Some(
+                s.iter()
+                    .map(|s| s.stability_bounds(min).into_iter().map(|b| b.1).collect())
+                    .collect(),
+            ),
+            Verdict::Certified(c) => {
+                let vectors = enumerate_mode_vectors(set.0.len());
+                Some(
+                    c.iter()
+                        .map(|c| {
+                            vectors
+                                .iter()
+                                .map(|v| {
+                                    c.choices
+                                        .iter()
+                                        .find(|x| &x.modes == v)
+                                        .map(|x| x.stability)
+                                })
+                                .collect()
+                        })
+                        .collect(),
+                )
+            }
+        }
+    }
+
+    /// The screenings of an admitted set not completed yet (see [`Placer::certificates`]).
+    pub fn screenings(&self, m: MotionId, set: &FingerSet) -> Option<&[Screening]> {
+        match self.motions[m].verdicts.get(set)? {
+            Verdict::Admitted(s) => Some(s),
+            _ => None,
+        }
     }
 
     /// The per-instant certificates of an admitted set (after [`Placer::admits`] said yes): every

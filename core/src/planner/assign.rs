@@ -5,7 +5,7 @@
 //! then the fewest switches).
 
 use crate::modes::{Mode, ModeChoice};
-use crate::placement::FingerSet;
+use crate::placement::{FingerSet, Screening};
 use crate::states::Motion;
 use crate::states::{Instant, Placement};
 
@@ -27,12 +27,23 @@ pub struct PlannedMotion {
     /// The mode vector used at each instant.
     pub choices: Vec<ModeChoice>,
     /// Every admissible mode vector of the finger set at each instant (the alternatives the
-    /// execution model may choose among).
-    pub admissible: Vec<Vec<ModeChoice>>,
+    /// execution model may choose among), or what they are found from.
+    pub admissible: Vec<Alternatives>,
     /// Motion cost.
     pub motion_cost: f64,
     /// Other cost (relocation).
     pub extra_cost: f64,
+}
+
+/// The admissible mode vectors of one instant of a planned motion.
+#[derive(Debug, Clone)]
+pub enum Alternatives {
+    /// Every one, in enumeration order.
+    Known(Vec<ModeChoice>),
+    /// Not evaluated yet: the instant's pruned determination, which admits the assigned vector
+    /// alone; every admissible vector is found from it ([`Screening::complete`]) if the execution
+    /// model needs another one.
+    Screened(Screening),
 }
 
 /// A complete plan: motions with fingers and modes, and its cost.
@@ -187,8 +198,9 @@ pub fn assign(segments: &[Segment], switch_cost: f64) -> Option<PlannedPath> {
         }
         if let Some(pm) = motions.last_mut() {
             pm.choices.push(choice.clone());
-            pm.admissible
-                .push(m.choices[s][pm.admissible.len()].to_vec());
+            pm.admissible.push(Alternatives::Known(
+                m.choices[s][pm.admissible.len()].to_vec(),
+            ));
         }
     }
     Some(PlannedPath {

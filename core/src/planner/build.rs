@@ -4,11 +4,12 @@ use petgraph::dot::{Config, Dot};
 use petgraph::graph::{DiGraph, NodeIndex};
 use petgraph::visit::EdgeRef;
 
-use super::assign::{PlannedMotion, PlannedPath};
+use super::assign::{Alternatives, PlannedMotion, PlannedPath};
 use super::search::SearchResult;
 use super::task::Task;
 use crate::execution::{Admissible, StepOptions, choose_modes};
 use crate::io::SceneSpec;
+use crate::modes::Analyzer;
 use crate::plan::{
     AnalysisRecord, MotionParams, NoPlanRecord, Plan, PlanStatus, Step, StepList, Totals,
     clean_scene, mode_switches_between, motion_records,
@@ -30,6 +31,9 @@ pub fn plan_of(
     choose: bool,
 ) -> crate::error::Result<Plan> {
     let motions: &[PlannedMotion] = path.map_or(&[], |p| &p.motions);
+    // LPs the choice of modes spends finding the alternatives of screened instants.
+    let completion = std::cell::Cell::new(0usize);
+    let completion = &completion;
     let mut options = Vec::new();
     let mut before: Vec<FingerPlacement> = Vec::new();
     for (index, m) in motions.iter().enumerate() {
@@ -48,11 +52,17 @@ pub fn plan_of(
             .zip(&m.admissible)
             .zip(records)
         {
-            let scene = clean_scene(SceneSpec::from(&inst.scene(
-                &task.object,
-                &fingers,
-                &task.params,
-            )?));
+            let raw = inst.scene(&task.object, &fingers, &task.params)?;
+            let scene = clean_scene(SceneSpec::from(&raw));
+            let admissible = match admissible {
+                Alternatives::Known(all) => Admissible::Known(all.clone()),
+                Alternatives::Screened(s) => Admissible::Lazy(Box::new(move || {
+                    let analyzer = Analyzer::new(raw.clone());
+                    let all = s.clone().complete(&analyzer, task.min_stability, None)?;
+                    completion.set(completion.get() + all.lp_solves - s.lp_solves);
+                    Ok(all.choices)
+                })),
+            };
             options.push(StepOptions {
                 step: Step::record(
                     options.len(),
@@ -64,7 +74,7 @@ pub fn plan_of(
                     0,
                 ),
                 assigned: Some(choice.clone()),
-                admissible: Admissible::Known(admissible.clone()),
+                admissible,
             });
         }
     }
@@ -112,7 +122,7 @@ pub fn plan_of(
         Totals {
             cost,
             expanded,
-            lp_solves,
+            lp_solves: lp_solves + completion.get(),
         },
     );
     plan.summary.modes_choice_stopped_at = stopped;

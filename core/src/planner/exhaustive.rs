@@ -5,7 +5,7 @@
 
 use std::collections::{BinaryHeap, HashMap, HashSet};
 
-use super::assign::{PlannedMotion, PlannedPath, mode_switches};
+use super::assign::{Alternatives, PlannedMotion, PlannedPath, mode_switches};
 use super::cheapest::Cheapest;
 use super::lattice::{Lattice, ObjectState, StateKey};
 use super::rejection::SearchStats;
@@ -249,7 +249,7 @@ pub fn plan_exhaustive(
                             instants: e.instants.clone(),
                             fingers: set.clone(),
                             choices,
-                            admissible: layers.clone(),
+                            admissible: layers.iter().cloned().map(Alternatives::Known).collect(),
                             motion_cost: e.motion_cost,
                             extra_cost: e.extra_cost,
                         }),

@@ -19,7 +19,7 @@ mod search;
 mod stop;
 mod task;
 
-pub use assign::{PlannedMotion, PlannedPath, mode_switches};
+pub use assign::{Alternatives, PlannedMotion, PlannedPath, mode_switches};
 pub use batch::{BatchItem, MAX_BATCH_TASKS, Shard, plan_batch, stem, task_files};
 pub use build::{build_plan, to_dot};
 pub use diagnosis::{Diagnosis, Limitation};

@@ -47,7 +47,7 @@ use std::cmp::Ordering;
 use std::collections::{BinaryHeap, HashSet};
 use std::rc::Rc;
 
-use super::assign::{PlannedPath, Segment, SegmentMotion, assign};
+use super::assign::{Alternatives, PlannedPath, Segment, SegmentMotion, assign};
 use super::diagnosis::{Diagnosis, diagnose};
 use super::dominance::Dominance;
 use super::edge::EdgeRecord;
@@ -56,7 +56,8 @@ use super::rejection::{Rejection, SearchStats};
 use super::stop::{Budget, StopReason};
 use super::task::Task;
 use crate::error::Result;
-use crate::placement::{FingerSet, LimitReached, MotionId, PlacementLimits, Placer};
+use crate::modes::Mode;
+use crate::placement::{Certificate, FingerSet, LimitReached, MotionId, PlacementLimits, Placer};
 use crate::plan::ClosestRecord;
 use crate::states::Instant;
 use crate::states::Motion;
@@ -94,6 +95,14 @@ pub const RECENT_WITNESSES: usize = 2;
 
 /// Finger sets per segment offered to the assignment.
 pub const ASSIGN_SETS: usize = 24;
+
+/// A set's certificates for one motion and whether they are complete (see [`Search::assign_runs`]).
+type Known = (Rc<Vec<Certificate>>, bool);
+
+/// Relative margin by which every other mode vector's bounded stability sum must fall short of
+/// the assigned vector's for an assignment over the pruned determinations to stand (wider than the
+/// assignment's tie, 1e-7, and the LPs' accuracy).
+pub const ONE_VECTOR_MARGIN: f64 = 1e-6;
 
 /// Most motions (edges) the search keeps: each costs about 200 bytes with its heap entry, so the
 /// store stays near 500 MB however many successors a state has (a 24-sided prism has ~100).
@@ -269,6 +278,8 @@ pub struct Search<'a> {
     max_expansions: usize,
     /// The witnesses most recently found, newest first (see [`RECENT_WITNESSES`]).
     recent: std::collections::VecDeque<FingerSet>,
+    /// Never assign over pruned determinations (see [`Search::with_complete_certificates`]).
+    complete_certificates: bool,
 }
 
 fn with(constraints: &[MotionId], m: MotionId) -> Vec<MotionId> {
@@ -299,6 +310,7 @@ impl<'a> Search<'a> {
             deadline,
             max_expansions: task.max_expansions,
             recent: std::collections::VecDeque::new(),
+            complete_certificates: false,
         }
     }
 
@@ -312,6 +324,13 @@ impl<'a> Search<'a> {
     /// Search without the heuristic (Dijkstra's algorithm on the same graph; for tests).
     pub fn without_heuristic(mut self) -> Search<'a> {
         self.heuristic = false;
+        self
+    }
+
+    /// Evaluate every admissible vector of every set a plan is assigned from, even where the
+    /// assignment over the pruned determinations provably stands (see `assign_runs`; for tests).
+    pub fn with_complete_certificates(mut self) -> Search<'a> {
+        self.complete_certificates = true;
         self
     }
 
@@ -710,6 +729,17 @@ impl<'a> Search<'a> {
     }
 
     /// The assignment over `runs` (segments of path node indices) with these sets per segment.
+    ///
+    /// The sets' certificates are completed (every admissible vector evaluated, once per pair)
+    /// unless the assignment over what admission found is provably the assignment over every
+    /// vector: one set per run, switches costing something, and that assignment one vector `w`
+    /// at every step with no mode switch, while every other vector either has force fingers
+    /// wherever `w` has them (then it is no more stable at any step, by the paper's first
+    /// monotonicity fact, and comes after `w` in enumeration order, so the tie rule keeps `w`),
+    /// or, with its stability bounded from above by what admission evaluated
+    /// ([`Placer::stability_bounds`]), is not admissible at some step or sums to clearly less
+    /// stability than `w` (the assignment's rule: no switch, then the largest sum). Such a plan's
+    /// alternatives are found from the screenings if the execution model needs them.
     fn assign_runs(
         &mut self,
         nodes: &[Node],
@@ -719,15 +749,15 @@ impl<'a> Search<'a> {
         if sets_per_run.iter().any(|s| s.is_empty()) {
             return Ok(None);
         }
-        // Per run, per member motion, per set: the certificates (completed here, on first use).
+        let motion_of = |i: usize| nodes[i].edge.as_ref().expect("edge").motion_id;
+        // Per run, per member motion, per set: the certificates known, and whether complete.
         let mut certs = Vec::with_capacity(runs.len());
         for ((members, _), sets) in runs.iter().zip(&sets_per_run) {
             let mut per_member = Vec::with_capacity(members.len());
             for &i in members {
-                let m = nodes[i].edge.as_ref().expect("edge").motion_id;
                 let mut per_set = Vec::with_capacity(sets.len());
                 for s in sets {
-                    let Some(c) = self.placer.certificates(m, s)? else {
+                    let Some(c) = self.placer.known_certificates(motion_of(i), s) else {
                         return Ok(None);
                     };
                     per_set.push(c);
@@ -745,13 +775,54 @@ impl<'a> Search<'a> {
                     .collect::<Result<Vec<_>>>()
             })
             .collect::<Result<Vec<_>>>()?;
+        let complete = certs.iter().flatten().flatten().all(|(_, done)| *done);
+        if !complete
+            && !self.complete_certificates
+            && self.task.mode_switch_cost > 0.0
+            && sets_per_run.iter().all(|s| s.len() == 1)
+            && let Some(mut path) = self.assign_with(nodes, runs, &sets_per_run, &certs, &instants)
+            && path.switches == 0
+            && self.no_other_vector(&path, runs, &sets_per_run, &motion_of)
+        {
+            let ids = runs.iter().flat_map(|(members, _)| members);
+            for (pm, &i) in path.motions.iter_mut().zip(ids) {
+                if let Some(s) = self.placer.screenings(motion_of(i), &pm.fingers) {
+                    pm.admissible = s.iter().cloned().map(Alternatives::Screened).collect();
+                }
+            }
+            return Ok(Some(path));
+        }
+        for (((members, _), sets), per_member) in runs.iter().zip(&sets_per_run).zip(&mut certs) {
+            for (&i, per_set) in members.iter().zip(per_member) {
+                for (s, (c, done)) in sets.iter().zip(per_set) {
+                    if !*done {
+                        let Some(all) = self.placer.certificates(motion_of(i), s)? else {
+                            return Ok(None);
+                        };
+                        *c = all;
+                    }
+                }
+            }
+        }
+        Ok(self.assign_with(nodes, runs, &sets_per_run, &certs, &instants))
+    }
+
+    /// [`assign`] over `runs` with these sets and certificates (per run, member, set).
+    fn assign_with(
+        &self,
+        nodes: &[Node],
+        runs: &[(Vec<usize>, usize)],
+        sets_per_run: &[Vec<FingerSet>],
+        certs: &[Vec<Vec<Known>>],
+        instants: &[Vec<Vec<Instant>>],
+    ) -> Option<PlannedPath> {
         let segments: Vec<Segment> = runs
             .iter()
             .zip(sets_per_run)
-            .zip(&certs)
-            .zip(&instants)
+            .zip(certs)
+            .zip(instants)
             .map(|((((members, _), sets), certs), instants)| Segment {
-                sets,
+                sets: sets.clone(),
                 motions: members
                     .iter()
                     .zip(certs)
@@ -767,14 +838,62 @@ impl<'a> Search<'a> {
                             extra_cost: e.extra_cost,
                             choices: per_set
                                 .iter()
-                                .map(|c| c.iter().map(|c| c.choices.as_slice()).collect())
+                                .map(|(c, _)| c.iter().map(|c| c.choices.as_slice()).collect())
                                 .collect(),
                         }
                     })
                     .collect(),
             })
             .collect();
-        Ok(assign(&segments, self.task.mode_switch_cost))
+        assign(&segments, self.task.mode_switch_cost)
+    }
+
+    /// Whether no mode vector but the one of `path` (the same at every step) can be admissible
+    /// at every step of `runs` (one set each) with a stability sum within
+    /// [`ONE_VECTOR_MARGIN`] of its own (see [`Search::assign_runs`]).
+    fn no_other_vector(
+        &self,
+        path: &PlannedPath,
+        runs: &[(Vec<usize>, usize)],
+        sets_per_run: &[Vec<FingerSet>],
+        motion_of: &dyn Fn(usize) -> MotionId,
+    ) -> bool {
+        let Some(w) = path.motions.first().and_then(|m| m.choices.first()) else {
+            return false;
+        };
+        let own: f64 = path
+            .motions
+            .iter()
+            .flat_map(|m| &m.choices)
+            .map(|c| c.stability)
+            .sum();
+        let vectors = crate::modes::enumerate_mode_vectors(w.modes.len());
+        let mut sums: Vec<Option<f64>> = vec![Some(0.0); vectors.len()];
+        for ((members, _), sets) in runs.iter().zip(sets_per_run) {
+            for &i in members {
+                let Some(bounds) = self.placer.stability_bounds(motion_of(i), &sets[0]) else {
+                    return false;
+                };
+                for b in bounds {
+                    for (sum, z) in sums.iter_mut().zip(b) {
+                        *sum = sum.zip(z).map(|(a, z)| a + z);
+                    }
+                }
+            }
+        }
+        // A vector with force fingers where `w` has them and more is no more stable at any step
+        // and comes after `w` in enumeration order: a tie keeps `w`.
+        let more_force = |v: &[Mode]| {
+            v != w.modes.as_slice()
+                && v.iter()
+                    .zip(&w.modes)
+                    .all(|(a, b)| *b != Mode::Force || *a == Mode::Force)
+        };
+        vectors.iter().zip(sums).all(|(v, sum)| {
+            *v == w.modes
+                || more_force(v)
+                || sum.is_none_or(|t| t < own * (1.0 - ONE_VECTOR_MARGIN))
+        })
     }
 
     /// The instants of node `i`'s edge, recomputed from its parent's state.
