@@ -737,3 +737,84 @@ fn task_limits_reach_the_plan_and_its_records() {
         assert!(e.contains(field), "{e}");
     }
 }
+
+/// The model's cache of instants answers an instant only when every input is the same: a second
+/// pass over a plan with a shared cache answers every instant from memory with the same records,
+/// and a pass over other plans with the same cache gives the records a fresh model gives.
+#[test]
+fn cached_instants_are_the_instants_solved() {
+    use graspless::execution::{Executor, InstantCache, Limits, execute};
+    use graspless::plan::Plan;
+    let load = |name: &str| -> Plan {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("plans/{name}"));
+        serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+    };
+    let limits = Limits::default();
+    let cache = InstantCache::new(Stiffness::default());
+    let run = |plan: &Plan| {
+        let mut model = Executor::new(&plan.object.vertices, &cache, &limits);
+        plan.steps
+            .iter()
+            .map(|s| model.step(s).unwrap())
+            .collect::<Vec<_>>()
+    };
+    let pivot = load("tall_box_pivot.plan.json");
+    let first = run(&pivot);
+    let (hits, solved) = cache.counts();
+    assert_eq!(hits, 0);
+    assert!(solved > 0);
+    assert_eq!(run(&pivot), first);
+    assert_eq!(cache.counts(), (solved, solved));
+    assert_eq!(
+        first,
+        execute(&pivot, &Stiffness::default(), &limits).unwrap()
+    );
+    for other in [
+        "tall_box_end_over_end.plan.json",
+        "cylinder12_lay_down_move.plan.json",
+    ] {
+        let plan = load(other);
+        assert_eq!(
+            run(&plan),
+            execute(&plan, &Stiffness::default(), &limits).unwrap(),
+            "{other}"
+        );
+    }
+}
+
+/// Instants that differ in one input only (the carried stretch, the previous normal force, a
+/// sliding direction, the load, the previous deviation) are each solved, not answered with
+/// another's split.
+#[test]
+fn the_cache_tells_instants_apart() {
+    use graspless::execution::InstantCache;
+    let cache = InstantCache::new(Stiffness::default());
+    let base: Vec<ElasticContact> = [(0.1, 0.1), (-0.1, 0.1), (-0.1, -0.1), (0.1, -0.1)]
+        .iter()
+        .map(|&(x, y)| table(x, y, -0.05, 0.5))
+        .collect();
+    let mut variants = vec![(base.clone(), weight(1.0), Vector6::zeros())];
+    let mut v = base.clone();
+    v[0].carried = Vector3::new(1e-6, 0.0, 0.0);
+    variants.push((v, weight(1.0), Vector6::zeros()));
+    let mut v = base.clone();
+    v[1].previous_normal = Some(2.0);
+    variants.push((v, weight(1.0), Vector6::zeros()));
+    let mut v = base.clone();
+    v[2].role = Role::Table {
+        sliding: Some(Vector3::x()),
+    };
+    variants.push((v, weight(1.0), Vector6::zeros()));
+    variants.push((base.clone(), weight(1.5), Vector6::zeros()));
+    variants.push((
+        base.clone(),
+        weight(1.0),
+        Vector6::new(0.0, 0.0, -1e-7, 0.0, 0.0, 0.0),
+    ));
+    for (contacts, load, previous) in &variants {
+        let fresh = solve_instant(contacts, load, previous, &Stiffness::default(), "test").unwrap();
+        let cached = cache.solve(contacts, load, previous, "test").unwrap();
+        assert_eq!(cached, fresh);
+    }
+    assert_eq!(cache.counts(), (0, variants.len() as u64));
+}

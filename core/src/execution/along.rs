@@ -18,8 +18,9 @@ use std::collections::HashMap;
 
 use nalgebra::{Isometry3, Vector3, Vector6};
 
+use super::cache::InstantCache;
 use super::check::{Limits, check_step};
-use super::instant::{ElasticContact, InstantOutcome, Load, Role, solve_instant};
+use super::instant::{ElasticContact, InstantOutcome, Load, Role};
 use super::stiffness::Stiffness;
 use crate::error::{Error, Result};
 use crate::modes::Mode;
@@ -46,7 +47,8 @@ struct Carried {
 pub struct Executor<'a> {
     /// The object's hull vertices (object frame, m).
     vertices: &'a [[f64; 3]],
-    stiffness: &'a Stiffness,
+    /// The model of an instant (with the plan's stiffnesses), shared by the clones.
+    model: &'a InstantCache,
     limits: &'a Limits,
     /// The object's radius (m): the scale of contact keys and of the deviation limit.
     radius: f64,
@@ -55,10 +57,11 @@ pub struct Executor<'a> {
 }
 
 impl<'a> Executor<'a> {
-    /// A model at the start of a plan of an object with these vertices (object frame, m).
+    /// A model at the start of a plan of an object with these vertices (object frame, m), solving
+    /// its instants with `model`.
     pub fn new(
         vertices: &'a [[f64; 3]],
-        stiffness: &'a Stiffness,
+        model: &'a InstantCache,
         limits: &'a Limits,
     ) -> Executor<'a> {
         let radius = vertices
@@ -68,7 +71,7 @@ impl<'a> Executor<'a> {
             .max(f64::MIN_POSITIVE);
         Executor {
             vertices,
-            stiffness,
+            model,
             limits,
             radius,
             carried: Carried::default(),
@@ -188,7 +191,7 @@ impl<'a> Executor<'a> {
         let phi = to_object(&carried.deviation.fixed_rows::<3>(3).into());
         let previous = Vector6::new(d.x, d.y, d.z, phi.x, phi.y, phi.z);
         let task = format!("execution model of step {}", step.index);
-        let outcome = match solve_instant(&contacts, &load, &previous, self.stiffness, &task) {
+        let outcome = match self.model.solve(&contacts, &load, &previous, &task) {
             Ok(outcome) => outcome,
             // A model the solver cannot answer is this step's finding, not the end of the run.
             Err(Error::Solver { status, .. }) => {
@@ -222,6 +225,7 @@ pub fn execute(
     stiffness: &Stiffness,
     limits: &Limits,
 ) -> Result<Vec<ExecutionRecord>> {
-    let mut model = Executor::new(&plan.object.vertices, stiffness, limits);
+    let instants = InstantCache::new(*stiffness);
+    let mut model = Executor::new(&plan.object.vertices, &instants, limits);
     plan.steps.iter().map(|s| model.step(s)).collect()
 }

@@ -19,8 +19,8 @@
 //! raised the friction use of every later instant of the tumble.
 
 use super::along::Executor;
+use super::cache::InstantCache;
 use super::check::Limits;
-use super::stiffness::Stiffness;
 use crate::error::Result;
 use crate::geometry::RigidObject;
 use crate::modes::ModeChoice;
@@ -64,18 +64,19 @@ pub struct Chosen {
 }
 
 /// The vector chosen for each step of `steps` (in order, of a plan of `object`) and each step's
-/// execution record with it. With `enabled: false` every step keeps its assigned vector and only gets its record.
+/// execution record with it, the instants solved with `instants` (whose stiffnesses are the plan's).
+/// With `enabled: false` every step keeps its assigned vector and only gets its record.
 pub fn choose_modes(
     steps: &[StepOptions<'_>],
     object: &RigidObject,
-    stiffness: &Stiffness,
+    instants: &InstantCache,
     limits: &Limits,
     enabled: bool,
     deadline: Option<std::time::Instant>,
 ) -> Result<(Vec<Chosen>, Option<usize>)> {
     // The plan file's vertices: the model that `verify` re-runs on the file sees the same ones.
     let vertices = PlanObject::from(object).vertices;
-    let mut model = Executor::new(&vertices, stiffness, limits);
+    let mut model = Executor::new(&vertices, instants, limits);
     let mut out: Vec<Chosen> = Vec::with_capacity(steps.len());
     let mut stopped = None;
     for (k, s) in steps.iter().enumerate() {

@@ -12,12 +12,14 @@
 
 pub mod active_set;
 pub mod along;
+pub mod cache;
 pub mod check;
 pub mod choose;
 pub mod instant;
 pub mod stiffness;
 
 pub use along::{Executor, execute};
+pub use cache::InstantCache;
 pub use check::Limits;
 pub use choose::{Admissible, CHOICE_USE, Chosen, StepOptions, choose_modes};
 

@@ -5,7 +5,7 @@ use std::time::Instant as Clock;
 use super::model::{AnalysisRecord, Plan, PlanStatus, Step, StepList, Totals, clean_scene};
 use super::script::{Expansion, Script};
 use crate::error::Result;
-use crate::execution::{Admissible, StepOptions, choose_modes};
+use crate::execution::{Admissible, InstantCache, StepOptions, choose_modes};
 use crate::geometry::RigidObject;
 use crate::io::SceneSpec;
 use crate::modes::{
@@ -83,7 +83,7 @@ pub fn analyse(script: &Script, expansion: &Expansion) -> Result<Plan> {
     let (chosen, _) = choose_modes(
         &options,
         &script.object,
-        &script.stiffness,
+        &InstantCache::new(script.stiffness),
         &script.limits,
         script.executable_modes,
         None,

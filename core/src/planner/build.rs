@@ -7,7 +7,7 @@ use petgraph::visit::EdgeRef;
 use super::assign::{Alternatives, PlannedMotion, PlannedPath};
 use super::search::SearchResult;
 use super::task::Task;
-use crate::execution::{Admissible, StepOptions, choose_modes};
+use crate::execution::{Admissible, InstantCache, StepOptions, choose_modes};
 use crate::io::SceneSpec;
 use crate::modes::Analyzer;
 use crate::plan::{
@@ -21,7 +21,8 @@ use crate::states::FingerPlacement;
 /// assigned mode vector does not execute in the model gets an admissible one that does, where
 /// there is one (see [`choose_modes`]), until `deadline` (the task's time limit) has passed; the
 /// cost counts the switches of the vectors written. The plan's analysis records the task's
-/// `executable_modes` either way.
+/// `executable_modes` either way. The model solves its instants with `instants` (a cache of the
+/// task's stiffnesses: see [`InstantCache`]).
 pub fn plan_of(
     task: &Task,
     path: Option<&PlannedPath>,
@@ -29,6 +30,7 @@ pub fn plan_of(
     lp_solves: usize,
     deadline: Option<std::time::Instant>,
     choose: bool,
+    instants: &InstantCache,
 ) -> crate::error::Result<Plan> {
     let motions: &[PlannedMotion] = path.map_or(&[], |p| &p.motions);
     // LPs the choice of modes spends finding the alternatives of screened instants.
@@ -86,7 +88,7 @@ pub fn plan_of(
     let (chosen, stopped) = choose_modes(
         &options,
         &task.object,
-        &task.stiffness,
+        instants,
         &task.limits,
         choose,
         deadline,
@@ -132,14 +134,17 @@ pub fn plan_of(
 /// The plan of a search result, with its cost lower bound (the modes chosen to execute when the
 /// task says so).
 pub fn build_plan(task: &Task, result: &SearchResult) -> crate::error::Result<Plan> {
-    build_plan_choosing(task, result, task.executable_modes)
+    let instants = InstantCache::new(task.stiffness);
+    build_plan_choosing(task, result, task.executable_modes, &instants)
 }
 
-/// [`build_plan`] with the choice of modes to execute on or off.
+/// [`build_plan`] with the choice of modes to execute on or off, the model's instants solved with
+/// `instants` (of the task's stiffnesses).
 pub(crate) fn build_plan_choosing(
     task: &Task,
     result: &SearchResult,
     choose: bool,
+    instants: &InstantCache,
 ) -> crate::error::Result<Plan> {
     let mut plan = plan_of(
         task,
@@ -148,6 +153,7 @@ pub(crate) fn build_plan_choosing(
         result.stats.lp_solves,
         result.deadline,
         choose,
+        instants,
     )?;
     if result.found.is_some() {
         plan.summary.cost_lower_bound = result.lower_bound.map(crate::numeric::tidy);

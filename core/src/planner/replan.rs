@@ -28,11 +28,12 @@
 //! `[cost_lower_bound, cost]` still contains that optimum. `summary.execution_rounds` records how
 //! many searches ran beyond the first.
 
-use super::build::{build_plan, build_plan_choosing};
+use super::build::build_plan_choosing;
 use super::search::{Search, SearchResult};
 use super::stop::StopReason;
 use super::task::Task;
 use crate::error::Result;
+use crate::execution::InstantCache;
 use crate::plan::{Plan, Step};
 
 /// Searches run after the first one to avoid steps that do not execute, unless the task says
@@ -98,7 +99,10 @@ fn ban_failing(search: &mut Search<'_>, plan: &Plan, result: &SearchResult) -> u
 pub fn plan_rounds(task: &Task, progress: &mut dyn FnMut(usize)) -> Result<(Plan, SearchResult)> {
     let mut search = Search::new(task);
     let result = search.run(progress)?;
-    let plan = build_plan(task, &result)?;
+    // Every pass of the model shares the instants solved (see `InstantCache`).
+    let instants = InstantCache::new(task.stiffness);
+    let choose = task.executable_modes;
+    let plan = build_plan_choosing(task, &result, choose, &instants)?;
     let (lower_bound, improvement_stopped) = (result.lower_bound, result.improvement_stopped);
     let mut expanded = result.stats.expanded;
     let mut lp_solves = result.stats.lp_solves;
@@ -146,7 +150,7 @@ pub fn plan_rounds(task: &Task, progress: &mut dyn FnMut(usize)) -> Result<(Plan
         if matches!(result.stop, Some(StopReason::Budget(_))) {
             result.stop = None;
         }
-        let plan = build_plan_choosing(task, &result, false)?;
+        let plan = build_plan_choosing(task, &result, false, &instants)?;
         let f = failing(&plan);
         if f == 0 {
             // Every assigned vector executes: the choice would keep them all.
@@ -174,7 +178,7 @@ pub fn plan_rounds(task: &Task, progress: &mut dyn FnMut(usize)) -> Result<(Plan
         && f <= best.0
         && !past(&result)
     {
-        let plan = build_plan(task, &result)?;
+        let plan = build_plan_choosing(task, &result, choose, &instants)?;
         let f = failing(&plan);
         if better(f, &plan, best.0, &best.1) {
             best = (f, plan, result);
