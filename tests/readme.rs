@@ -139,3 +139,89 @@ fn patterns_can_fail() {
     assert!(!line_matches("[..]x[..]y", "yx"));
     assert!(line_matches("[..]x[..]y", "axby"));
 }
+
+/// The rows of the README table whose header starts with `header`, as trimmed cells.
+fn table_rows(readme: &str, header: &str) -> Vec<Vec<String>> {
+    let lines: Vec<&str> = readme.lines().collect();
+    let start = lines
+        .iter()
+        .position(|l| l.starts_with(header))
+        .unwrap_or_else(|| panic!("README has no table {header}"));
+    lines[start + 2..]
+        .iter()
+        .take_while(|l| l.starts_with("| "))
+        .map(|l| {
+            l.trim_matches('|')
+                .split('|')
+                .map(|c| c.trim().to_string())
+                .collect()
+        })
+        .collect()
+}
+
+/// The README's tables of the `plans/` tasks say what the plan files in `plans/` say (which
+/// `tests/plans.rs` compares with what the planner writes today): the *Speed* table's expanded
+/// states, LPs, execution rounds and cost, one row per task; the agreement table's "model executes"
+/// and first flagged step, one row per feasible plan (its replay column is the replay's).
+#[test]
+fn readme_tables_are_the_plans() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let readme = std::fs::read_to_string(root.join("README.md")).unwrap();
+    let mut tasks: Vec<String> = std::fs::read_dir(root.join("plans"))
+        .unwrap()
+        .filter_map(|e| {
+            let name = e.unwrap().file_name().into_string().unwrap();
+            name.strip_suffix(".toml").map(str::to_string)
+        })
+        .collect();
+    tasks.sort();
+    let plan = |task: &str| -> serde_json::Value {
+        let path = root.join(format!("plans/{task}.plan.json"));
+        serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+    };
+    let speed = table_rows(&readme, "| task | candidates |");
+    let names: Vec<&str> = speed.iter().map(|r| r[0].as_str()).collect();
+    assert_eq!(names, tasks, "the Speed table's tasks");
+    let mut feasible = Vec::new();
+    for row in &speed {
+        let summary = plan(&row[0])["summary"].clone();
+        let count = |key: &str| summary[key].as_u64().unwrap_or(0).to_string();
+        assert_eq!(row[8], count("expanded"), "{}: expanded", row[0]);
+        assert_eq!(row[9], count("lp_solves"), "{}: LPs", row[0]);
+        assert_eq!(row[5], count("execution_rounds"), "{}: rounds", row[0]);
+        let cost = summary["cost"]
+            .as_f64()
+            .map_or("-".to_string(), |c| format!("{c:.4}"));
+        assert_eq!(row[10], cost, "{}: cost", row[0]);
+        if summary["cost"].is_f64() {
+            feasible.push(row[0].clone());
+        }
+    }
+    let agreement = table_rows(&readme, "| plan | replay follows | model executes |");
+    let names: Vec<&String> = agreement.iter().map(|r| &r[0]).collect();
+    assert_eq!(
+        names,
+        feasible.iter().collect::<Vec<_>>(),
+        "the agreement table's plans"
+    );
+    for row in &agreement {
+        let failing: Vec<u64> = plan(&row[0])["steps"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .filter(|s| s["execution"]["executes"] == serde_json::Value::Bool(false))
+            .map(|s| s["index"].as_u64().unwrap())
+            .collect();
+        let executes = if failing.is_empty() { "yes" } else { "no" };
+        assert_eq!(row[2], executes, "{}: model executes", row[0]);
+        match failing.first() {
+            None => assert_eq!(row[3], "-", "{}: first flagged step", row[0]),
+            Some(k) => assert!(
+                row[3].starts_with(&format!("{k}:")),
+                "{}: first flagged step {k}, the table says {}",
+                row[0],
+                row[3]
+            ),
+        }
+    }
+}

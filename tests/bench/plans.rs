@@ -55,10 +55,11 @@ fn child(path: &str, exhaustive: bool, first_only: bool) {
             None,
         )
     } else {
-        let (p, r) = plan(&task, &mut |_| {}).unwrap();
+        // The plan's counts: the search's, and the LPs its choice of modes spent.
+        let (p, _) = plan(&task, &mut |_| {}).unwrap();
         (
-            r.stats.expanded,
-            r.stats.lp_solves,
+            p.summary.expanded,
+            p.summary.lp_solves,
             (p.status == graspless::plan::PlanStatus::Found)
                 .then(|| format!("{:.4}", p.summary.cost.unwrap_or(f64::NAN))),
             Some(p),
