@@ -608,6 +608,34 @@ fn bad_tasks_get_one_line_and_exit_2() {
             ),
             "field `planner.execution_rounds`",
         ),
+        (
+            // An angle beyond a million degrees: its remainder of 360 has lost its precision.
+            "yaw.toml",
+            good.replace(
+                "position = [1.0, 0.0]",
+                "position = [1.0, 0.0]\nyaw_deg = 1e16",
+            ),
+            "goal.yaw_deg: must be an angle of at most 1000000 deg in magnitude (got 1e16)",
+        ),
+        (
+            "start_yaw.toml",
+            good.replace(
+                "position = [0.0, 0.0]",
+                "position = [0.0, 0.0]\nyaw_deg = -1e30",
+            ),
+            "start.yaw_deg: must be an angle",
+        ),
+        (
+            // A huge number is shown as typed, not as 201 digits.
+            "gravity.toml",
+            good.replace("gravity = 9.8", "gravity = 1e200"),
+            "environment.gravity: must be in (0, 1000] m/s^2 (got 1e200)",
+        ),
+        (
+            "name_empty.toml",
+            good.replace("name = \"slide\"", "name = \" \""),
+            "name: must not be empty",
+        ),
     ];
     for (name, text, want) in cases {
         let p = temp_file(name, &text);
@@ -641,7 +669,29 @@ fn oversized_and_non_finite_inputs_exit_2_with_one_line() {
             r#"<robot name="r"><link name="l">{inertial}<collision><geometry>{geometry}</geometry></collision></link></robot>"#
         )
     };
+    let pivot = std::fs::read_to_string(example("examples/scripts/walk_pivot.toml"))
+        .unwrap()
+        .replace("../../models/", &models)
+        .replacen("angle_deg = 20.0", "angle_deg = nan", 1);
+    let rotate = std::fs::read_to_string(example("examples/scripts/rotate_relocate.toml"))
+        .unwrap()
+        .replace("../../models/", &models)
+        .replace("angle_deg = 45.0", "angle_deg = 1e9");
     let cases: Vec<(Vec<String>, &str)> = vec![
+        (
+            // A NaN pivot angle was reported as a gravity that is not finite.
+            vec!["run".into(), temp_file("pivot_nan.toml", &pivot).display().to_string()],
+            "motion[0].angle_deg: must be an angle of at most 1000000 deg in magnitude (got NaN)",
+        ),
+        (
+            vec!["run".into(), temp_file("rotate_huge.toml", &rotate).display().to_string()],
+            "motion[0].angle_deg: must be an angle",
+        ),
+        (
+            // A radius of 1e200 m was reported as coplanar points.
+            vec!["inspect".into(), temp_file("huge.urdf", &urdf(r#"<cylinder radius="1e200" length="1"/>"#, "")).display().to_string()],
+            "vertex coordinates must be at most 10000000 m in magnitude (got 1e200 m)",
+        ),
         (vec!["inspect".into(), self_urdf.display().to_string()], "URDFs cannot include URDFs"),
         (
             vec!["inspect".into(), temp_file("sphere.urdf", &urdf(r#"<sphere radius="0.1"/>"#, "")).display().to_string()],

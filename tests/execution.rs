@@ -818,3 +818,32 @@ fn the_cache_tells_instants_apart() {
     }
     assert_eq!(cache.counts(), (0, variants.len() as u64));
 }
+
+/// A position finger the equilibrium needs at its limit is at it within the model's resolution
+/// (`LIMIT_RESOLUTION`): a limit a few 1e-8 below the finger's force is not an excess, one 1e-4
+/// below it is (a finger "20.000 N above its limit 20.000 N" was flagged for 4e-8 N).
+#[test]
+fn a_position_finger_at_its_limit_is_within_it() {
+    use graspless::execution::{Limits, execute};
+    use graspless::plan::Plan;
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("plans/tall_box_end_over_end.plan.json");
+    let plan: Plan = serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+    let k = 6;
+    let records = execute(&plan, &Stiffness::default(), &Limits::default()).unwrap();
+    let force = records[k]
+        .forces
+        .iter()
+        .find(|f| f.index == 0 && f.kind == graspless::plan::ContactKind::Finger)
+        .unwrap()
+        .normal;
+    let excess = |relative: f64| {
+        let mut p = plan.clone();
+        p.steps[k].scene.fingers[0].max_normal_force = force * (1.0 - relative);
+        let r = execute(&p, &Stiffness::default(), &Limits::default()).unwrap();
+        r[k].problems.iter().any(|m| m.contains("above its limit"))
+    };
+    assert!(!excess(0.0));
+    assert!(!excess(3e-8));
+    assert!(excess(1e-4));
+}

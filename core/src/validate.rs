@@ -2,6 +2,51 @@
 
 use crate::error::{Error, Result};
 
+/// A number as an error message shows it: in scientific notation when it is very large or very
+/// small (so that a typed `1e200` is not printed as 201 digits).
+pub fn shown(v: f64) -> String {
+    if v.is_finite() && v != 0.0 && !(1e-6..1e9).contains(&v.abs()) {
+        format!("{v:e}")
+    } else {
+        format!("{v}")
+    }
+}
+
+/// Largest vertex coordinate of a model accepted, in magnitude (m): the largest radius of gyration
+/// the mass properties accept ([`GYRATION_RANGE`]).
+pub const MAX_COORDINATE: f64 = GYRATION_RANGE.1;
+
+/// Largest yaw or turning angle accepted, in magnitude (deg): many turns, and still far from where
+/// the remainder of a division by 360 degrees loses precision.
+pub const MAX_ANGLE_DEG: f64 = 1e6;
+
+/// An angle in degrees (a yaw, a rotation, a pivot): finite and at most [`MAX_ANGLE_DEG`] in
+/// magnitude.
+pub fn angle_deg(field: &str, v: f64) -> Result<f64> {
+    if v.is_finite() && v.abs() <= MAX_ANGLE_DEG {
+        Ok(v)
+    } else {
+        Err(Error::invalid(
+            field,
+            format!(
+                "must be an angle of at most {} deg in magnitude (got {})",
+                shown(MAX_ANGLE_DEG),
+                shown(v)
+            ),
+        ))
+    }
+}
+
+/// A task's or script's name: anything but blank (tables start with it; writers escape what a
+/// terminal or a file format cannot show, and plan files keep it exactly).
+pub fn name(field: &str, s: &str) -> Result<String> {
+    if s.trim().is_empty() {
+        Err(Error::invalid(field, "must not be empty"))
+    } else {
+        Ok(s.to_string())
+    }
+}
+
 /// `v` must be finite and `>= 0`.
 pub fn nonneg(field: &str, v: f64) -> Result<f64> {
     if v.is_finite() && v >= 0.0 {
@@ -9,7 +54,7 @@ pub fn nonneg(field: &str, v: f64) -> Result<f64> {
     } else {
         Err(Error::invalid(
             field,
-            format!("must be a number >= 0 (got {v})"),
+            format!("must be a number >= 0 (got {})", shown(v)),
         ))
     }
 }
@@ -21,7 +66,7 @@ pub fn positive(field: &str, v: f64) -> Result<f64> {
     } else {
         Err(Error::invalid(
             field,
-            format!("must be a positive number (got {v})"),
+            format!("must be a positive number (got {})", shown(v)),
         ))
     }
 }
@@ -33,7 +78,12 @@ pub fn in_range(field: &str, v: f64, lo: f64, hi: f64, unit: &str) -> Result<f64
     } else {
         Err(Error::invalid(
             field,
-            format!("must be in ({lo}, {hi}] {unit} (got {v})"),
+            format!(
+                "must be in ({}, {}] {unit} (got {})",
+                shown(lo),
+                shown(hi),
+                shown(v)
+            ),
         ))
     }
 }

@@ -8,6 +8,11 @@ use crate::mechanics::Scene;
 use crate::plan::{ContactKind, ExecutionRecord, MAX_USE, RealisedForce, Step};
 use crate::states::SupportKind;
 
+/// Relative excess of a position finger's force over its limit that the check treats as the
+/// model's numerical resolution, not an excess (the split is solved to about 1e-9 of the force
+/// scale, and a finger the equilibrium needs at its limit lands a few 1e-9 above it).
+pub const LIMIT_RESOLUTION: f64 = 1e-6;
+
 /// What a step must keep to count as executable. Defaults: a contact planned to stick slips at most
 /// 2 mm in the step (as the physics replay's fingers may); the object stays within 2% of its size
 /// and 3 degrees of the planned pose; the conditioning of what holds it stays above 1e-9 (else a
@@ -177,10 +182,12 @@ pub fn check_step(
         }
         if kind == ContactKind::Finger {
             let limit = scene.fingers[index].max_normal_force;
-            if c.role == Role::Position && f.normal > limit * (1.0 + 1e-9) {
+            // Within the model's resolution (1e-6 of the limit) a finger at its limit is at it.
+            if c.role == Role::Position && f.normal > limit * (1.0 + LIMIT_RESOLUTION) {
                 check.problems.push(format!(
-                    "finger {index}: {:.3} N is above its limit {limit:.3} N",
-                    f.normal
+                    "finger {index}: {:.3} N is above its limit {limit:.3} N (by {:.2e} N)",
+                    f.normal,
+                    f.normal - limit
                 ));
             }
         }

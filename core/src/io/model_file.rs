@@ -91,6 +91,23 @@ fn check_mesh(path: &Path, mesh: &TriangleMesh) -> Result<()> {
             "vertex coordinates must be finite (NaN or infinity found)",
         ));
     }
+    let max = crate::validate::MAX_COORDINATE;
+    if let Some(c) = mesh
+        .vertices
+        .iter()
+        .flat_map(|v| v.iter())
+        .find(|c| c.abs() > max)
+    {
+        return Err(bad(
+            path,
+            format!(
+                "vertex coordinates must be at most {} m in magnitude (got {} m): check the \
+                 model's units",
+                crate::validate::shown(max),
+                crate::validate::shown(*c)
+            ),
+        ));
+    }
     let n = mesh.vertices.len() as u32;
     if let Some(t) = mesh.triangles.iter().find(|t| t.iter().any(|&i| i >= n)) {
         return Err(bad(

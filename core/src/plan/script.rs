@@ -240,7 +240,7 @@ impl Script {
         let start = Placement::resting(
             &object,
             face,
-            spec.start.yaw_deg.to_radians(),
+            crate::validate::angle_deg("start.yaw_deg", spec.start.yaw_deg)?.to_radians(),
             spec.start.position,
         );
         let fingers = place_fingers(&object, "fingers.points", &spec.fingers.points)?;
@@ -275,16 +275,18 @@ impl Script {
                         }
                     }
                     MotionSpec::Rotate { angle_deg, center } => {
-                        if !angle_deg.is_finite()
-                            || center.is_some_and(|c| !c.iter().all(|v| v.is_finite()))
-                        {
+                        if center.is_some_and(|c| !c.iter().all(|v| v.is_finite())) {
                             return Err(Error::invalid(
-                                field.clone(),
-                                "angle_deg and center must be finite",
+                                format!("{field}.center"),
+                                "must be finite",
                             ));
                         }
                         Motion::Rotate {
-                            angle: angle_deg.to_radians(),
+                            angle: crate::validate::angle_deg(
+                                &format!("{field}.angle_deg"),
+                                *angle_deg,
+                            )?
+                            .to_radians(),
                             center: *center,
                         }
                     }
@@ -311,7 +313,11 @@ impl Script {
                     } => Motion::Pivot {
                         edge: resolve_edge(&object, &field, *face, *down, edge)?,
                         about: resolve_vertex(&object, &format!("{field}.about"), about)?,
-                        angle: angle_deg.to_radians(),
+                        angle: crate::validate::angle_deg(
+                            &format!("{field}.angle_deg"),
+                            *angle_deg,
+                        )?
+                        .to_radians(),
                         tilt: positive(
                             &format!("{field}.tilt_deg"),
                             tilt_deg.unwrap_or(a.pivot_tilt_deg),
@@ -333,10 +339,10 @@ impl Script {
             .execution
             .validated_for("execution.", &object, &params)?;
         let script = Script {
-            name: spec
-                .name
-                .clone()
-                .unwrap_or_else(|| default_name.to_string()),
+            name: match &spec.name {
+                Some(name) => crate::validate::name("name", name)?,
+                None => default_name.to_string(),
+            },
             object,
             params,
             min_stability: nonneg("analysis.min_stability", a.min_stability)?,

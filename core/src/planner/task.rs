@@ -271,8 +271,8 @@ impl Task {
             "m",
         )?;
         let goal_yaw = match spec.goal.yaw_deg {
-            Some(y) if y.is_finite() => Some((
-                y.to_radians(),
+            Some(y) => Some((
+                crate::validate::angle_deg("goal.yaw_deg", y)?.to_radians(),
                 in_range(
                     "goal.yaw_tolerance_deg",
                     spec.goal.yaw_tolerance_deg,
@@ -282,12 +282,6 @@ impl Task {
                 )?
                 .to_radians(),
             )),
-            Some(y) => {
-                return Err(Error::invalid(
-                    "goal.yaw_deg",
-                    format!("must be finite (got {y})"),
-                ));
-            }
             None => None,
         };
         let mut prims = Primitives {
@@ -319,13 +313,11 @@ impl Task {
                 "is empty: allow at least one of slide, rotate, tumble, pivot",
             ));
         }
-        let start_yaw = spec.start.yaw_deg.unwrap_or(0.0);
-        if !start_yaw.is_finite() {
-            return Err(Error::invalid("start.yaw_deg", "must be finite"));
-        }
+        let start_yaw =
+            crate::validate::angle_deg("start.yaw_deg", spec.start.yaw_deg.unwrap_or(0.0))?;
         let substeps = crate::validate::substeps("planner.tumble_substeps", p.tumble_substeps)?;
         Ok(Task {
-            name: spec.name.clone(),
+            name: crate::validate::name("name", &spec.name)?,
             params,
             finger_count: f.count,
             candidates,
