@@ -851,3 +851,46 @@ fn tiny_tumbles_land_on_the_face_across_the_edge() {
     }
     assert_eq!(landed, 4);
 }
+
+/// A 50,000-sided cylinder as a CAD export writes it (coordinates to 1e-9 m, side quads split in
+/// two, caps as fans): rounding leaves cap triangles of 1e-15 m^2 between ones just above the
+/// flatness threshold, which were grown into faces of their own and refused ("has no area"). A
+/// triangle in a face's plane is part of the face whatever its area: two caps of area pi r^2 (to 1e-4: merged sides drop rim vertices).
+#[test]
+fn rounded_fine_cylinders_keep_their_caps() {
+    let (n, r, l) = (50_000usize, 0.05, 0.2);
+    let mut obj = String::new();
+    for z in [-l / 2.0, l / 2.0] {
+        for k in 0..n {
+            let a = std::f64::consts::TAU * (k as f64 + 0.5) / n as f64;
+            obj += &format!("v {:.9} {:.9} {z}\n", r * a.cos(), r * a.sin());
+        }
+    }
+    for k in 0..n {
+        let (a, b) = (k + 1, (k + 1) % n + 1);
+        let (c, d) = (n + (k + 1) % n + 1, n + k + 1);
+        obj += &format!("f {a} {b} {c}\nf {a} {c} {d}\n");
+    }
+    for k in 1..n - 1 {
+        obj += &format!(
+            "f 1 {} {}\nf {} {} {}\n",
+            k + 2,
+            k + 1,
+            n + 1,
+            n + k + 1,
+            n + k + 2
+        );
+    }
+    let o = object_at(&temp("cylinder50000.obj", obj.as_bytes()));
+    let cap = std::f64::consts::PI * r * r;
+    let caps = o
+        .hull
+        .faces
+        .iter()
+        .filter(|f| (f.area - cap).abs() < 1e-4 * cap)
+        .count();
+    let mut a: Vec<f64> = o.hull.faces.iter().map(|f| f.area).collect();
+    a.sort_by(|x, y| y.total_cmp(x));
+    assert_eq!(caps, 2, "largest {:?} cap {cap}", &a[..4]);
+    assert!((o.hull.volume() - cap * l).abs() < 1e-4 * cap * l);
+}

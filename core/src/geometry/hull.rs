@@ -233,10 +233,12 @@ pub fn hull_polygons(points: &[Vector3<f64>]) -> Result<Hull<Vec<usize>>> {
         group[s] = g;
         let mut members = vec![s];
         let mut k = 0;
+        // A neighbour in the plane joins whatever its area: rounded coordinates leave slivers
+        // between a face's triangles, and a face grown only through triangles with area split
+        // at them (a 50,000-sided cylinder's cap became a polygon with a pinch).
         while k < members.len() {
             for t in neighbours(members[k]).collect::<Vec<_>>() {
                 if group[t] == usize::MAX
-                    && areas[t] > flat
                     && triangles[t]
                         .iter()
                         .all(|&v| (n.dot(&vertices[v]) - d).abs() <= 0.25 * tol)
