@@ -894,3 +894,21 @@ fn rounded_fine_cylinders_keep_their_caps() {
     assert_eq!(caps, 2, "largest {:?} cap {cap}", &a[..4]);
     assert!((o.hull.volume() - cap * l).abs() < 1e-4 * cap * l);
 }
+
+/// A mesh over the element limit is refused from its line counts, before it is built (a 155 MB
+/// OBJ peaked at 900 MB in the reader before the limit refused it).
+#[test]
+fn oversized_meshes_are_refused_before_they_are_built() {
+    let mut obj = String::with_capacity(17_000_000);
+    for _ in 0..2_000_001 {
+        obj += "v 0 0 0\n";
+    }
+    obj += "f 1 2 3\n";
+    let e = load_object(&temp("too_many.obj", obj.as_bytes()), None)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("at least 2000001 vertices and 1 triangles; at most 2000000"),
+        "{e}"
+    );
+}

@@ -70,17 +70,25 @@ pub const MAX_MODEL_BYTES: u64 = 200_000_000;
 /// Most mesh vertices and triangles.
 pub const MAX_MESH_ELEMENTS: usize = 2_000_000;
 
-fn check_mesh(path: &Path, mesh: &TriangleMesh) -> Result<()> {
-    if mesh.vertices.len() > MAX_MESH_ELEMENTS || mesh.triangles.len() > MAX_MESH_ELEMENTS {
+/// Refuse a mesh of more than [`MAX_MESH_ELEMENTS`] vertices or triangles (`at_least`: the counts
+/// are lower bounds, counted before the file is parsed).
+fn element_counts(path: &Path, vertices: usize, triangles: usize, at_least: bool) -> Result<()> {
+    if vertices > MAX_MESH_ELEMENTS || triangles > MAX_MESH_ELEMENTS {
+        let counts = if at_least {
+            format!("at least {vertices} vertices and {triangles} triangles")
+        } else {
+            format!("{vertices} vertices and {triangles} triangles")
+        };
         return Err(bad(
             path,
-            format!(
-                "{} vertices and {} triangles; at most {MAX_MESH_ELEMENTS} of each are supported",
-                mesh.vertices.len(),
-                mesh.triangles.len()
-            ),
+            format!("{counts}; at most {MAX_MESH_ELEMENTS} of each are supported"),
         ));
     }
+    Ok(())
+}
+
+fn check_mesh(path: &Path, mesh: &TriangleMesh) -> Result<()> {
+    element_counts(path, mesh.vertices.len(), mesh.triangles.len(), false)?;
     if mesh
         .vertices
         .iter()
@@ -123,6 +131,18 @@ fn check_mesh(path: &Path, mesh: &TriangleMesh) -> Result<()> {
 
 /// An OBJ's geometry. Material libraries (`mtllib`) are never opened: only the geometry is used.
 fn load_obj(path: &Path, bytes: &[u8]) -> Result<TriangleMesh> {
+    // Counted before parsing, so that an oversized mesh is refused without building it (a
+    // 155 MB OBJ peaked at 900 MB in the reader first): each `v` line is a vertex, each `f` line
+    // at least one triangle.
+    let (mut v, mut f) = (0, 0);
+    for line in bytes.split(|&b| b == b'\n') {
+        match line.trim_ascii_start() {
+            [b'v', b' ' | b'\t', ..] => v += 1,
+            [b'f', b' ' | b'\t', ..] => f += 1,
+            _ => {}
+        }
+    }
+    element_counts(path, v, f, true)?;
     let opts = tobj::LoadOptions {
         triangulate: true,
         single_index: true,
@@ -170,6 +190,14 @@ fn load_obj(path: &Path, bytes: &[u8]) -> Result<TriangleMesh> {
 }
 
 fn load_stl(path: &Path, bytes: &[u8]) -> Result<TriangleMesh> {
+    // A binary STL says its triangle count after its 80-byte header (50 bytes per triangle).
+    if let Some(n) = bytes
+        .get(80..84)
+        .map(|b| u32::from_le_bytes([b[0], b[1], b[2], b[3]]) as usize)
+        && bytes.len() == 84 + 50 * n
+    {
+        element_counts(path, 0, n, true)?;
+    }
     let stl = stl_io::read_stl(&mut std::io::Cursor::new(bytes))
         .map_err(|e| bad(path, format!("invalid STL: {e}")))?;
     Ok(TriangleMesh {
