@@ -690,7 +690,7 @@ fn oversized_and_non_finite_inputs_exit_2_with_one_line() {
         (
             // A radius of 1e200 m was reported as coplanar points.
             vec!["inspect".into(), temp_file("huge.urdf", &urdf(r#"<cylinder radius="1e200" length="1"/>"#, "")).display().to_string()],
-            "vertex coordinates must be at most 10000000 m in magnitude (got 1e200 m)",
+            "vertex coordinates must be at most 1e7 m in magnitude (got 1e200 m)",
         ),
         (vec!["inspect".into(), self_urdf.display().to_string()], "URDFs cannot include URDFs"),
         (
@@ -1406,4 +1406,91 @@ fn a_plan_whose_gap_stayed_open_says_the_search_stopped_early() {
     ]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     assert!(!String::from_utf8_lossy(&o.stdout).contains("stopped early"));
+}
+
+/// What a fresh user's scripts and scenes showed, fixed: a near-zero stability is 0 for both
+/// strategies (a low-friction scene of 3-edge cones was 1.4e-9 N "stable" with one, 0 with the
+/// other); a finger carrying less than the solver's tolerance has no friction use (it read 222%);
+/// a step the default stiffnesses cannot hold (a 1e12 kg cube) says to raise them, with forces
+/// shown in scientific notation; `verify` given a TOML file says what it is.
+#[test]
+fn a_fresh_users_extremes_read_right() {
+    let scene = r#"cone_edges = 3
+[object]
+mass = 0.5
+inertia = [[0.002, 0, 0], [0, 0.002, 0], [0, 0, 0.003]]
+[[environment]]
+point = [0.1, 0.1, -0.05]
+normal = [0, 0, 1]
+friction = 0.05
+velocity = [0, -0.2, 0]
+[[environment]]
+point = [0.1, -0.1, -0.05]
+normal = [0, 0, 1]
+friction = 0.05
+velocity = [0, -0.2, 0]
+[[environment]]
+point = [-0.1, 0.0, -0.05]
+normal = [0, 0, 1]
+friction = 0.05
+velocity = [0, -0.2, 0]
+[[fingers]]
+point = [0.0, 0.1, 0.0]
+normal = [0, -1, 0]
+friction = 0.05
+max_normal_force = 5
+[[fingers]]
+point = [0.1, 0.0, 0.0]
+normal = [-1, 0, 0]
+friction = 0.05
+max_normal_force = 5
+"#;
+    let p = temp_file("lowfric_3edges.toml", scene);
+    for strategy in ["lazy", "full"] {
+        let o = run(&["modes", p.to_str().unwrap(), "--strategy", strategy]);
+        let out = String::from_utf8_lossy(&o.stdout).to_string();
+        assert_eq!(o.status.code(), Some(1), "{strategy}: {out}");
+        assert!(out.contains("stability 0.000"), "{strategy}: {out}");
+    }
+    let cube = |mass: &str, limit: &str| {
+        format!(
+            "name = \"cube\"\n[object]\nmodel = \"{}\"\nmass = {mass}\n[environment]\n\
+             gravity = 9.8\nfriction = 0.3\n[fingers]\nfriction = 0.5\nmax_normal_force = {limit}\n\
+             points = [[0.0, 1.0, 0.5], [0.0, -1.0, 0.5], [-1.0, 0.0, 0.8]]\n[start]\n\
+             down = [0.0, 0.0, -1.0]\nposition = [0.0, 0.0]\n[[motion]]\nprimitive = \"tumble\"\n\
+             down = [1.0, 0.0, 0.0]\nsubsteps = 3\n",
+            example("models/cube_2m.obj")
+        )
+    };
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("cli");
+    let light = temp_file("cube_1kg.toml", &cube("1", "100"));
+    let plan = dir.join("cube_1kg.plan.json");
+    run(&["run", light.to_str().unwrap(), "-o", plan.to_str().unwrap()]);
+    let file: serde_json::Value = serde_json::from_slice(&std::fs::read(&plan).unwrap()).unwrap();
+    for step in file["steps"].as_array().unwrap() {
+        for f in step["execution"]["forces"].as_array().unwrap() {
+            let (n, t) = (
+                f["normal"].as_f64().unwrap(),
+                f["tangential"].as_f64().unwrap(),
+            );
+            if n < 1e-4 && t < 1e-4 {
+                assert_eq!(f["friction_use"].as_f64(), Some(0.0), "{f}");
+            }
+        }
+    }
+    let heavy = temp_file("cube_1e12kg.toml", &cube("1e12", "1e14"));
+    let plan = dir.join("cube_1e12kg.plan.json");
+    run(&["run", heavy.to_str().unwrap(), "-o", plan.to_str().unwrap()]);
+    let o = run(&["execute", plan.to_str().unwrap()]);
+    let out = String::from_utf8_lossy(&o.stdout).to_string();
+    assert_eq!(o.status.code(), Some(1), "{out}");
+    assert!(out.contains("raise them (`[execution]`)"), "{out}");
+    assert!(out.contains("force command 9.50e13 N"), "{out}");
+    let o = run(&["verify", light.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("this is a task or script (TOML)"),
+        "{}",
+        stderr(&o)
+    );
 }

@@ -1,16 +1,7 @@
 //! Checks of user-supplied numbers, with errors that name the field.
 
 use crate::error::{Error, Result};
-
-/// A number as an error message shows it: in scientific notation when it is very large or very
-/// small (so that a typed `1e200` is not printed as 201 digits).
-pub fn shown(v: f64) -> String {
-    if v.is_finite() && v != 0.0 && !(1e-6..1e9).contains(&v.abs()) {
-        format!("{v:e}")
-    } else {
-        format!("{v}")
-    }
-}
+use crate::numeric::readable;
 
 /// Largest vertex coordinate of a model accepted, in magnitude (m): the largest radius of gyration
 /// the mass properties accept ([`GYRATION_RANGE`]).
@@ -30,8 +21,8 @@ pub fn angle_deg(field: &str, v: f64) -> Result<f64> {
             field,
             format!(
                 "must be an angle of at most {} deg in magnitude (got {})",
-                shown(MAX_ANGLE_DEG),
-                shown(v)
+                readable(MAX_ANGLE_DEG),
+                readable(v)
             ),
         ))
     }
@@ -54,7 +45,7 @@ pub fn nonneg(field: &str, v: f64) -> Result<f64> {
     } else {
         Err(Error::invalid(
             field,
-            format!("must be a number >= 0 (got {})", shown(v)),
+            format!("must be a number >= 0 (got {})", readable(v)),
         ))
     }
 }
@@ -66,7 +57,7 @@ pub fn positive(field: &str, v: f64) -> Result<f64> {
     } else {
         Err(Error::invalid(
             field,
-            format!("must be a positive number (got {})", shown(v)),
+            format!("must be a positive number (got {})", readable(v)),
         ))
     }
 }
@@ -80,9 +71,9 @@ pub fn in_range(field: &str, v: f64, lo: f64, hi: f64, unit: &str) -> Result<f64
             field,
             format!(
                 "must be in ({}, {}] {unit} (got {})",
-                shown(lo),
-                shown(hi),
-                shown(v)
+                readable(lo),
+                readable(hi),
+                readable(v)
             ),
         ))
     }

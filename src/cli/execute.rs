@@ -125,7 +125,7 @@ pub(crate) fn run(args: &ExecuteArgs) -> Result<Outcome> {
                 .forces
                 .iter()
                 .filter(|f| f.kind == ContactKind::Finger)
-                .map(|f| format!("{:.3}", f.normal))
+                .map(|f| graspless::numeric::human(f.normal))
                 .collect();
             let verdict = ExecutionRecord::verdict(Some(c));
             let stick = c.stick_use.map_or("-".to_string(), |u| {

@@ -70,12 +70,6 @@ fn write(path: &Path, text: &str) -> Result<()> {
 pub(crate) fn run(args: &ShowArgs) -> Result<Outcome> {
     let format = format_of(args)?;
     graspless::io::refuse_overwrite("--output", &args.output, &[&args.plan])?;
-    if args.plan.extension().is_some_and(|e| e == "toml") {
-        bail!(
-            "{}: this is a task or script (TOML); `show` draws the plan file (JSON) that `plan` or `run` writes",
-            args.plan.display()
-        );
-    }
     let plan = load_plan(&args.plan)?;
     let view = View::of(&plan).map_err(|e| e.in_file(&args.plan))?;
     let text = match format {

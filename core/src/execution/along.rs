@@ -20,7 +20,7 @@ use nalgebra::{Isometry3, Vector3, Vector6};
 
 use super::cache::InstantCache;
 use super::check::{Limits, check_step};
-use super::instant::{ElasticContact, InstantOutcome, Load, Role};
+use super::instant::{ElasticContact, InstantOutcome, Load, MAX_DEVIATION, Role};
 use super::stiffness::Stiffness;
 use crate::error::{Error, Result};
 use crate::modes::Mode;
@@ -214,7 +214,20 @@ impl<'a> Executor<'a> {
                 }
             }
         }
-        let record = check_step(step, &scene, &contacts, &outcome, radius, self.limits);
+        let mut record = check_step(step, &scene, &contacts, &outcome, radius, self.limits);
+        // Not held because the springs are too soft for the load (a 1e12 kg cube at the default
+        // stiffnesses): say so, with what to change.
+        let stiffness = self.model.stiffness();
+        let sag = load.force_scale / stiffness.table_normal.min(stiffness.position_normal);
+        if outcome == InstantOutcome::NotHeld && sag > MAX_DEVIATION * radius {
+            record.problems.push(format!(
+                "the stiffnesses deflect by about {} m under the step's force scale ({} N), more \
+                 than {}% of the object's radius: raise them (`[execution]`)",
+                crate::numeric::readable(sag),
+                crate::numeric::readable(load.force_scale),
+                100.0 * MAX_DEVIATION
+            ));
+        }
         Ok((record, next))
     }
 }

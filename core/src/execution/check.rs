@@ -5,6 +5,7 @@ use serde::{Deserialize, Serialize};
 use super::instant::{ElasticContact, InstantOutcome, Role};
 use crate::error::{Error, Result};
 use crate::mechanics::Scene;
+use crate::numeric::human;
 use crate::plan::{ContactKind, ExecutionRecord, MAX_USE, RealisedForce, Step};
 use crate::states::SupportKind;
 
@@ -117,7 +118,8 @@ pub fn check_step(
             && commanded > limits.force_fraction * f.max_normal_force
         {
             check.warnings.push(format!(
-                "finger {i}: force command {commanded:.3} N is {:.1}% of its limit (at most {:.0}%)",
+                "finger {i}: force command {} N is {:.1}% of its limit (at most {:.0}%)",
+                human(commanded),
                 100.0 * commanded / f.max_normal_force,
                 100.0 * limits.force_fraction
             ));
@@ -136,6 +138,10 @@ pub fn check_step(
     check.deviation_deg = Some(split.rotation.norm().to_degrees());
     let weight = scene.force_scale();
     let noise = 1e-9 * weight;
+    // The solver's tolerance: a contact whose normal and tangential forces are both below it has
+    // no friction use to speak of (a finger at 8e-7 N of a 100 N scale came out at 222% of its
+    // friction).
+    let tolerance = 1e-6 * weight;
     let fingers = scene.fingers.len();
     for (k, (c, f)) in contacts.iter().zip(&split.contacts).enumerate() {
         // The scene's table contacts, its fingers, then the other hull vertices on the table.
@@ -147,10 +153,10 @@ pub fn check_step(
             (ContactKind::Table, k - fingers)
         };
         let name = format!("{} contact {index}", kind.name());
-        // Forces below 1e-9 of the force scale are the solver's noise; a contact without normal
-        // force holds no tangential force beyond the solver's tolerance (1e-6 of the scale).
+        // Forces below 1e-9 of the force scale are the solver's noise, and a contact carrying
+        // less than the solver's tolerance holds no tangential force beyond it.
         let t = f.tangential.norm();
-        let used = if t <= noise || (f.normal <= noise && t <= 1e3 * noise) {
+        let used = if t <= noise || (f.normal <= tolerance && t <= tolerance) {
             0.0
         } else {
             f.friction_use(c.friction).min(MAX_USE)
@@ -185,8 +191,9 @@ pub fn check_step(
             // Within the model's resolution (1e-6 of the limit) a finger at its limit is at it.
             if c.role == Role::Position && f.normal > limit * (1.0 + LIMIT_RESOLUTION) {
                 check.problems.push(format!(
-                    "finger {index}: {:.3} N is above its limit {limit:.3} N (by {:.2e} N)",
-                    f.normal,
+                    "finger {index}: {} N is above its limit {} N (by {:.2e} N)",
+                    human(f.normal),
+                    human(limit),
                     f.normal - limit
                 ));
             }

@@ -111,8 +111,8 @@ fn check_mesh(path: &Path, mesh: &TriangleMesh) -> Result<()> {
             format!(
                 "vertex coordinates must be at most {} m in magnitude (got {} m): check the \
                  model's units",
-                crate::validate::shown(max),
-                crate::validate::shown(*c)
+                crate::numeric::readable(max),
+                crate::numeric::readable(*c)
             ),
         ));
     }

@@ -190,6 +190,9 @@ pub struct Analyzer {
     round_exponent: i32,
 }
 
+/// Decades above the rounding step below which a stability is zero (see `Analyzer::tidy`).
+const ZERO_STEPS: i32 = 2;
+
 impl Analyzer {
     /// Prepare the LP data of a validated scene (cone edges, scaled wrenches, directions).
     pub fn new(scene: Scene) -> Analyzer {
@@ -221,17 +224,19 @@ impl Analyzer {
     }
 
     /// Round solver noise: the stability and forces to multiples of `10^round_exponent` N (ten
-    /// digits below the scene's force scale). A stability within ten such steps of zero (1e-9 of
-    /// the force scale, the LPs' accuracy: [`crate::modes::STABILITY_SLACK`]) is zero, so noise
-    /// never decides `stable` (a symmetric pinch came out 1e-11 "stable" for one vector and exactly
-    /// 0 for another). A commanded force is kept within `[0, f_max]` of its
+    /// digits below the scene's force scale). A stability within [`ZERO_STEPS`] decades of those
+    /// steps of zero (1e-8 of the force scale's leading digit, ten times the LPs' accuracy:
+    /// [`crate::modes::STABILITY_SLACK`]) is zero, so noise never decides `stable` (a symmetric
+    /// pinch came out 1e-11 "stable" for one vector and exactly 0 for another; a scene of 3-edge
+    /// cones and friction 0.05 at a 5 N scale, 1.4e-9 with the lazy strategy and 0 with the full
+    /// one). A commanded force is kept within `[0, f_max]` of its
     /// finger, so a force at its limit is never written above it (rounding 19.700724677 N to
     /// 19.7007247 N did).
     fn tidy(&self, p: StabilityPoint) -> (f64, Vec<Option<f64>>) {
         let round = |v: f64| round_at(v, self.round_exponent);
         let z = round(p.z);
         (
-            if z.abs() < 10f64.powi(self.round_exponent + 1) {
+            if z.abs() < 10f64.powi(self.round_exponent + ZERO_STEPS) {
                 0.0
             } else {
                 z

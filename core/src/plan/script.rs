@@ -318,10 +318,10 @@ impl Script {
                             *angle_deg,
                         )?
                         .to_radians(),
-                        tilt: positive(
-                            &format!("{field}.tilt_deg"),
-                            tilt_deg.unwrap_or(a.pivot_tilt_deg),
-                        )?
+                        tilt: match tilt_deg {
+                            Some(t) => positive(&format!("{field}.tilt_deg"), *t)?,
+                            None => positive("analysis.pivot_tilt_deg", a.pivot_tilt_deg)?,
+                        }
                         .to_radians(),
                         substeps: crate::validate::substeps(
                             &format!("{field}.substeps"),

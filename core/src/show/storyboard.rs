@@ -756,14 +756,14 @@ fn caption(svg: &mut String, view: &View, steps: &[ViewStep], x: f64, y: f64) {
     ) {
         (Some(a), Some(b)) if values.len() == steps.len() && human(a) == human(b) => {
             format!(
-                " · stability {} (required {})",
+                " · stability {} (required > {})",
                 human(a),
                 view.min_stability
             )
         }
         (Some(a), Some(b)) if values.len() == steps.len() => {
             format!(
-                " · stability {}–{} (required {})",
+                " · stability {}–{} (required > {})",
                 human(a),
                 human(b),
                 view.min_stability

@@ -226,8 +226,9 @@ pub(super) fn check_steps(
             p.step(
                 i,
                 format!(
-                    "mode_switches is {}, the modes differ in {sw} fingers",
-                    s.mode_switches
+                    "mode_switches is {}, the modes differ in {sw} finger{}",
+                    s.mode_switches,
+                    if sw == 1 { "" } else { "s" }
                 ),
             );
         }

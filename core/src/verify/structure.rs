@@ -50,8 +50,19 @@ pub fn plan_object(o: &PlanObject) -> crate::error::Result<RigidObject> {
 }
 
 /// Read a plan file and check its structure with [`check_structure`] (exit 2 on failure, naming
-/// the file and the field).
+/// the file and the field). A `.toml` file is refused as what it is: a task or a script.
 pub fn load_plan(path: &std::path::Path) -> Result<Plan> {
+    if path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("toml"))
+    {
+        return Err(Error::Syntax {
+            path: path.to_path_buf(),
+            message: "this is a task or script (TOML); plan files are the JSON that `plan -o` \
+                      or `run -o` writes"
+                .into(),
+        });
+    }
     let plan: Plan = crate::io::parse(path, &crate::io::read_text(path)?)?;
     check_structure(&plan).map_err(|e| e.in_file(path))?;
     Ok(plan)

@@ -37,7 +37,14 @@ pub(super) fn check_summary(
     match (m.min_stability, min_z) {
         (Some(a), Some(b)) if close(a, b) => {}
         (None, None) => {}
-        (a, b) => bad(format!("min_stability is {a:?}, the steps give {b:?}")),
+        (a, b) => {
+            let shown = |v: Option<f64>| v.map_or("none".to_string(), |v| v.to_string());
+            bad(format!(
+                "min_stability is {}, the steps give {}",
+                shown(a),
+                shown(b)
+            ))
+        }
     }
     if let Some(c) = motion_cost {
         let cost =

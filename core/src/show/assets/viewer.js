@@ -79,7 +79,7 @@
     cell(s.motion + ' ' + s.primitive + ' ' + (s.instant + 1) + '/' + s.instants).title = motionText(s);
     cell(chip(s));
     cell(forcesText(s));
-    cell(fmt(s.stability, 3));
+    cell(s.stability === null || s.stability === undefined ? '-' : num(s.stability));
     cell(s.switched.length ? String(s.switched.length) : '');
     const exec = cell(execText(s));
     if (s.executes === false) { exec.className = 'noexec'; exec.title = s.execution_problems.join('; '); }
@@ -141,7 +141,7 @@
     g.stroke();
     g.fillStyle = '#333';
     g.font = '10px sans-serif';
-    g.fillText(zTop.toFixed(2), 2, chartY(zTop) + 8);
+    g.fillText(num(zTop), 2, chartY(zTop) + 8);
     g.fillText('0', 22, chartY(0) + 3);
     // Ticks where a motion starts, numbered when there is room.
     let lastLabel = -Infinity;
