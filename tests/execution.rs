@@ -382,7 +382,9 @@ fn task_stiffnesses_reach_the_plan_and_its_records() {
     use graspless::planner::{Task, plan};
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("plans");
     let path = dir.join("tumble.toml");
-    let base: TaskSpec = parse(&path, &read_text(&path).unwrap()).unwrap();
+    let mut base: TaskSpec = parse(&path, &read_text(&path).unwrap()).unwrap();
+    // The first search's plan in both (with softer fingers a round goes another way).
+    base.planner.execution_rounds = 0;
     let soft = Stiffness {
         position_normal: 2e4,
         force_tangential: 1e3,
@@ -540,7 +542,9 @@ fn modes_are_rechosen_only_where_the_assigned_do_not_execute() {
         analyse(&on, &expansion).unwrap(),
     );
     let d = compare("plate_turn_push", &p_off, &p_on);
-    assert_eq!(changed, 2, "tasks whose modes the choice changed");
+    // One since a settled split is solved exactly where the interior point did not polish (two
+    // before: an "unresolved" step was re-chosen).
+    assert_eq!(changed, 1, "tasks whose modes the choice changed");
     assert_eq!(d, 1, "script steps the choice changed");
     assert!(
         p_on.summary.lp_solves > p_off.summary.lp_solves,
@@ -829,21 +833,70 @@ fn a_position_finger_at_its_limit_is_within_it() {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("plans/tall_box_end_over_end.plan.json");
     let plan: Plan = serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
-    let k = 6;
     let records = execute(&plan, &Stiffness::default(), &Limits::default()).unwrap();
-    let force = records[k]
-        .forces
+    // The most loaded position finger of the plan.
+    let (k, i, force) = records
         .iter()
-        .find(|f| f.index == 0 && f.kind == graspless::plan::ContactKind::Finger)
-        .unwrap()
-        .normal;
+        .zip(&plan.steps)
+        .enumerate()
+        .flat_map(|(k, (r, s))| {
+            let modes = s.modes.clone().unwrap_or_default();
+            r.forces
+                .iter()
+                .filter(move |f| {
+                    f.kind == graspless::plan::ContactKind::Finger
+                        && modes.get(f.index) == Some(&graspless::modes::Mode::Position)
+                })
+                .map(move |f| (k, f.index, f.normal))
+        })
+        .max_by(|a, b| a.2.total_cmp(&b.2))
+        .unwrap();
+    assert!(force > 1.0, "{force}");
     let excess = |relative: f64| {
         let mut p = plan.clone();
-        p.steps[k].scene.fingers[0].max_normal_force = force * (1.0 - relative);
+        p.steps[k].scene.fingers[i].max_normal_force = force * (1.0 - relative);
         let r = execute(&p, &Stiffness::default(), &Limits::default()).unwrap();
         r[k].problems.iter().any(|m| m.contains("above its limit"))
     };
     assert!(!excess(0.0));
     assert!(!excess(3e-8));
     assert!(excess(1e-4));
+}
+
+/// A settled split is exact wherever an active set is consistent: no step of the `plans/` plans
+/// fails for the interior point's balance ("unresolved", above 1e-3 of the force scale);
+/// `plate_slide_yaw_low_friction` step 2 and `cylinder24_end_over_end` step 14 did, at 6e-3 and
+/// 2e-3, with their contacts exactly at their friction limit. (Warnings of an "uncertain" balance,
+/// 1e-6 to 1e-3, remain where no active set is consistent.)
+#[test]
+fn settled_splits_balance_exactly() {
+    use graspless::execution::execute;
+    use graspless::plan::Plan;
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("plans");
+    let mut plans = 0;
+    for entry in std::fs::read_dir(&dir).unwrap() {
+        let path = entry.unwrap().path();
+        if !path.to_string_lossy().ends_with(".plan.json") {
+            continue;
+        }
+        let plan: Plan = serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+        let limits = plan.analysis.execution_limits;
+        for (k, r) in execute(&plan, &plan.analysis.stiffness, &limits)
+            .unwrap()
+            .iter()
+            .enumerate()
+        {
+            let inexact = r
+                .problems
+                .iter()
+                .find(|m| m.contains("the split balances only"));
+            assert!(
+                inexact.is_none(),
+                "{} step {k}: {inexact:?}",
+                path.display()
+            );
+        }
+        plans += 1;
+    }
+    assert!(plans >= 48);
 }

@@ -587,13 +587,27 @@ fn viewer_draws_the_object_and_follows_the_step_fragment() {
 #[test]
 fn viewer_marks_steps_that_do_not_execute() {
     let Some(chrome) = chromium() else { return };
-    for (name, step, marked) in [
-        ("cylinder24_end_over_end", 5, true),
-        ("tumble_then_slide", 0, false),
+    for (name, marked) in [
+        ("cylinder24_end_over_end", true),
+        ("tumble_then_slide", false),
     ] {
         let plan = Path::new(env!("CARGO_MANIFEST_DIR"))
             .join("plans")
             .join(format!("{name}.plan.json"));
+        // The first step that does not execute (or step 0).
+        let json: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&plan).unwrap()).unwrap();
+        let step = json["steps"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .position(|s| s["execution"]["executes"] == serde_json::Value::Bool(false))
+            .unwrap_or(0);
+        assert_eq!(
+            marked,
+            step > 0,
+            "{name}: first step that does not execute {step}"
+        );
         let html = tmp(&format!("{name}.exec.html"));
         show(&plan, &html);
         let shot = tmp(&format!("{name}.exec.png"));

@@ -214,11 +214,14 @@ pub fn solve_instant(
         let normals: Vec<f64> = found.contacts.iter().map(|c| c.normal / w).collect();
         let moved = largest_difference(&normals, &bounds);
         if moved <= ROUND_TOLERANCE {
-            return Ok(InstantOutcome::Held(Split {
+            let split = Split {
                 rounds: round,
                 converged: true,
                 ..found
-            }));
+            };
+            return Ok(InstantOutcome::Held(exact_where_possible(
+                split, contacts, load, previous, stiffness,
+            )));
         }
         last = Some((bounds.clone(), found));
         // A restart's plain step is relaxed after the first rounds: it settles the two-cycle of
@@ -361,6 +364,32 @@ fn active_set_or_not_held(
         _ => InstantOutcome::NotHeld,
     }
 }
+
+/// A settled split whose balance is only the interior point's (its active set did not polish:
+/// contacts exactly at their friction limit, as at a rest after a slide) replaced by the
+/// active-set iteration's, when that finds a consistent set that balances better. At the fixed
+/// point a slipping contact's bound is its own normal force, so both solve the same equations.
+fn exact_where_possible(
+    split: Split,
+    contacts: &[ElasticContact],
+    load: &Load,
+    previous: &Vector6<f64>,
+    stiffness: &Stiffness,
+) -> Split {
+    if split.residual <= POLISHED_RESIDUAL {
+        return split;
+    }
+    match active_set_or_not_held(contacts, load, previous, stiffness) {
+        InstantOutcome::Held(exact) if exact.residual < split.residual => Split {
+            rounds: split.rounds,
+            ..exact
+        },
+        _ => split,
+    }
+}
+
+/// Balance residual (over the force scale) up to which a split counts as solved exactly.
+pub const POLISHED_RESIDUAL: f64 = 1e-6;
 
 /// Row of `a . u(xi)` over the six deviation variables (scaled units: `r` in radii); also the
 /// wrench, in the same units, of a unit force along `a` at `r`.
