@@ -396,15 +396,15 @@ fn task_stiffnesses_reach_the_plan_and_its_records() {
     let (p, _) = plan(&task, &mut |_| {}).unwrap();
     let (q, _) = plan(&Task::from_spec(&base, &dir).unwrap(), &mut |_| {}).unwrap();
     assert_eq!(p.analysis.stiffness, soft);
-    let verdicts = |p: &graspless::plan::Plan| -> Vec<Option<bool>> {
+    let records = |p: &graspless::plan::Plan| -> Vec<graspless::plan::ExecutionRecord> {
         p.steps
             .iter()
-            .map(|s| s.execution.as_ref().unwrap().executes)
+            .map(|s| s.execution.clone().unwrap())
             .collect()
     };
-    // The same motions and modes; softer fingers let the tumble's first steps go.
+    // The same motions and modes; softer fingers split the forces otherwise.
     assert_eq!(p.steps.len(), q.steps.len());
-    assert_ne!(verdicts(&p), verdicts(&q));
+    assert_ne!(records(&p), records(&q));
     assert!(graspless::verify::verify_plan(&p).is_empty());
     assert!(graspless::verify::verify_with_task(&p, &task).is_empty());
     let other = graspless::verify::verify_with_task(&p, &Task::from_spec(&base, &dir).unwrap());

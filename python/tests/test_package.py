@@ -41,17 +41,17 @@ def test_every_task_plans_as_the_cli(task):
 
 
 def test_execution_verdicts_are_the_records():
-    p = graspless.plan(ROOT / "plans" / "plate_slide_yaw_low_friction.toml")
+    p = graspless.plan(ROOT / "plans" / "rock20_yaw_slide.toml")
     records = [s["execution"] for s in p.to_dict()["steps"]]
     assert p.executes == [r["executes"] for r in records]
-    # The final step does not execute in the model (the planner searched again: it still does
+    # The first two steps do not execute in the model (the planner searched again: they still do
     # not); the rest does.
-    assert p.executes == [True, True, False] and records[2]["problems"]
+    assert p.executes == [False, False, True] and records[0]["problems"]
     assert p.to_dict()["summary"]["execution_rounds"] >= 1
     tampered = p.to_dict()
-    tampered["steps"][2]["execution"]["executes"] = True
+    tampered["steps"][0]["execution"]["executes"] = True
     problems = graspless.verify(tampered)
-    assert [q.field for q in problems] == ["steps[2]"] and "execution record" in problems[0].message
+    assert [q.field for q in problems] == ["steps[0]"] and "execution record" in problems[0].message
 
 
 def test_a_dict_task_equals_its_file():

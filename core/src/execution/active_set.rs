@@ -20,12 +20,26 @@ const MAX_ITERATIONS: usize = 40;
 
 /// The deviation `(d, phi)` (m, rad; object frame) and the contact forces of a consistent active
 /// set, or `None` when none is found within the iterations or its balance is singular.
-/// `previous`: the previous deviation (m, rad).
+/// `previous`: the previous deviation (m, rad). The iteration starts with every normal spring
+/// pushing and every contact sticking (but those the plan slides).
 pub fn solve(
     contacts: &[ElasticContact],
     load: &Load,
     previous: &Vector6<f64>,
     stiffness: &Stiffness,
+) -> Option<(Vector3<f64>, Vector3<f64>, Vec<ContactForce>)> {
+    solve_from(contacts, load, previous, stiffness, None)
+}
+
+/// [`solve`] starting from the active set of the forces `start` (one per contact): the springs
+/// that push there push, the contacts that slip there slip along their friction force, so that
+/// the iteration ends at the consistent set nearest to an approximate split.
+pub fn solve_from(
+    contacts: &[ElasticContact],
+    load: &Load,
+    previous: &Vector6<f64>,
+    stiffness: &Stiffness,
+    start: Option<&[ContactForce]>,
 ) -> Option<(Vector3<f64>, Vector3<f64>, Vec<ContactForce>)> {
     let (l, w) = (load.length, load.force_scale);
     let k_max = stiffness.largest();
@@ -63,12 +77,25 @@ pub fn solve(
         .collect();
     // The active set: which normal springs push, and the slip direction (tangent coordinates) of
     // the contacts that slip; contacts the plan slides always slip along their planned direction.
-    let mut pushes: Vec<bool> = geometry.iter().map(|g| g.k_n.is_some()).collect();
+    let tiny = 1e-9;
+    let mut pushes: Vec<bool> = geometry
+        .iter()
+        .enumerate()
+        .map(|(i, g)| g.k_n.is_some() && start.is_none_or(|f| f[i].normal > tiny * w))
+        .collect();
     let mut slipping: Vec<Option<[f64; 2]>> = contacts
         .iter()
         .zip(&geometry)
-        .map(|(c, g)| match c.role {
-            Role::Table { sliding: Some(v) } => Some([-v.dot(&g.basis[0]), -v.dot(&g.basis[1])]),
+        .enumerate()
+        .map(|(i, (c, g))| match (c.role, start.map(|f| &f[i])) {
+            (Role::Table { sliding: Some(v) }, _) => {
+                Some([-v.dot(&g.basis[0]), -v.dot(&g.basis[1])])
+            }
+            (_, Some(f)) if f.slip.norm() > tiny * delta => {
+                let t = [f.tangential.dot(&g.basis[0]), f.tangential.dot(&g.basis[1])];
+                let size = t[0].hypot(t[1]);
+                (size > 0.0).then(|| [t[0] / size, t[1] / size])
+            }
             _ => None,
         })
         .collect();

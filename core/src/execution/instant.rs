@@ -346,12 +346,27 @@ fn active_set_or_not_held(
     previous: &Vector6<f64>,
     stiffness: &Stiffness,
 ) -> InstantOutcome {
-    match super::active_set::solve(contacts, load, previous, stiffness) {
+    match held_by_active_set(contacts, load, previous, stiffness, None) {
+        Some(split) => InstantOutcome::Held(split),
+        None => InstantOutcome::NotHeld,
+    }
+}
+
+/// The split of the active-set iteration (from the active set of `start`, if given), if it finds
+/// a consistent set within the deviation the model answers.
+fn held_by_active_set(
+    contacts: &[ElasticContact],
+    load: &Load,
+    previous: &Vector6<f64>,
+    stiffness: &Stiffness,
+    start: Option<&[ContactForce]>,
+) -> Option<Split> {
+    match super::active_set::solve_from(contacts, load, previous, stiffness, start) {
         Some((d, phi, forces))
             if d.norm() <= MAX_DEVIATION * load.length && phi.norm() <= MAX_DEVIATION =>
         {
             let (residual, conditioning) = assess(contacts, load, &forces, stiffness);
-            InstantOutcome::Held(Split {
+            Some(Split {
                 displacement: d,
                 rotation: phi,
                 contacts: forces,
@@ -361,14 +376,16 @@ fn active_set_or_not_held(
                 conditioning,
             })
         }
-        _ => InstantOutcome::NotHeld,
+        _ => None,
     }
 }
 
 /// A settled split whose balance is only the interior point's (its active set did not polish:
 /// contacts exactly at their friction limit, as at a rest after a slide) replaced by the
-/// active-set iteration's, when that finds a consistent set that balances better. At the fixed
-/// point a slipping contact's bound is its own normal force, so both solve the same equations.
+/// active-set iteration's started from the split's own active set, when that finds a consistent
+/// set that balances better. At the fixed point a slipping contact's bound is its own normal
+/// force, so both solve the same equations; started elsewhere, the iteration can end at another
+/// equilibrium of the (non-unique) Coulomb problem, one with the table unloaded.
 fn exact_where_possible(
     split: Split,
     contacts: &[ElasticContact],
@@ -379,8 +396,8 @@ fn exact_where_possible(
     if split.residual <= POLISHED_RESIDUAL {
         return split;
     }
-    match active_set_or_not_held(contacts, load, previous, stiffness) {
-        InstantOutcome::Held(exact) if exact.residual < split.residual => Split {
+    match held_by_active_set(contacts, load, previous, stiffness, Some(&split.contacts)) {
+        Some(exact) if exact.residual < split.residual => Split {
             rounds: split.rounds,
             ..exact
         },
