@@ -425,6 +425,13 @@ fn sweep_writes_csv_and_svg() {
     assert!(lines[3].starts_with("30,PF,2.5495"), "{}", lines[3]);
     let chart = std::fs::read_to_string(&svg).unwrap();
     assert!(chart.starts_with("<svg") && chart.contains("P F"));
+    // The required stability: a dashed red line, named in the legend.
+    let fail = graspless::show::colour::FAIL.hex().to_uppercase();
+    assert!(
+        chart.contains("required &gt; ") || chart.contains("required > "),
+        "{chart}"
+    );
+    assert!(chart.contains(&format!("stroke=\"{fail}\"")), "{chart}");
     // A mode vector has one colour in every chart, whatever else the chart shows: here `none` (the
     // upright instant) comes first and `P F` second; in the pivot walk's sweep `F P` alone.
     use graspless::modes::Mode::{Force as F, Position as P};

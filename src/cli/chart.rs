@@ -1,5 +1,6 @@
-//! SVG chart of a sweep: stability against angle, the chosen mode vector as coloured bands. A mode
-//! vector has the same colour in every chart (and in `show`'s pictures): `graspless::show::colour`.
+//! SVG chart of a sweep: stability against angle, the chosen mode vector as coloured bands, the
+//! required stability as a dashed red line. A mode vector has the same colour in every chart (and
+//! in `show`'s pictures): `graspless::show::colour`.
 
 use std::path::Path;
 
@@ -15,7 +16,14 @@ fn colour(modes: Option<&[Mode]>) -> RGBColor {
     RGBColor(c.0, c.1, c.2)
 }
 
-pub(crate) fn write_sweep_svg(path: &Path, title: &str, rows: &[SweepRow]) -> Result<()> {
+/// Write the chart of `rows` to `path`; `required`: the script's required stability (the
+/// stability must exceed it).
+pub(crate) fn write_sweep_svg(
+    path: &Path,
+    title: &str,
+    rows: &[SweepRow],
+    required: f64,
+) -> Result<()> {
     let label = |m: Option<&[Mode]>| m.map_or("none".to_string(), mode_string);
     // Distinct mode vectors in order of first appearance (for the legend).
     let mut kinds: Vec<Option<&[Mode]>> = Vec::new();
@@ -29,7 +37,7 @@ pub(crate) fn write_sweep_svg(path: &Path, title: &str, rows: &[SweepRow]) -> Re
     let zmax = rows
         .iter()
         .filter_map(|r| r.stability)
-        .fold(0.0f64, f64::max)
+        .fold(required, f64::max)
         .max(1e-6)
         * 1.15;
     // Drawn into a string, then written atomically.
@@ -81,6 +89,20 @@ pub(crate) fn write_sweep_svg(path: &Path, title: &str, rows: &[SweepRow]) -> Re
                 .map(|r| (r.angle_deg, r.stability.unwrap_or(0.0))),
             BLACK.stroke_width(2),
         ))?;
+        let fail = graspless::show::colour::FAIL;
+        let red = RGBColor(fail.0, fail.1, fail.2);
+        chart
+            .draw_series(DashedLineSeries::new(
+                [(x0, required), (x1, required)],
+                6,
+                4,
+                red.stroke_width(2),
+            ))?
+            .label(format!(
+                "required > {}",
+                graspless::numeric::readable(required)
+            ))
+            .legend(move |(x, y)| PathElement::new([(x, y), (x + 14, y)], red.stroke_width(2)));
         chart
             .configure_series_labels()
             .border_style(BLACK)

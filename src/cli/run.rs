@@ -389,8 +389,13 @@ pub(crate) fn sweep(args: &SweepArgs) -> Result<Outcome> {
         graspless::io::write_atomic(path, csv_text(&rows).as_bytes())?;
     }
     if let Some(path) = &args.svg {
-        super::chart::write_sweep_svg(path, &format!("{} (motion {index})", script.name), &rows)
-            .with_context(|| format!("{}: cannot write the chart", path.display()))?;
+        super::chart::write_sweep_svg(
+            path,
+            &format!("{} (motion {index})", script.name),
+            &rows,
+            script.min_stability,
+        )
+        .with_context(|| format!("{}: cannot write the chart", path.display()))?;
     }
     let all_stable = rows.iter().all(|r| {
         r.stability

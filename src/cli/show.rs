@@ -77,23 +77,32 @@ pub(crate) fn run(args: &ShowArgs) -> Result<Outcome> {
         Format::Svg => storyboard(&view),
     };
     write(&args.output, &text)?;
-    let failing: Vec<String> = view
-        .steps
-        .iter()
-        .filter(|s| !s.meets)
-        .map(|s| s.index.to_string())
-        .collect();
-    let failing = match failing.len() {
-        0 => String::new(),
-        1 => format!("; step {} fails (marked)", failing[0]),
-        n if n <= 4 => format!("; steps {} fail (marked)", failing.join(", ")),
-        n => format!(
-            "; {n} steps fail (marked; the first {})",
-            failing[..3].join(", ")
-        ),
+    // The steps each kind of mark is on, as the picture shows them.
+    let marked = |pick: &dyn Fn(&graspless::show::ViewStep) -> bool, verb: [&str; 2]| {
+        let steps: Vec<String> = view
+            .steps
+            .iter()
+            .filter(|s| pick(s))
+            .map(|s| s.index.to_string())
+            .collect();
+        match steps.len() {
+            0 => String::new(),
+            1 => format!("; step {} {} (marked)", steps[0], verb[0]),
+            n if n <= 4 => format!("; steps {} {} (marked)", steps.join(", "), verb[1]),
+            n => format!(
+                "; {n} steps {} (marked; the first {})",
+                verb[1],
+                steps[..3].join(", ")
+            ),
+        }
     };
+    let failing = marked(&|s| !s.meets, ["fails", "fail"]);
+    let not_executing = marked(
+        &|s| s.executes == Some(false),
+        ["does not execute", "do not execute"],
+    );
     say!(
-        "{}: {} steps drawn ({:.0} KB){failing}",
+        "{}: {} steps drawn ({:.0} KB){failing}{not_executing}",
         super::terminal::shown(args.output.display()),
         view.steps.len(),
         text.len() as f64 / 1024.0

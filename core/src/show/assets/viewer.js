@@ -43,7 +43,7 @@
     ? 'no plan: the planner found none, so there are no steps to show (the object is drawn alone)'
     : (D.found ? 'plan found' : 'no plan') + ' · ' + n + ' steps · cost ' + fmt(D.cost, 3) + ' · ' +
       D.mode_switches + ' mode switches · ' + (achieved === null ? 'no admissible modes at some steps'
-      : 'stability at least ' + num(achieved)) + ' (required ' + D.min_stability + ')' +
+      : 'stability at least ' + num(achieved)) + ' (required > ' + num(D.min_stability) + ')' +
       (failing ? ' · ' + failing + (failing === 1 ? ' step fails' : ' steps fail') : '') +
       (notExecuting ? ' · ' + notExecuting + (notExecuting === 1 ? ' step does' : ' steps do') + ' not execute in the model' : '');
   if (!D.found) $('summary').classList.add('fail');
@@ -163,7 +163,7 @@
     g.fillStyle = C.fail;
     g.textAlign = 'right';
     const below = chartY(D.min_stability) + 11;
-    g.fillText('required ' + D.min_stability, X1, below < chartY(0) - 2 ? below : chartY(D.min_stability) - 3);
+    g.fillText('required > ' + num(D.min_stability), X1, below < chartY(0) - 2 ? below : chartY(D.min_stability) - 3);
     g.textAlign = 'left';
     // Stability line, failing steps as crosses, mode switches as triangles on top.
     g.strokeStyle = '#111';
@@ -176,6 +176,14 @@
       pen = true;
     });
     g.stroke();
+    // A step with a stability between steps without one has no line to it: a dot.
+    const has = (i) => i >= 0 && i < n && steps[i].stability !== null;
+    g.fillStyle = '#111';
+    steps.forEach((s, i) => {
+      if (has(i) && !has(i - 1) && !has(i + 1)) {
+        g.beginPath(); g.arc(chartX(i), chartY(s.stability), 2.5, 0, 2 * Math.PI); g.fill();
+      }
+    });
     steps.forEach((s, i) => {
       const x = chartX(i);
       if (!s.meets) {
