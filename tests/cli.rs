@@ -1501,3 +1501,44 @@ max_normal_force = 5
         stderr(&o)
     );
 }
+
+/// A script given where a task is expected says it is a script; a failed plan whose steps all have
+/// modes names the first step below the required stability.
+#[test]
+fn scripts_are_not_tasks_and_failed_plans_name_their_step() {
+    let script = example("examples/scripts/walk_pivot.toml");
+    for args in [
+        vec!["plan", script.as_str()],
+        vec!["verify", "--task", script.as_str(), "plans/slide.plan.json"],
+    ] {
+        let o = run(&args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}");
+        assert!(
+            stderr(&o).contains("this is a script (it has `[[motion]]`)"),
+            "{args:?}: {}",
+            stderr(&o)
+        );
+    }
+    // Every instant has modes, but below a required stability of 1000.
+    let text = std::fs::read_to_string(example("examples/scripts/slide_pinch.toml"))
+        .unwrap()
+        .replace(
+            "../../models/",
+            &format!("{}/models/", env!("CARGO_MANIFEST_DIR")),
+        );
+    let text = if text.contains("[analysis]") {
+        text.replace("[analysis]", "[analysis]\nmin_stability = 1000.0")
+    } else {
+        format!("{text}\n[analysis]\nmin_stability = 1000.0\n")
+    };
+    let p = temp_file("too_demanding.toml", &text);
+    let plan = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("too_demanding.plan.json");
+    let o = run(&["run", p.to_str().unwrap(), "-o", plan.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    let o = run(&["verify", plan.to_str().unwrap()]);
+    let out = format!("{}{}", String::from_utf8_lossy(&o.stdout), stderr(&o));
+    assert!(
+        out.contains("status is no_plan: step 0 is below the required stability 1000"),
+        "{out}"
+    );
+}

@@ -161,7 +161,22 @@ impl Task {
 
     /// Load and validate a task file.
     pub fn load(path: &Path) -> Result<Task> {
-        let spec: TaskSpec = parse(path, &read_text(path)?)?;
+        let text = read_text(path)?;
+        let spec: TaskSpec = parse(path, &text).map_err(|e| {
+            // A script read as a task fails on its first script key: say what it is instead.
+            let script = toml::from_str::<toml::Table>(&text)
+                .is_ok_and(|t| t.get("motion").is_some_and(toml::Value::is_array));
+            if script {
+                Error::Syntax {
+                    path: path.to_path_buf(),
+                    message: "this is a script (it has `[[motion]]`): `plan` and `verify --task` \
+                              take a task (with `[goal]`); run a script with `graspless run`"
+                        .into(),
+                }
+            } else {
+                e
+            }
+        })?;
         Task::from_spec(&spec, path.parent().unwrap_or(Path::new("."))).map_err(|e| e.in_file(path))
     }
 

@@ -126,11 +126,20 @@ pub fn verification(plan: &Plan) -> Verification {
     };
     if plan.status == PlanStatus::NoPlan {
         let first = plan.steps.iter().position(|s| s.stability.is_none());
-        p.plan(match first {
-            Some(i) => format!(
+        let min = plan.analysis.min_stability;
+        let below = plan.steps.iter().position(|s| {
+            s.stability
+                .is_some_and(|z| !crate::modes::meets_stability(z, min))
+        });
+        p.plan(match (first, below) {
+            (Some(i), _) => format!(
                 "status is no_plan: step {i} has no admissible mode vector; a failed plan never verifies"
             ),
-            None => "status is no_plan: a failed plan never verifies".to_string(),
+            (None, Some(i)) => format!(
+                "status is no_plan: step {i} is below the required stability {min}; a failed plan \
+                 never verifies"
+            ),
+            (None, None) => "status is no_plan: a failed plan never verifies".to_string(),
         });
     }
     if plan.steps.is_empty() {
