@@ -635,10 +635,8 @@ fn failing_motions_are_searched_again_with_other_finger_sets() {
 #[test]
 fn a_tumble_starts_on_its_face() {
     use graspless::execution::{Limits, execute};
-    use graspless::plan::{ContactKind, Plan};
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("plans/cylinder12_lay_down_move.plan.json");
-    let plan: Plan = serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+    use graspless::plan::ContactKind;
+    let plan = common::plans_plan("cylinder12_lay_down_move");
     let records = execute(&plan, &Stiffness::default(), &Limits::default()).unwrap();
     let extra_load = |k: usize| -> f64 {
         let env = plan.steps[k].scene.environment.len();
@@ -749,10 +747,6 @@ fn task_limits_reach_the_plan_and_its_records() {
 fn cached_instants_are_the_instants_solved() {
     use graspless::execution::{Executor, InstantCache, Limits, execute};
     use graspless::plan::Plan;
-    let load = |name: &str| -> Plan {
-        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("plans/{name}"));
-        serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
-    };
     let limits = Limits::default();
     let cache = InstantCache::new(Stiffness::default());
     let run = |plan: &Plan| {
@@ -762,7 +756,7 @@ fn cached_instants_are_the_instants_solved() {
             .map(|s| model.step(s).unwrap())
             .collect::<Vec<_>>()
     };
-    let pivot = load("tall_box_pivot.plan.json");
+    let pivot = common::plans_plan("tall_box_pivot");
     let first = run(&pivot);
     let (hits, solved) = cache.counts();
     assert_eq!(hits, 0);
@@ -773,11 +767,8 @@ fn cached_instants_are_the_instants_solved() {
         first,
         execute(&pivot, &Stiffness::default(), &limits).unwrap()
     );
-    for other in [
-        "tall_box_end_over_end.plan.json",
-        "cylinder12_lay_down_move.plan.json",
-    ] {
-        let plan = load(other);
+    for other in ["tall_box_end_over_end", "cylinder12_lay_down_move"] {
+        let plan = common::plans_plan(other);
         assert_eq!(
             run(&plan),
             execute(&plan, &Stiffness::default(), &limits).unwrap(),
@@ -829,10 +820,7 @@ fn the_cache_tells_instants_apart() {
 #[test]
 fn a_position_finger_at_its_limit_is_within_it() {
     use graspless::execution::{Limits, execute};
-    use graspless::plan::Plan;
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("plans/tall_box_end_over_end.plan.json");
-    let plan: Plan = serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+    let plan = common::plans_plan("tall_box_end_over_end");
     let records = execute(&plan, &Stiffness::default(), &Limits::default()).unwrap();
     // The most loaded position finger of the plan.
     let (k, i, force) = records

@@ -107,6 +107,15 @@ pub fn project_files(dir: &str, ext: Option<&str>) -> Vec<std::path::PathBuf> {
     v
 }
 
+/// The expected plan of a task of `plans/` by name (`plans/NAME.plan.json`).
+#[allow(dead_code)]
+pub fn plans_plan(name: &str) -> graspless::plan::Plan {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("plans")
+        .join(format!("{name}.plan.json"));
+    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+}
+
 /// A task of `plans/` by name, edited before it is resolved.
 pub fn plans_task(
     name: &str,

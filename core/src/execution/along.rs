@@ -219,7 +219,7 @@ impl<'a> Executor<'a> {
         // stiffnesses): say so, with what to change.
         let stiffness = self.model.stiffness();
         let sag = load.force_scale / stiffness.table_normal.min(stiffness.position_normal);
-        if outcome == InstantOutcome::NotHeld && sag > MAX_DEVIATION * radius {
+        if matches!(outcome, InstantOutcome::NotHeld) && sag > MAX_DEVIATION * radius {
             record.problems.push(format!(
                 "the stiffnesses deflect by about {} m under the step's force scale ({} N), more \
                  than {}% of the object's radius: raise them (`[execution]`)",
