@@ -888,3 +888,42 @@ fn settled_splits_balance_exactly() {
     }
     assert!(plans >= 48);
 }
+
+/// A finger's slips add up while it stays at its point: the slip limit is for its travel over the
+/// object since it was placed (what the physics replay measures), not per step, and the step that
+/// slips past it is the one that fails. In `cube_flip_yaw_far` finger 0 slips 0.17 mm at step 10
+/// and 0.12 mm at step 11, 0.29 mm in all, then holds: a limit of 0.25 mm fails step 11 alone,
+/// which neither step's own slip reaches.
+#[test]
+fn a_finger_slip_adds_up_since_it_was_placed() {
+    use graspless::execution::{Limits, execute};
+    let plan = common::plans_plan("cube_flip_yaw_far");
+    let limits = Limits {
+        slip: 2.5e-4,
+        ..Limits::default()
+    };
+    let records = execute(&plan, &Stiffness::default(), &limits).unwrap();
+    let finger_0 = |k: usize| -> Vec<&String> {
+        records[k]
+            .problems
+            .iter()
+            .filter(|p| p.starts_with("finger contact 0 "))
+            .collect()
+    };
+    for k in (0..records.len()).filter(|&k| k != 11) {
+        assert!(
+            finger_0(k).is_empty(),
+            "step {k}: {:?}",
+            records[k].problems
+        );
+    }
+    assert_eq!(
+        finger_0(11),
+        vec!["finger contact 0 slips 0.290 mm since it was placed (at most 0.250 mm)"]
+    );
+    // With the default 2 mm every step executes, as the plan file says.
+    let records = execute(&plan, &Stiffness::default(), &Limits::default()).unwrap();
+    for (r, s) in records.iter().zip(&plan.steps) {
+        assert_eq!(Some(r), s.execution.as_ref());
+    }
+}

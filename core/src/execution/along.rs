@@ -36,8 +36,21 @@ struct Carried {
     deviation: Vector6<f64>,
     /// Table contacts by object point: world stretch, normal force, whether it slid.
     table: HashMap<[i64; 3], (Vector3<f64>, f64, bool)>,
-    /// Fingers by index: object point, world stretch, normal force.
-    fingers: HashMap<usize, (Vector3<f64>, Vector3<f64>, f64)>,
+    /// Fingers by index.
+    fingers: HashMap<usize, CarriedFinger>,
+}
+
+/// What the model carries of a finger from a step to the next.
+#[derive(Debug, Clone, Copy)]
+struct CarriedFinger {
+    /// Its contact point (object frame, m).
+    point: Vector3<f64>,
+    /// Tangential stretch (world frame, m).
+    stretch: Vector3<f64>,
+    /// Normal force (N).
+    normal: f64,
+    /// Slip accumulated since it was placed at `point` (object frame, m).
+    slipped: Vector3<f64>,
 }
 
 /// The model stepping along a plan: the elastic state of the steps so far. Cloning it tries a
@@ -115,6 +128,9 @@ impl<'a> Executor<'a> {
         let to_object = |v: &Vector3<f64>| pose.rotation.inverse_transform_vector(v);
         let to_world = |v: &Vector3<f64>| pose.rotation.transform_vector(v);
         let mut contacts = Vec::with_capacity(scene.environment.len() + scene.fingers.len());
+        // Per contact, the slip accumulated before this step (fingers: since placed at their
+        // point, as a finger's travel over the object is measured; table contacts: none).
+        let mut slipped = vec![Vector3::zeros(); scene.environment.len()];
         let table_contact = |point: Vector3<f64>, normal: Vector3<f64>, friction, sliding| {
             let (mut stretch, mut previous_normal) = (Vector3::zeros(), None);
             if let Some(&(s, n, slid)) = carried.table.get(&self.key(&point)) {
@@ -146,12 +162,13 @@ impl<'a> Executor<'a> {
                 (Mode::Force, Some(commanded)) => Role::Force { commanded },
                 _ => Role::Position,
             };
-            let (stretch, previous_normal) = match carried.fingers.get(&i) {
-                Some(&(p, s, n)) if (p - c.point).norm() <= 1e-9 * radius => {
-                    (to_object(&s), Some(n))
+            let (stretch, previous_normal, before) = match carried.fingers.get(&i) {
+                Some(f) if (f.point - c.point).norm() <= 1e-9 * radius => {
+                    (to_object(&f.stretch), Some(f.normal), f.slipped)
                 }
-                _ => (Vector3::zeros(), None),
+                _ => (Vector3::zeros(), None, Vector3::zeros()),
             };
+            slipped.push(before);
             contacts.push(ElasticContact {
                 role,
                 point: c.point,
@@ -210,11 +227,25 @@ impl<'a> Executor<'a> {
                     next.table
                         .insert(self.key(&c.point), (stretch, f.normal, sliding.is_some()));
                 } else {
-                    next.fingers.insert(k - env, (c.point, stretch, f.normal));
+                    let finger = CarriedFinger {
+                        point: c.point,
+                        stretch,
+                        normal: f.normal,
+                        slipped: slipped[k] + f.slip,
+                    };
+                    next.fingers.insert(k - env, finger);
                 }
             }
         }
-        let mut record = check_step(step, &scene, &contacts, &outcome, radius, self.limits);
+        slipped.resize(contacts.len(), Vector3::zeros());
+        let mut record = check_step(
+            step,
+            &scene,
+            (&contacts, &slipped),
+            &outcome,
+            radius,
+            self.limits,
+        );
         // Not held because the springs are too soft for the load (a 1e12 kg cube at the default
         // stiffnesses): say so, with what to change.
         let stiffness = self.model.stiffness();

@@ -1,5 +1,6 @@
 //! The execution check of a step: what the model's split says about executing it.
 
+use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
 use super::instant::{ElasticContact, InstantOutcome, Role};
@@ -15,7 +16,8 @@ use crate::states::SupportKind;
 pub const LIMIT_RESOLUTION: f64 = 1e-6;
 
 /// What a step must keep to count as executable. Defaults: a contact planned to stick slips at most
-/// 2 mm in the step (as the physics replay's fingers may); the object stays within 2% of its size
+/// 2 mm (a finger in all since it was placed at its point, as the physics replay measures a
+/// finger's travel over the object; a table contact in the step); the object stays within 2% of its size
 /// and 3 degrees of the planned pose; the conditioning of what holds it stays above 1e-9 (else a
 /// free axis). Warned of, without failing the step: friction use above 90% on a contact planned to
 /// stick, force commands above 95% of the limit. A task or script sets any of them in its
@@ -25,7 +27,8 @@ pub const LIMIT_RESOLUTION: f64 = 1e-6;
 pub struct Limits {
     /// Friction use `|T| / (mu N)` of a contact planned to stick above which it is warned of.
     pub stick_use: f64,
-    /// Slip (m) of a contact planned to stick beyond which the step does not execute.
+    /// Slip (m) of a contact planned to stick beyond which the step does not execute (a finger's
+    /// since it was placed at its point, a table contact's in the step).
     pub slip: f64,
     /// Commanded force, as a fraction of the limit, above which it is warned of.
     pub force_fraction: f64,
@@ -94,11 +97,13 @@ impl Limits {
 }
 
 /// Check `step` from the model's `outcome` for its `contacts` (the scene's table contacts, then its
-/// fingers, then any other hull vertices on the table); `radius` is the object's (m).
+/// fingers, then any other hull vertices on the table) and, per contact, the slip it accumulated
+/// before the step (object frame, m: a finger's since it was placed at its point); `radius` is the
+/// object's (m).
 pub fn check_step(
     step: &Step,
     scene: &Scene,
-    contacts: &[ElasticContact],
+    (contacts, slipped): (&[ElasticContact], &[Vector3<f64>]),
     outcome: &InstantOutcome,
     radius: f64,
     limits: &Limits,
@@ -171,10 +176,18 @@ pub fn check_step(
         // A contact the plan slides pushes its kinetic friction; every other one must stick.
         if !matches!(c.role, Role::Table { sliding: Some(_) }) {
             check.stick_use = Some(check.stick_use.unwrap_or(0.0).max(used));
-            let slip = f.slip.norm();
-            if f.normal > noise && slip > limits.slip {
+            // A finger's slips add up while it stays at its point; the step that slips past the
+            // limit is the one that fails (not every later one it carries the total through).
+            let slip = (slipped[k] + f.slip).norm();
+            let slipped_now = f.slip.norm() > 1e-9 * radius;
+            if f.normal > noise && slipped_now && slip > limits.slip {
+                let since = if slipped[k] == Vector3::zeros() {
+                    ""
+                } else {
+                    " since it was placed"
+                };
                 check.problems.push(format!(
-                    "{name} slips {:.3} mm (at most {:.3} mm)",
+                    "{name} slips {:.3} mm{since} (at most {:.3} mm)",
                     1e3 * slip,
                     1e3 * limits.slip
                 ));
