@@ -19,6 +19,7 @@ Models written:
   0.2 m, 16 sides), ``cylinder_24.obj`` (0.08 m, 0.3 m, 24 sides): regular prisms along z, the caps
   triangulated as fans; the polygon is turned by half a side so that side faces have outward
   normals along +-x and +-y.
+- ``cylinder_16_thin.obj``: the same kind of prism, radius 0.04 m, length 0.3 m, 16 sides.
 - ``plate_300x200x20.obj``: a thin 0.3 x 0.2 x 0.02 m box (plate).
 - ``bar_1000x50x50.obj``: a 1 m long bar, 0.05 x 0.05 m section, along x.
 - ``tetrahedron.obj``: a regular tetrahedron of edge 0.2 m, base face down (outward normal -z).
@@ -376,6 +377,10 @@ def main():
         write_obj("cylinder_%d.obj" % n,
                   "A %d-sided cylinder (prism), radius %g m, length %g m, axis along z; side faces\n"
                   "face +-x and +-y; centred on its centre of mass." % (n, r, l), v, t)
+    v, t = prism(0.04, 0.3, 16)
+    write_obj("cylinder_16_thin.obj",
+              "A thin 16-sided cylinder (prism), radius 0.04 m, length 0.3 m, axis along z; side\n"
+              "faces face +-x and +-y; centred on its centre of mass.", v, t)
     for name, (sx, sy, sz), what in (
             ("plate_300x200x20.obj", (0.3, 0.2, 0.02), "A thin plate"),
             ("bar_1000x50x50.obj", (1.0, 0.05, 0.05), "A 1 m bar along x"),

@@ -14,7 +14,7 @@
 //!
 //! Limits: at most the task's `execution_rounds` rounds ([`DEFAULT_ROUNDS`] unless set), ending
 //! after [`STALLED_ROUNDS`] in a row that did not improve on the best plan so far, together
-//! expanding at most half as many states and deciding at most as many (motion, finger set) pairs
+//! expanding at most as many states and deciding at most as many (motion, finger set) pairs
 //! as the first search (at least [`MIN_ROUND_EXPANSIONS`] and [`MIN_ROUND_SET_CHECKS`]: counts, not
 //! times, so the same task gives the same plan on any machine); none starts, and no round's plan
 //! is written, once the task's time limit has passed. A later round's plan is judged with its
@@ -51,10 +51,12 @@ pub const STALLED_ROUNDS: usize = 3;
 /// Most rounds a task may ask for.
 pub const MAX_ROUNDS: usize = 16;
 
-/// The rounds after the first together expand at most half as many states as the first did, and
-/// at least this many (a deterministic budget: the same task gives the same plan on any machine).
-/// Over `plans/` and a fresh user's tasks no plan differs from the one a budget of the first
-/// search's whole count finds.
+/// The rounds after the first together expand at most as many states as the first did, and at
+/// least this many (a deterministic budget: the same task gives the same plan on any machine).
+/// Half as many changes no plan of `plans/`, but left a fresh user's 16-sided cylinder rolled over
+/// four faces with 3 steps that do not execute (its one round found no plan within 209
+/// expansions; with 418 it finds one at the same cost with 1). Four times as many let that task
+/// execute in every step, at 2.6 times the time of three pivot walks whose rounds mend nothing.
 pub const MIN_ROUND_EXPANSIONS: usize = 200;
 
 /// The rounds after the first together decide at most as many (motion, finger set) pairs as the
@@ -115,7 +117,7 @@ pub fn plan_rounds(task: &Task, progress: &mut dyn FnMut(usize)) -> Result<(Plan
     let mut latest_worse: Option<(Plan, SearchResult)> = None;
     let mut rounds = 0;
     let mut stalled = 0;
-    let mut budget = (expanded / 2).max(MIN_ROUND_EXPANSIONS);
+    let mut budget = expanded.max(MIN_ROUND_EXPANSIONS);
     let mut set_budget = search.sets_decided().max(MIN_ROUND_SET_CHECKS);
     let past = |r: &SearchResult| r.deadline.is_some_and(|d| std::time::Instant::now() >= d);
     while task.executable_modes
