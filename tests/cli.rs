@@ -625,6 +625,15 @@ fn bad_tasks_get_one_line_and_exit_2() {
             "goal.yaw_deg: must be an angle of at most 1000000 deg in magnitude (got 1e16)",
         ),
         (
+            // A yaw tolerance is checked without a yaw goal too (it was accepted then).
+            "yaw_tolerance.toml",
+            good.replace(
+                "position = [1.0, 0.0]",
+                "position = [1.0, 0.0]\nyaw_tolerance_deg = -5.0",
+            ),
+            "goal.yaw_tolerance_deg: must be in",
+        ),
+        (
             "start_yaw.toml",
             good.replace(
                 "position = [0.0, 0.0]",

@@ -10,6 +10,7 @@ line's one-line message. The work runs in Rust with the GIL released.
 from __future__ import annotations
 
 import json
+import math
 import os
 from dataclasses import dataclass
 from typing import Any, Dict, List, Optional, Sequence, Union
@@ -34,12 +35,31 @@ __all__ = [
 PathOrDict = Union[str, "os.PathLike[str]", Dict[str, Any]]
 
 
+def _plain(value: Any, field: str) -> Any:
+    """A dict's value as JSON carries it: NumPy arrays and numbers become lists and Python numbers,
+    paths strings; a number that is not finite is refused naming its field (JSON has no NaN, and a
+    file's NaN is refused too)."""
+    if isinstance(value, dict):
+        return {k: _plain(v, f"{field}.{k}" if field else str(k)) for k, v in value.items()}
+    if isinstance(value, np.ndarray):
+        value = value.tolist()
+    if isinstance(value, (list, tuple)):
+        return [_plain(v, f"{field}[{i}]") for i, v in enumerate(value)]
+    if isinstance(value, np.generic):
+        value = value.item()
+    if isinstance(value, os.PathLike):
+        return os.fspath(value)
+    if isinstance(value, float) and not math.isfinite(value):
+        raise GrasplessError(f"<dict>: {field}: must be a finite number (got {value})")
+    return value
+
+
 def _source(value: Any, what: str, base: Optional[Union[str, "os.PathLike[str]"]] = None) -> Dict[str, Any]:
     """Keyword arguments of a native call for a path or a dict (or a Plan)."""
     if isinstance(value, Plan):
         value = value.to_dict()
     if isinstance(value, dict):
-        args: Dict[str, Any] = {"json": json.dumps(value)}
+        args: Dict[str, Any] = {"json": json.dumps(_plain(value, ""), allow_nan=False)}
         if base is not None or what != "plan":
             args["base"] = os.fspath(base) if base is not None else os.getcwd()
         return args
@@ -167,7 +187,9 @@ class Problem:
 
 def modes(scene: PathOrDict, all: bool = False) -> ModesResult:
     """Determine the finger modes of one contact scene (``graspless modes``)."""
-    return ModesResult._of(json.loads(_native.modes(all=all, **_source(scene, "scene"))))
+    args = _source(scene, "scene")
+    args.pop("base", None)  # a scene has no model paths
+    return ModesResult._of(json.loads(_native.modes(all=all, **args)))
 
 
 def run(script: PathOrDict, base: Optional[Union[str, "os.PathLike[str]"]] = None) -> Plan:

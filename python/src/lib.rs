@@ -15,7 +15,7 @@ use graspless_core::plan::{Plan, Script, analyse};
 use graspless_core::planner::Task;
 use graspless_core::verify::{check_structure, load_plan, plan_problems, task_problems};
 use pyo3::create_exception;
-use pyo3::exceptions::PyValueError;
+use pyo3::exceptions::{PyKeyboardInterrupt, PyValueError};
 use pyo3::prelude::*;
 
 create_exception!(
@@ -32,11 +32,22 @@ fn err(e: graspless_core::Error) -> PyErr {
 /// Run `work` on a thread of its own with the GIL released, while this thread checks for signals
 /// every 20 ms. On Ctrl-C (or any signal handler raising) the library is asked to stop
 /// ([`graspless_core::interrupt`]: at the points where it checks its time limit), the work is
-/// waited for, and the handler's exception (`KeyboardInterrupt`) is raised.
+/// waited for, and the handler's exception (`KeyboardInterrupt`) is raised. The request stops
+/// every call running in the process: a call in another thread that overlapped it raises
+/// `KeyboardInterrupt` too, instead of returning what the stop made of its result (a plan that
+/// reads as stopped by its time limit).
 fn interruptible<T: Send>(
     py: Python<'_>,
     work: impl FnOnce() -> graspless_core::Result<T> + Send,
 ) -> PyResult<T> {
+    let requests = graspless_core::interrupt::requests();
+    let overlapped = || {
+        (graspless_core::interrupt::requests() != requests).then(|| {
+            PyKeyboardInterrupt::new_err(
+                "stopped: a Ctrl-C (in another thread's graspless call) stopped this call too",
+            )
+        })
+    };
     std::thread::scope(|s| {
         let handle = s.spawn(work);
         while !handle.is_finished() {
@@ -48,7 +59,11 @@ fn interruptible<T: Send>(
             }
             py.allow_threads(|| std::thread::sleep(std::time::Duration::from_millis(20)));
         }
-        match handle.join() {
+        let joined = handle.join();
+        if let Some(e) = overlapped() {
+            return Err(e);
+        }
+        match joined {
             Ok(result) => result.map_err(err),
             Err(_) => Err(GrasplessError::new_err(
                 "internal error: the computation panicked",
@@ -84,8 +99,36 @@ impl Source {
     /// The name errors and reports use for a dict input.
     const DICT: &'static str = "<dict>.json";
 
+    /// A dict's schema error reads as a file's, without the position in the one-line JSON text
+    /// it was serialised to (which means nothing to the caller).
     fn spec<T: serde::de::DeserializeOwned>(json: &str) -> graspless_core::Result<T> {
-        parse(Path::new(Source::DICT), json)
+        parse(Path::new(Source::DICT), json).map_err(|e| match e {
+            graspless_core::Error::Syntax { path, message } => graspless_core::Error::Syntax {
+                path,
+                message: dict_message(&message),
+            },
+            e => e,
+        })
+    }
+}
+
+/// `message` without a leading `line L, column C: `, and with JSON's "trailing characters" of a
+/// fixed-length array said as a file's reader says it.
+fn dict_message(message: &str) -> String {
+    let rest = message
+        .strip_prefix("line ")
+        .and_then(|m| m.split_once(", column "))
+        .and_then(|(line, m)| {
+            let (column, rest) = m.split_once(": ")?;
+            let digits = |s: &str| !s.is_empty() && s.bytes().all(|b| b.is_ascii_digit());
+            (digits(line) && digits(column)).then_some(rest)
+        })
+        .unwrap_or(message);
+    match rest.strip_suffix("trailing characters") {
+        Some(field) if field.starts_with("field ") => {
+            format!("{field}has more elements than it takes")
+        }
+        _ => rest.to_string(),
     }
 }
 

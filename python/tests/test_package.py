@@ -71,6 +71,41 @@ def test_modes_of_the_paper_case():
     assert np.isnan(r.best_forces[0]) and abs(r.best_forces[1] - 6.480) < 1e-3
 
 
+def test_a_dict_scene_and_numpy_values():
+    """A scene dict (which has no model paths) determines like its file; NumPy arrays and numbers
+    and paths in a dict are taken as the plain values they hold."""
+    import tomllib  # Python 3.11+
+
+    path = ROOT / "examples" / "scenes" / "case1_pinch.toml"
+    spec = tomllib.loads(path.read_text())
+    from_dict, from_file = graspless.modes(spec).to_dict(), graspless.modes(path).to_dict()
+    assert from_dict.pop("scene") == "<dict>.json"
+    from_file.pop("scene")
+    assert from_dict == from_file
+    task = tomllib.loads((ROOT / "plans" / "tumble.toml").read_text())
+    task["goal"]["position"] = np.array(task["goal"]["position"])
+    task["object"]["mass"] = np.float32(task["object"]["mass"])
+    task["fingers"]["count"] = np.int64(task["fingers"]["count"])
+    task["object"]["model"] = pathlib.Path(task["object"]["model"])
+    got = graspless.plan(task, base=ROOT / "plans")
+    want = graspless.plan(ROOT / "plans" / "tumble.toml")
+    assert without_seconds(got.to_dict()) == without_seconds(want.to_dict())
+
+
+def test_a_dict_error_names_its_field_without_a_json_position():
+    import tomllib  # Python 3.11+
+
+    task = tomllib.loads((ROOT / "plans" / "tumble.toml").read_text())
+    for value in (float("nan"), float("inf")):
+        bad = dict(task, object=dict(task["object"], mass=value))
+        with pytest.raises(graspless.GrasplessError, match=r"^<dict>: object\.mass: must be a finite number"):
+            graspless.plan(bad, base=ROOT / "plans")
+    bad = dict(task, goal=dict(task["goal"], position=[0.1, 0.0, 0.0]))
+    with pytest.raises(graspless.GrasplessError) as e:
+        graspless.plan(bad, base=ROOT / "plans")
+    assert str(e.value) == "<dict>.json: field `goal.position`: has more elements than it takes"
+
+
 def test_run_a_script_and_show_it(tmp_path):
     p = graspless.run(ROOT / "examples" / "scripts" / "tumble_pinch.toml")
     assert p.status == "no_plan" and np.isnan(p.stability[0])
@@ -133,13 +168,7 @@ position_tolerance = 0.1
 """
 
 
-def test_ctrl_c_stops_a_long_plan(tmp_path):
-    """SIGINT during a plan of several seconds raises KeyboardInterrupt within a second."""
-    import signal
-    import subprocess
-    import sys
-    import time
-
+def _stick(tmp_path):
     a, b, c = 0.3, 0.03, 0.02
     v = [(x, y, z) for x in (-a, a) for y in (-b, b) for z in (-c, c)]
     f = [(1, 3, 4, 2), (5, 6, 8, 7), (1, 2, 6, 5), (3, 7, 8, 4), (1, 5, 7, 3), (2, 4, 8, 6)]
@@ -147,11 +176,22 @@ def test_ctrl_c_stops_a_long_plan(tmp_path):
         "".join("v %g %g %g\n" % p for p in v) + "".join("f %d %d %d %d\n" % q for q in f)
     )
     (tmp_path / "stick.toml").write_text(STICK)
+    return tmp_path / "stick.toml"
+
+
+def test_ctrl_c_stops_a_long_plan(tmp_path):
+    """SIGINT during a plan of several seconds raises KeyboardInterrupt within a second."""
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    stick = _stick(tmp_path)
     code = (
         "import sys, graspless\n"
         "print('started', flush=True)\n"
         "try:\n"
-        f"    graspless.plan({str(tmp_path / 'stick.toml')!r})\n"
+        f"    graspless.plan({str(stick)!r})\n"
         "except KeyboardInterrupt:\n"
         "    print('interrupted', flush=True); sys.exit(3)\n"
         "print('finished', flush=True)\n"
@@ -165,3 +205,29 @@ def test_ctrl_c_stops_a_long_plan(tmp_path):
     took = time.perf_counter() - sent
     assert p.returncode == 3 and "interrupted" in out, out
     assert took < 1.0, f"stopped {took:.2f} s after Ctrl-C"
+
+
+def test_ctrl_c_stops_the_calls_of_other_threads_too(tmp_path):
+    """A Ctrl-C stops every graspless call in the process: one running in a worker thread raises
+    KeyboardInterrupt as well, instead of returning a plan that reads as stopped by its time limit."""
+    import subprocess
+    import sys
+
+    stick = _stick(tmp_path)
+    code = (
+        "import concurrent.futures, os, signal, sys, threading, graspless\n"
+        "ex = concurrent.futures.ThreadPoolExecutor(1)\n"
+        f"worker = ex.submit(graspless.plan, {str(stick)!r})\n"
+        "threading.Timer(1.0, lambda: os.kill(os.getpid(), signal.SIGINT)).start()\n"
+        "try:\n"
+        f"    graspless.plan({str(stick)!r})\n"
+        "except KeyboardInterrupt:\n"
+        "    print('main interrupted', flush=True)\n"
+        "try:\n"
+        "    p = worker.result()\n"
+        "    print('worker returned', p.status, p.no_plan, flush=True)\n"
+        "except KeyboardInterrupt as e:\n"
+        "    print('worker interrupted', e, flush=True)\n"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60).stdout
+    assert "main interrupted" in out and "worker interrupted" in out, out

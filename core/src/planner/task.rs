@@ -285,17 +285,19 @@ impl Task {
             workspace,
             "m",
         )?;
+        // Checked with or without a yaw goal: a bad tolerance is a mistake either way.
+        let yaw_tolerance = in_range(
+            "goal.yaw_tolerance_deg",
+            spec.goal.yaw_tolerance_deg,
+            0.0,
+            180.0,
+            "deg",
+        )?
+        .to_radians();
         let goal_yaw = match spec.goal.yaw_deg {
             Some(y) => Some((
                 crate::validate::angle_deg("goal.yaw_deg", y)?.to_radians(),
-                in_range(
-                    "goal.yaw_tolerance_deg",
-                    spec.goal.yaw_tolerance_deg,
-                    0.0,
-                    180.0,
-                    "deg",
-                )?
-                .to_radians(),
+                yaw_tolerance,
             )),
             None => None,
         };
