@@ -625,6 +625,13 @@ fn bad_tasks_get_one_line_and_exit_2() {
             "goal.yaw_deg: must be an angle of at most 1000000 deg in magnitude (got 1e16)",
         ),
         (
+            // A section given as a value: the reader's type name (`struct Stiffness`) is not
+            // shown.
+            "section.toml",
+            format!("execution = 5\n{good}"),
+            "field `execution`: invalid type: integer `5`, expected a table of fields",
+        ),
+        (
             // A yaw tolerance is checked without a yaw goal too (it was accepted then).
             "yaw_tolerance.toml",
             good.replace(

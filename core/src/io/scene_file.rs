@@ -193,6 +193,15 @@ fn plain_types(msg: &str) -> String {
     ] {
         msg = msg.replace(&format!("expected {rust}"), &format!("expected {words}"));
     }
+    // `expected struct TaskPlacement`: the reader's type name means nothing to the user.
+    while let Some(i) = msg.find("expected struct ") {
+        let name = &msg[i + "expected struct ".len()..];
+        let end = name
+            .find(|c: char| !c.is_alphanumeric() && c != '_')
+            .unwrap_or(name.len());
+        let tail = name[end..].to_string();
+        msg = format!("{}expected a table of fields{tail}", &msg[..i]);
+    }
     msg
 }
 
