@@ -446,8 +446,9 @@ fn task_stiffnesses_reach_the_plan_and_its_records() {
 
 /// With `executable_modes` (the default) a step gets another mode vector than the assignment's only
 /// where the assigned one does not execute, and only one that executes with the friction margin;
-/// with it off the plan keeps the assignment. Checked on tasks (two whose assignments have such
-/// steps) and a script: the first step where the two plans differ does not execute without the
+/// with it off the plan keeps the assignment. Checked on tasks of `plans/`, a fresh user's task
+/// (`tests/fixtures/choice_prism13_stand_up`, whose assignment has such a step) and a script: the
+/// first step where the two plans differ does not execute without the
 /// choice (the same history up to it) and every differing step executes with the margin with it;
 /// the motions are the same, the choice leaves fewer steps that do not execute, the cost counts the
 /// switches written, and both plans verify.
@@ -502,14 +503,15 @@ fn modes_are_rechosen_only_where_the_assigned_do_not_execute() {
         differing
     };
     let mut changed = 0;
-    for name in [
-        "regrasp_plate_turn_push",
-        "rock12_four_faces",
-        "urdf_cylinder_lay_down",
-        "tumble",
+    for (dir, name) in [
+        ("plans", "regrasp_plate_turn_push"),
+        ("plans", "rock12_four_faces"),
+        ("plans", "urdf_cylinder_lay_down"),
+        ("plans", "tumble"),
+        ("tests/fixtures", "choice_prism13_stand_up"),
     ] {
         // The choice alone: no re-search with other finger sets (see the test after this one).
-        let on = common::plans_task(name, |s| s.planner.execution_rounds = 0);
+        let on = common::task_in(dir, name, |s| s.planner.execution_rounds = 0);
         let off = graspless::planner::Task {
             executable_modes: false,
             ..on.clone()
@@ -535,23 +537,18 @@ fn modes_are_rechosen_only_where_the_assigned_do_not_execute() {
     let mut off = on.clone();
     off.executable_modes = false;
     let expansion = on.expand(None).unwrap();
-    // The script's mode engine pruned the vector that executes: the choice completes it, and
-    // the completion's LPs are counted.
+    // The script's steps execute as assigned now (see below): the choice leaves them.
     let (p_off, p_on) = (
         analyse(&off, &expansion).unwrap(),
         analyse(&on, &expansion).unwrap(),
     );
     let d = compare("plate_turn_push", &p_off, &p_on);
-    // One since a settled split is solved exactly where the interior point did not polish (two
-    // before: an "unresolved" step was re-chosen).
+    // Only a fresh user's task since an instant whose carried friction bounds hold nothing starts
+    // again from the force scale: `regrasp_plate_turn_push`'s re-chosen step, and the script's,
+    // were "not held" only from their bounds (two before a settled split was solved exactly where
+    // the interior point did not polish: an "unresolved" step was re-chosen).
     assert_eq!(changed, 1, "tasks whose modes the choice changed");
-    assert_eq!(d, 1, "script steps the choice changed");
-    assert!(
-        p_on.summary.lp_solves > p_off.summary.lp_solves,
-        "{} vs {} LPs",
-        p_on.summary.lp_solves,
-        p_off.summary.lp_solves
-    );
+    assert_eq!(d, 0, "script steps the choice changed");
 }
 
 /// Where steps still do not execute after the choice of modes, the planner searches again with

@@ -588,7 +588,7 @@ fn viewer_draws_the_object_and_follows_the_step_fragment() {
 fn viewer_marks_steps_that_do_not_execute() {
     let Some(chrome) = chromium() else { return };
     for (name, marked) in [
-        ("cylinder24_end_over_end", true),
+        ("urdf_cylinder_pivot_walk", true),
         ("tumble_then_slide", false),
     ] {
         let plan = Path::new(env!("CARGO_MANIFEST_DIR"))

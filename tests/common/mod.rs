@@ -121,8 +121,18 @@ pub fn plans_task(
     name: &str,
     edit: impl Fn(&mut graspless::io::TaskSpec),
 ) -> graspless::planner::Task {
+    task_in("plans", name, edit)
+}
+
+/// A task of `dir` (relative to the repository) by name, edited before it is resolved.
+#[allow(dead_code)]
+pub fn task_in(
+    dir: &str,
+    name: &str,
+    edit: impl Fn(&mut graspless::io::TaskSpec),
+) -> graspless::planner::Task {
     use graspless::io::{parse, read_text};
-    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("plans");
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(dir);
     let path = dir.join(format!("{name}.toml"));
     let mut spec: graspless::io::TaskSpec = parse(&path, &read_text(&path).unwrap()).unwrap();
     edit(&mut spec);

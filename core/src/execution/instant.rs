@@ -170,13 +170,21 @@ pub fn solve_instant(
     task: &str,
 ) -> Result<InstantOutcome> {
     let w = load.force_scale;
-    let mut bounds: Vec<f64> = contacts
-        .iter()
-        .map(|c| match c.role {
-            Role::Force { commanded } => commanded / w,
-            _ => c.previous_normal.map_or(1.0, |n| n / w),
-        })
-        .collect();
+    // The first friction bounds: the carried normal forces (a guess), or the force scale.
+    let first_bounds = |carried: bool| -> Vec<f64> {
+        contacts
+            .iter()
+            .map(|c| match c.role {
+                Role::Force { commanded } => commanded / w,
+                _ => c.previous_normal.filter(|_| carried).map_or(1.0, |n| n / w),
+            })
+            .collect()
+    };
+    let mut bounds = first_bounds(true);
+    // Whether the rounds still start from carried normal forces: a guess that holds nothing (a
+    // finger lightly loaded at the step before, whose friction bound is then too small for any
+    // equilibrium) is not the instant's answer; the rounds start again from the force scale.
+    let mut from_carried = contacts.iter().any(|c| c.previous_normal.is_some());
     // The last bounds whose equilibrium exists: a round that loses it (the friction bounds of a
     // round can be too small for any equilibrium when the true fixed point has one) goes halfway
     // back instead.
@@ -201,6 +209,12 @@ pub fn solve_instant(
             losses += 1;
             history.clear();
             match &last {
+                None if from_carried => {
+                    from_carried = false;
+                    losses = 0;
+                    bounds = first_bounds(false);
+                    continue;
+                }
                 None => return Ok(active_set_or_not_held(contacts, load, previous, stiffness)),
                 Some(_) if losses >= MAX_LOST_ROUNDS => break,
                 Some((good, _)) => {
