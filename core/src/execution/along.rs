@@ -12,7 +12,9 @@
 //! first friction bound). A table contact that sticks at both steps also takes up the planned
 //! relative motion of its material point between them (zero on a tumble's edge; what a plan that
 //! drags a sticking vertex would really do); one that slid at the earlier step has already
-//! slipped it. Fingers move with the planned object pose, so they add none.
+//! slipped it. Fingers move with the planned object pose, so they add none. A finger's slips add
+//! up while it stays at its point: the check's slip limit is for its travel over the object since
+//! it was placed.
 
 use std::collections::HashMap;
 
