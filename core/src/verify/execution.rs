@@ -66,11 +66,6 @@ pub(super) fn check_execution(plan: &Plan, p: &mut Problems) -> Option<Vec<Execu
     Some(model)
 }
 
-/// A value of a record in words: a number, or `none`.
-fn value(v: Option<f64>) -> String {
-    v.map_or("none".to_string(), |x| format!("{x}"))
-}
-
 /// How `stored` differs from the model's `model`, if it does.
 fn difference(
     stored: &ExecutionRecord,
@@ -146,8 +141,8 @@ fn difference(
         if !same {
             return Some(format!(
                 "{name} is {}, the model gives {}",
-                value(a),
-                value(b)
+                super::value_or_none(a),
+                super::value_or_none(b)
             ));
         }
     }

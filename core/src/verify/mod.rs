@@ -54,6 +54,11 @@ impl std::fmt::Display for Problem {
     }
 }
 
+/// A value of a plan in words: a number, or `none` (in messages comparing two values).
+fn value_or_none(v: Option<f64>) -> String {
+    v.map_or("none".to_string(), |x| x.to_string())
+}
+
 struct Problems(Vec<Problem>);
 
 impl Problems {

@@ -106,8 +106,8 @@ pub fn compare_plans(got: &Plan, want: &Plan) -> Vec<String> {
             (None, None) => {}
             (a, b) => step(format!(
                 "stability {} vs {}",
-                a.map_or("none".into(), |z| z.to_string()),
-                b.map_or("none".into(), |z| z.to_string())
+                super::value_or_none(a),
+                super::value_or_none(b)
             )),
         }
         for (k, (a, b)) in g.fingers.iter().zip(&w.fingers).enumerate() {

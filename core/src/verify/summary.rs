@@ -37,14 +37,11 @@ pub(super) fn check_summary(
     match (m.min_stability, min_z) {
         (Some(a), Some(b)) if close(a, b) => {}
         (None, None) => {}
-        (a, b) => {
-            let shown = |v: Option<f64>| v.map_or("none".to_string(), |v| v.to_string());
-            bad(format!(
-                "min_stability is {}, the steps give {}",
-                shown(a),
-                shown(b)
-            ))
-        }
+        (a, b) => bad(format!(
+            "min_stability is {}, the steps give {}",
+            super::value_or_none(a),
+            super::value_or_none(b)
+        )),
     }
     if let Some(c) = motion_cost {
         let cost =
